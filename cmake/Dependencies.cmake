@@ -1,0 +1,15 @@
+# Every dependency is a Debian 12 package (scripts/install-deps.sh installs them);
+# nothing is vendored or downloaded.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(ZLIB REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
+pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+if(MTPSIM_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+endif()

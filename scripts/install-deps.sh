@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs mtpsim's build and test dependencies from Debian 12 packages (run as root).
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  libglm-dev libeigen3-dev
+  libusb-1.0-0-dev libhidapi-dev libpcap-dev zlib1g-dev
+  libopenimageio-dev
+  catch2 libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libtinyobjloader-dev libmeshoptimizer-dev libtbb-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "install-deps: all ${#packages[@]} packages present"

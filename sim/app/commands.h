@@ -1,0 +1,14 @@
+// commands.h: the mtpsim CLI's subcommands, one registration function per command group.
+//
+// Each function adds its subcommand(s) to the CLI11 app; their callbacks set `exit_code` (0 success, 1 a
+// runtime failure such as a bad config or a lost device, 2 a usage error) and print errors to stderr.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace mtp::app {
+
+void add_run_command(CLI::App& app, int& exit_code);  // mtpsim run CONFIG [-o DIR] [--seed N]
+void add_hid_commands(CLI::App& app, int& exit_code);  // mtpsim hid list | hid record
+
+}  // namespace mtp::app

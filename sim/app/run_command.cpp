@@ -1,0 +1,50 @@
+// run_command.cpp: `mtpsim run CONFIG [-o DIR] [--seed N]`.
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <optional>
+
+#include "sim/app/commands.h"
+#include "sim/experiment.h"
+
+namespace mtp::app {
+
+void add_run_command(CLI::App& app, int& exit_code) {
+  struct Options {
+    std::string config;
+    std::string out_dir;
+    std::optional<std::uint64_t> seed;
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
+  run->add_option("config", opt->config, "Experiment file (TOML)")->required();
+  run->add_option("-o,--output", opt->out_dir, "Results directory (default: results/<experiment name>)");
+  run->add_option("--seed", opt->seed, "Override the experiment's seed");
+  run->add_flag("-q,--quiet", opt->quiet, "Print nothing on success");
+  run->callback([opt, &exit_code] {
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      sim::ExperimentSpec spec = sim::load_experiment(opt->config, opt->seed);
+      const sim::ExperimentResult result = sim::run_experiment(spec);
+      const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
+                                                             : std::filesystem::path(opt->out_dir);
+      sim::write_results(spec, result, dir);
+      const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!opt->quiet) {
+        std::cout << sim::result_table(spec, result);
+        std::cout << "  results: " << dir.string() << "/ (summary.json, frames.csv"
+                  << (spec.rows_csv ? ", rows.csv" : "") << ")\n";
+      }
+      std::fprintf(stderr, "mtpsim: %s: %.3f s simulated in %.3f s wall, %llu events\n", spec.name.c_str(),
+                   spec.duration.seconds(), wall_s, static_cast<unsigned long long>(result.events));
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::cerr << "mtpsim: error: " << e.what() << "\n";
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace mtp::app

@@ -1,0 +1,37 @@
+// periodic_clock.h: a clock that ticks at a rational period (a panel's vblanks, an IMU's samples).
+//
+// Models: tick n happens at t0 + round(n * period), computed from n in closed form with 128-bit
+// integers, so tick 7 776 000 of a 90 Hz panel (24 h) is exact to the nanosecond. Never accumulates a
+// rounded period. Ignores: clock drift and jitter (those belong to the device models that own a clock).
+#pragma once
+
+#include <cstdint>
+
+#include "sim/core/rational.h"
+#include "sim/core/time.h"
+
+namespace mtp {
+
+class PeriodicClock {
+ public:
+  PeriodicClock(TimePoint t0, Rational period);
+  static PeriodicClock at_hz(double hz, TimePoint t0 = TimePoint::origin());
+
+  TimePoint tick(std::int64_t n) const;
+  // The largest n with tick(n) <= t.
+  std::int64_t index_at_or_before(TimePoint t) const;
+  // The smallest n with tick(n) >= t.
+  std::int64_t index_at_or_after(TimePoint t) const;
+  // The smallest n with tick(n) > t.
+  std::int64_t index_after(TimePoint t) const { return index_at_or_before(t) + 1; }
+
+  TimePoint origin() const { return t0_; }
+  const Rational& period() const { return period_; }
+  double period_seconds() const { return period_.value() * 1e-9; }
+
+ private:
+  TimePoint t0_;
+  Rational period_;
+};
+
+}  // namespace mtp

@@ -1,0 +1,42 @@
+#include "sim/core/rational.h"
+
+#include <cmath>
+
+#include "sim/core/int128.h"
+
+namespace mtp {
+
+Rational Rational::make(std::int64_t num, std::int64_t den) {
+  if (den == 0) throw std::invalid_argument("mtpsim: rational with a zero denominator");
+  if (den < 0) num = -num, den = -den;
+  const std::int64_t g = std::gcd(num, den);
+  return g > 1 ? Rational{num / g, den / g} : Rational{num, den};
+}
+
+Rational Rational::period_of_hz(double hz) {
+  if (!(hz >= 1e-6 && hz <= 1e9))
+    throw std::invalid_argument("mtpsim: frequency " + std::to_string(hz) + " Hz is outside [1e-6, 1e9]");
+  // hz = micro_hz / 1e6, so the period is 1e9 * 1e6 / micro_hz ns.
+  const auto micro_hz = static_cast<std::int64_t>(std::llround(hz * 1e6));
+  return make(1'000'000'000'000'000LL, micro_hz);
+}
+
+std::int64_t Rational::times_rounded(std::int64_t n) const {
+  // round(n*num/den) half up: floor((2*n*num + den) / (2*den)).
+  const int128 p = static_cast<int128>(n) * num * 2 + den;
+  const int128 q = static_cast<int128>(den) * 2;
+  int128 r = p / q;
+  if ((p % q != 0) && ((p < 0) != (q < 0))) --r;  // floor for negatives
+  return static_cast<std::int64_t>(r);
+}
+
+std::int64_t Rational::floor_div(std::int64_t x) const {
+  const int128 p = static_cast<int128>(x) * den;
+  int128 r = p / num;
+  if ((p % num != 0) && ((p < 0) != (num < 0))) --r;
+  return static_cast<std::int64_t>(r);
+}
+
+std::string to_string(const Rational& r) { return std::to_string(r.num) + "/" + std::to_string(r.den); }
+
+}  // namespace mtp

@@ -1,0 +1,208 @@
+#include "sim/experiment.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <sstream>
+
+#include "sim/config.h"
+#include "sim/display_config.h"
+#include "sim/results_dir.h"
+
+namespace mtp::sim {
+
+namespace {
+using config::Range;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+}  // namespace
+
+ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override) {
+  auto doc = config::Document::load(file);
+  const config::Table root = doc->root();
+  ExperimentSpec s;
+  s.file = file;
+
+  const config::Table e = root.table("experiment");
+  s.name = e.get_string("name", file.stem().string());
+  if (s.name.empty()) e.fail("name", "must not be empty");
+  const double duration_s = e.get_double("duration_s", 10.0, Range{0.0, 1e7, true, false});
+  s.duration = Duration::from_seconds(duration_s);
+  const double warmup_s = e.get_double("warmup_s", 0.2, Range::non_negative());
+  if (warmup_s >= duration_s) e.fail("warmup_s", "the warm-up must be shorter than duration_s");
+  s.warmup = Duration::from_seconds(warmup_s);
+  s.seed = static_cast<std::uint64_t>(e.get_int("seed", 1, Range::non_negative()));
+  if (seed_override) s.seed = *seed_override;
+
+  s.panel = read_panel_config(root.table("display"));
+
+  const config::Table app = root.table("app");
+  s.loop.render_time = app.get_ms("render_time_ms", 8.0, Range{0.0, 1e6, true, false});
+  s.loop.image_count = static_cast<int>(app.get_int("image_count", 2, Range::closed(2, 3)));
+  s.loop.end = TimePoint::origin() + s.duration;
+
+  const config::Table m = root.table("metrics");
+  s.pixels_per_degree = m.get_double("pixels_per_degree", 15.0, Range{0.0, 1e4, true, false});
+  s.metric_lines = static_cast<int>(m.get_int("lines", 32, Range::closed(0, 1e6)));
+  s.rows_csv = m.get_bool("rows_csv", true);
+
+  const TimePoint end = TimePoint::origin() + s.duration;
+  s.motion = read_motion(root, s.seed, end);
+
+  doc->check_all_used();
+  s.config_as_read = doc->as_read();
+  s.config_as_read["experiment"]["seed"] = s.seed;
+  return s;
+}
+
+ExperimentResult run_experiment(const ExperimentSpec& spec) {
+  const display::Panel panel(spec.panel);
+  const tracking::MotionSource& truth = *spec.motion.truth;
+  const tracking::MotionSource& tracker = spec.tracker ? *spec.tracker : truth;
+  const LoopResult loop = run_vwg_loop(panel, spec.loop, tracker);
+
+  ExperimentResult r;
+  r.events = loop.events;
+  r.app_frames = static_cast<std::int64_t>(loop.frames.size());
+  // Dropped: never shown although a later frame was (frames still in flight at the end are not).
+  std::int64_t last_shown = -1;
+  for (const FrameRecord& f : loop.frames)
+    if (f.times_shown > 0) last_shown = f.frame_id;
+  for (const FrameRecord& f : loop.frames)
+    if (f.times_shown == 0 && f.frame_id < last_shown) ++r.dropped_frames;
+
+  // Lines measured per refresh: evenly spaced line centres, or all.
+  const int n_lines = panel.lines();
+  std::vector<int> lines;
+  if (spec.metric_lines == 0 || spec.metric_lines >= n_lines) {
+    for (int l = 0; l < n_lines; ++l) lines.push_back(l);
+  } else {
+    for (int i = 0; i < spec.metric_lines; ++i)
+      lines.push_back(static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{spec.metric_lines})));
+  }
+  const int ref_line = n_lines / 2;
+  std::vector<std::vector<double>> line_err(lines.size()), line_lat(lines.size());
+
+  const TimePoint measure_from = TimePoint::origin() + spec.warmup;
+  const double deg_to_px = spec.pixels_per_degree;
+  auto band_of = [](const RefreshRecord& rr, int line) -> const ShownBand& {
+    for (const ShownBand& b : rr.bands)
+      if (line < b.line_end) return b;
+    return rr.bands.back();
+  };
+  std::vector<double> all_err, all_lat;
+  for (const RefreshRecord& rr : loop.refreshes) {
+    if (rr.vblank < measure_from) continue;
+    const ShownBand& ref = band_of(rr, ref_line);
+    if (ref.frame_id < 0) continue;
+    DisplayedFrame d;
+    d.refresh = rr.refresh;
+    d.frame_id = ref.frame_id;
+    d.repeat = rr.repeat;
+    d.vblank = rr.vblank;
+    d.pose_time = ref.pose_time;
+    d.photon_time = panel.photon_time(rr.refresh, ref_line);
+    d.latency_ms = (d.photon_time - d.pose_time).millis();
+    d.error_deg = rad_to_deg(angle_between(ref.pose.orientation, truth.pose_at(d.photon_time).pose.orientation));
+    d.error_px = d.error_deg * deg_to_px;
+    if (rr.repeat) ++r.repeated_refreshes;
+    all_err.push_back(d.error_px);
+    all_lat.push_back(d.latency_ms);
+    r.frames.push_back(d);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const ShownBand& b = band_of(rr, lines[i]);
+      if (b.frame_id < 0) continue;
+      const TimePoint photon = panel.photon_time(rr.refresh, lines[i]);
+      line_err[i].push_back(deg_to_px *
+                            rad_to_deg(angle_between(b.pose.orientation, truth.pose_at(photon).pose.orientation)));
+      line_lat[i].push_back((photon - b.pose_time).millis());
+    }
+  }
+  r.error_px = summarize(std::move(all_err));
+  r.latency_ms = summarize(std::move(all_lat));
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    r.lines.push_back({lines[i], summarize(std::move(line_err[i])), summarize(std::move(line_lat[i]))});
+  return r;
+}
+
+nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& r) {
+  nlohmann::json j;
+  j["program"] = "mtpsim";
+  j["version"] = MTPSIM_VERSION;
+  j["experiment"] = spec.name;
+  j["seed"] = spec.seed;
+  j["config"] = spec.config_as_read;
+  j["motion"] = spec.motion.report;
+  j["frames"] = {{"measured", r.frames.size()},
+                 {"app_frames", r.app_frames},
+                 {"dropped", r.dropped_frames},
+                 {"repeated_refreshes", r.repeated_refreshes}};
+  j["reference_line"] = spec.panel.rows / 2;
+  j["error_px"] = to_json(r.error_px);
+  j["latency_ms"] = to_json(r.latency_ms);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const LineStats& l : r.lines)
+    rows.push_back({{"line", l.line}, {"error_px", to_json(l.error_px)}, {"latency_ms", to_json(l.latency_ms)}});
+  j["rows"] = std::move(rows);
+  j["events"] = r.events;
+  return j;
+}
+
+std::string frames_csv(const ExperimentResult& r) {
+  std::string out = "refresh,frame_id,repeat,vblank_ns,pose_time_ns,photon_time_ns,latency_ms,error_deg,error_px\n";
+  char buf[256];
+  for (const DisplayedFrame& d : r.frames) {
+    std::snprintf(buf, sizeof buf, "%" PRId64 ",%" PRId64 ",%d,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6f,%.9g,%.9g\n",
+                  d.refresh, d.frame_id, d.repeat ? 1 : 0, d.vblank.ns_since_origin(), d.pose_time.ns_since_origin(),
+                  d.photon_time.ns_since_origin(), d.latency_ms, d.error_deg, d.error_px);
+    out += buf;
+  }
+  return out;
+}
+
+std::string rows_csv(const ExperimentResult& r) {
+  std::string out =
+      "line,count,error_px_mean,error_px_p50,error_px_p95,error_px_p99,error_px_max,latency_ms_mean,latency_ms_max\n";
+  char buf[256];
+  for (const LineStats& l : r.lines) {
+    std::snprintf(buf, sizeof buf, "%d,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f\n", l.line, l.error_px.count,
+                  l.error_px.mean, l.error_px.p50, l.error_px.p95, l.error_px.p99, l.error_px.max, l.latency_ms.mean,
+                  l.latency_ms.max);
+    out += buf;
+  }
+  return out;
+}
+
+void write_results(const ExperimentSpec& spec, const ExperimentResult& r, const std::filesystem::path& dir) {
+  ResultsDir out(dir);
+  out.write("summary.json", summary_json(spec, r).dump(2) + "\n");
+  out.write("frames.csv", frames_csv(r));
+  if (spec.rows_csv) out.write("rows.csv", rows_csv(r));
+  out.commit();
+}
+
+std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) {
+  std::ostringstream o;
+  o << "mtpsim " << MTPSIM_VERSION << "  experiment '" << spec.name << "'  seed " << spec.seed << "\n";
+  o << "  motion: " << spec.motion.report.value("source", std::string("?")) << "\n";
+  o << "  display: " << spec.panel.refresh_hz << " Hz, "
+    << (spec.panel.order == display::ScanoutOrder::global ? "global" : "rolling") << " scanout, "
+    << spec.pixels_per_degree << " px/deg; render " << spec.loop.render_time.millis() << " ms, "
+    << spec.loop.image_count << " images\n";
+  o << "  measured refreshes: " << r.frames.size() << "  (app frames " << r.app_frames << ", dropped "
+    << r.dropped_frames << ", repeated refreshes " << r.repeated_refreshes << ")\n";
+  o << "                    mean       p50       p95       p99       max\n";
+  auto row = [&](const char* label, const Distribution& d) {
+    o << label << fmt("%10.3f", d.mean) << fmt("%10.3f", d.p50) << fmt("%10.3f", d.p95) << fmt("%10.3f", d.p99)
+      << fmt("%10.3f", d.max) << "\n";
+  };
+  row("  latency [ms]  ", r.latency_ms);
+  row("  MTP error [px]", r.error_px);
+  return o.str();
+}
+
+}  // namespace mtp::sim

@@ -1,0 +1,90 @@
+// experiment.h: an MTP-latency experiment, from its TOML file to its results.
+//
+// Models: one run of the pipeline (motion source -> tracker -> VWG frame loop -> panel) over a simulated
+// span, and the number it exists for: the MTP error, the angle between the orientation a displayed
+// line was rendered (or warped) for and the true orientation at that line's photon time, in pixels
+// through the display's pixels per degree (model notes §7.4: error = d·ω·ℓ for a constant turn).
+// Per displayed refresh it is measured at the reference line (the panel's middle line, the view
+// centre); per line at an evenly spaced subset of lines ([metrics] lines). Refreshes before the warm-up
+// time, or showing no frame yet, are not measured. Deterministic: the same file and seed give
+// byte-identical results.
+//
+// Keys of [experiment]: name (string, default the file's stem), duration_s (number, 10, > 0),
+// warmup_s (number, 0.2, >= 0, < duration_s), seed (integer, 1, >= 0).
+// Keys of [app]: render_time_ms (number, 8, > 0), image_count (integer, 2, 2..3).
+// Keys of [metrics]: pixels_per_degree (number, 15, > 0), lines (integer, 32, 0 = every line),
+//   rows_csv (bool, true).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "display/panel.h"
+#include "sim/distribution.h"
+#include "sim/motion_config.h"
+#include "sim/vwg_loop.h"
+
+namespace mtp::sim {
+
+struct ExperimentSpec {
+  std::filesystem::path file;
+  std::string name;
+  std::uint64_t seed = 1;
+  Duration duration = Duration::s(10);
+  Duration warmup = Duration::ms(200);
+  double pixels_per_degree = 15.0;
+  int metric_lines = 32;
+  bool rows_csv = true;
+  display::PanelConfig panel;
+  LoopConfig loop;
+  MotionSetup motion;
+  std::unique_ptr<tracking::MotionSource> tracker;  // null: the app reads ground truth
+  nlohmann::json config_as_read;
+};
+
+// Parses and validates the file completely (unknown keys included) before any work; throws
+// config::ConfigError naming file, line and key.
+ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override = {});
+
+// One measured refresh.
+struct DisplayedFrame {
+  std::int64_t refresh = 0;
+  std::int64_t frame_id = 0;
+  bool repeat = false;
+  TimePoint vblank, pose_time, photon_time;
+  double latency_ms = 0;
+  double error_deg = 0;
+  double error_px = 0;
+};
+
+struct LineStats {
+  int line = 0;
+  Distribution error_px;
+  Distribution latency_ms;
+};
+
+struct ExperimentResult {
+  std::vector<DisplayedFrame> frames;
+  std::vector<LineStats> lines;
+  Distribution error_px, latency_ms;
+  std::int64_t app_frames = 0, dropped_frames = 0, repeated_refreshes = 0;
+  std::uint64_t events = 0;
+};
+
+ExperimentResult run_experiment(const ExperimentSpec& spec);
+
+// summary.json, frames.csv and (if enabled) rows.csv, written atomically into `dir`.
+void write_results(const ExperimentSpec& spec, const ExperimentResult& result, const std::filesystem::path& dir);
+nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& result);
+std::string frames_csv(const ExperimentResult& result);
+std::string rows_csv(const ExperimentResult& result);
+// A short human-readable table of the result.
+std::string result_table(const ExperimentSpec& spec, const ExperimentResult& result);
+
+}  // namespace mtp::sim

@@ -1,0 +1,28 @@
+# Catch2 2.13 tests, registered one test case per ctest test. Tags per folder: [core] [sim] [display]
+# [tracking] [cli]. Tests that need ../shared find it through MTPSIM_SHARED_DIR or next to the source tree.
+include(Catch)
+
+add_library(mtpsim_test_main STATIC test_main.cpp test_support.cpp)
+target_link_libraries(mtpsim_test_main PUBLIC Catch2::Catch2 mtpsim::core)
+target_include_directories(mtpsim_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mtpsim_test_main PUBLIC
+  MTPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MTPSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# One test executable per folder under tests/ (tests/core -> test_core), from every .cpp in it.
+function(mtpsim_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(name test_${folder})
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE mtpsim_test_main ${ARGN})
+  mtpsim_warnings(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 300
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+mtpsim_test_folder(core mtpsim::core)
+mtpsim_test_folder(tracking mtpsim::tracking)
+mtpsim_test_folder(display mtpsim::display)
+mtpsim_test_folder(sim mtpsim::sim)

@@ -1,0 +1,79 @@
+#include <catch2/catch.hpp>
+
+#include "sim/core/int128.h"
+#include "sim/core/periodic_clock.h"
+#include "sim/core/rational.h"
+#include "sim/core/time.h"
+
+using namespace mtp;
+using namespace mtp::literals;
+
+TEST_CASE("Durations convert between units exactly and round seconds to the nearest nanosecond", "[core]") {
+  CHECK(Duration::ms(16).count_ns() == 16'000'000);
+  CHECK((3_ms + 250_us).count_ns() == 3'250'000);
+  CHECK(Duration::from_seconds(1.0 / 90.0).count_ns() == 11'111'111);
+  CHECK(Duration::from_seconds(-2.5e-9).count_ns() == -3);  // half away from zero
+  CHECK(Duration::from_ms(0.1).count_ns() == 100'000);
+  CHECK_THROWS_AS(Duration::from_seconds(1e11), std::range_error);
+  CHECK((TimePoint::from_ns(5) - TimePoint::from_ns(12)).count_ns() == -7);
+  CHECK(to_string(TimePoint::from_ns(-1'500'000'000)) == "-1.500000000 s");
+}
+
+TEST_CASE("Time arithmetic traps 64-bit overflow in checked builds", "[core]") {
+#if MTPSIM_CHECKED
+  CHECK_THROWS_AS(TimePoint::max() + 1_ns, std::overflow_error);
+  CHECK_THROWS_AS(TimePoint::min() - 1_ns, std::overflow_error);
+  CHECK_THROWS_AS(Duration::s(10'000'000'000), std::overflow_error);
+  CHECK_THROWS_AS(Duration::max() * 2, std::overflow_error);
+#else
+  WARN("unchecked build (release): overflow checks are compiled out, as documented in time.h");
+  CHECK((TimePoint::max() - 1_ns) < TimePoint::max());
+#endif
+}
+
+TEST_CASE("A frequency becomes an exact rational period", "[core]") {
+  CHECK(Rational::period_of_hz(90.0) == Rational{100'000'000, 9});
+  CHECK(Rational::period_of_hz(1000.0) == Rational{1'000'000, 1});
+  CHECK(Rational::period_of_hz(59.94) == Rational::make(1'000'000'000'000'000LL, 59'940'000));
+  CHECK_THAT(Rational::period_of_hz(72.0).frequency_hz(), Catch::Matchers::WithinRel(72.0, 1e-15));
+  CHECK_THROWS_AS(Rational::period_of_hz(0.0), std::invalid_argument);
+  CHECK_THROWS_AS(Rational::make(1, 0), std::invalid_argument);
+}
+
+TEST_CASE("A periodic clock's tick after 24 hours equals the closed form to the nanosecond", "[core]") {
+  const double hz = GENERATE(90.0, 72.0, 120.0, 59.94, 1000.0, 144.0, 10000.0);
+  const TimePoint t0 = TimePoint::from_ns(GENERATE(0LL, 1'700'000'000'123'456'789LL));
+  const PeriodicClock clock = PeriodicClock::at_hz(hz, t0);
+  // Closed form in exact integers: tick n = t0 + round(n * 1e9 * 1e6 / micro_hz).
+  const auto micro_hz = static_cast<long long>(std::llround(hz * 1e6));
+  const long long day_ticks = static_cast<long long>(std::llround(86'400.0 * hz));
+  for (long long n : {0LL, 1LL, 2LL, 12345LL, day_ticks - 1, day_ticks, day_ticks + 1}) {
+    const int128 num = static_cast<int128>(n) * 1'000'000'000'000'000LL;
+    const long long expect = static_cast<long long>((2 * num + micro_hz) / (2 * static_cast<int128>(micro_hz)));
+    CHECK((clock.tick(n) - t0).count_ns() == expect);
+  }
+  // A day of ticks spans exactly 24 h at these rates.
+  CHECK(clock.tick(day_ticks) - clock.tick(0) == Duration::s(86'400));
+}
+
+TEST_CASE("Adding a rounded period drifts, the closed form does not", "[core]") {
+  const PeriodicClock clock = PeriodicClock::at_hz(90.0);
+  TimePoint accumulated;
+  const Duration rounded = clock.tick(1) - clock.tick(0);  // 11 111 111 ns
+  for (int i = 0; i < 7'776'000; ++i) accumulated += rounded;
+  // The rounded period is 1/9 ns short, so after 24 h the accumulating clock is 0.864 ms early.
+  CHECK((clock.tick(7'776'000) - accumulated).count_ns() == 7'776'000 / 9);
+  CHECK(clock.tick(7'776'000) == TimePoint::origin() + Duration::s(86'400));
+}
+
+TEST_CASE("A periodic clock finds the tick at or around any time", "[core]") {
+  const PeriodicClock clock = PeriodicClock::at_hz(90.0, TimePoint::from_ns(-5'000'000));
+  for (long long n : {-3LL, 0LL, 1LL, 77LL, 7'776'000LL}) {
+    const TimePoint t = clock.tick(n);
+    CHECK(clock.index_at_or_before(t) == n);
+    CHECK(clock.index_at_or_after(t) == n);
+    CHECK(clock.index_at_or_before(t - 1_ns) == n - 1);
+    CHECK(clock.index_at_or_after(t + 1_ns) == n + 1);
+    CHECK(clock.index_after(t) == n + 1);
+  }
+}

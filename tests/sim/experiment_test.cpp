@@ -1,0 +1,117 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "sim/config.h"
+#include "sim/experiment.h"
+#include "sim/results_dir.h"
+#include "test_support.h"
+
+using namespace mtp;
+using namespace mtp::sim;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+std::filesystem::path write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p;
+}
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string turn_experiment(double speed, const std::string& scanout, double render_ms) {
+  return "[experiment]\nduration_s = 2\nwarmup_s = 0.1\n[motion]\nkind = \"constant_turn\"\nspeed_deg_s = " +
+         std::to_string(speed) + "\n[display]\nrefresh_hz = 90\nvblank_ms = 1\nrows = 1200\nscanout = \"" + scanout +
+         "\"\n[app]\nrender_time_ms = " + std::to_string(render_ms) +
+         "\n[metrics]\npixels_per_degree = 20\nlines = 0\n";
+}
+}  // namespace
+
+TEST_CASE("For a constant-speed turn the MTP error equals pixels per degree x speed x latency", "[sim]") {
+  test::ScratchDir dir("mtp_relation");
+  const double speed = GENERATE(1e-3, 50.0, 300.0, 1000.0);
+  const std::string scanout = GENERATE(std::string("rolling"), std::string("global"));
+  const double render_ms = GENERATE(3.0, 8.0, 14.0);
+  const auto file = write_file(dir.path() / "turn.toml", turn_experiment(speed, scanout, render_ms));
+  const ExperimentSpec spec = load_experiment(file);
+  const ExperimentResult r = run_experiment(spec);
+  REQUIRE(r.frames.size() > 100);
+  for (const DisplayedFrame& f : r.frames) {
+    const double latency_s = (f.photon_time - f.pose_time).seconds();
+    REQUIRE(latency_s > 0);
+    // Model notes §7.4: d·ω·ℓ (the angle grows linearly while under 180 degrees).
+    const double expect = 20.0 * speed * latency_s;
+    if (speed * latency_s < 180.0) REQUIRE_THAT(f.error_px, WithinRel(expect, 1e-9) || WithinAbs(expect, 1e-9));
+  }
+  // Per line too: every line's error is the same relation applied to that line's latency.
+  for (const LineStats& l : r.lines)
+    if (speed * l.latency_ms.max * 1e-3 < 180.0)
+      REQUIRE_THAT(l.error_px.mean, WithinRel(20.0 * speed * l.latency_ms.mean * 1e-3, 1e-9) ||
+                                        WithinAbs(20.0 * speed * l.latency_ms.mean * 1e-3, 1e-9));
+}
+
+TEST_CASE("With rolling scanout and no warp the error grows down the panel at the scanout rate", "[sim]") {
+  test::ScratchDir dir("rolling_growth");
+  const auto file = write_file(dir.path() / "turn.toml", turn_experiment(100.0, "rolling", 8.0));
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  REQUIRE(r.lines.size() == 1200);
+  // Lines are written one active-interval/rows apart: (1/90 s - 1 ms) / 1200 per line.
+  const double per_line_s = (1.0 / 90.0 - 1e-3) / 1200.0;
+  const double slope_px = 20.0 * 100.0 * per_line_s;
+  const double growth = r.lines.back().error_px.mean - r.lines.front().error_px.mean;
+  CHECK_THAT(growth, WithinRel(slope_px * 1199, 1e-4));
+  for (std::size_t i = 1; i < r.lines.size(); ++i) REQUIRE(r.lines[i].error_px.mean > r.lines[i - 1].error_px.mean);
+}
+
+TEST_CASE("The same config and seed give byte-identical results files", "[sim]") {
+  test::ScratchDir dir("determinism");
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(120.0, "rolling", 9.5));
+  for (const char* out : {"a", "b"}) {
+    const ExperimentSpec spec = load_experiment(file, 77);
+    write_results(spec, run_experiment(spec), dir.path() / out);
+  }
+  for (const char* name : {"summary.json", "frames.csv", "rows.csv"}) {
+    const std::string a = read_file(dir.path() / "a" / name), b = read_file(dir.path() / "b" / name);
+    CHECK(!a.empty());
+    CHECK(a == b);
+  }
+  CHECK_THAT(read_file(dir.path() / "a" / "summary.json"), Contains("\"seed\": 77"));
+}
+
+TEST_CASE("A bad config stops the run before any work and leaves no results", "[sim]") {
+  test::ScratchDir dir("bad_config");
+  const auto file = write_file(dir.path() / "bad.toml", "[display]\nrefresh_hz = 90\nvblank_ms = 20\n");
+  CHECK_THROWS_WITH(load_experiment(file), Contains("bad.toml:3:13: key 'display.vblank_ms'"));
+  const auto file2 = write_file(dir.path() / "bad2.toml", "[app]\nrender_time_ms = 8\nrender_tiem_ms = 9\n");
+  CHECK_THROWS_WITH(load_experiment(file2), Contains("bad2.toml:3:1: key 'app.render_tiem_ms': unknown key"));
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "results"));
+}
+
+TEST_CASE("Results appear whole or not at all", "[sim]") {
+  test::ScratchDir dir("atomic");
+  {
+    ResultsDir out(dir.path() / "r");
+    out.write("summary.json", "{}");
+    // No commit: as if the run failed after writing part of its files.
+  }
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "r"));
+  CHECK(std::filesystem::is_empty(dir.path()));
+  {
+    ResultsDir out(dir.path() / "r");
+    out.write("a.csv", "1\n");
+    out.commit();
+  }
+  {
+    ResultsDir out(dir.path() / "r");  // replacing earlier results
+    out.write("b.csv", "2\n");
+    out.commit();
+  }
+  CHECK(read_file(dir.path() / "r" / "b.csv") == "2\n");
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "r" / "a.csv"));
+}

@@ -1,0 +1,47 @@
+#include "test_support.h"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <system_error>
+
+namespace mtp::test {
+
+namespace fs = std::filesystem;
+
+std::optional<fs::path> shared_dir() {
+  if (const char* env = std::getenv("MTPSIM_SHARED_DIR"); env && *env) {
+    if (fs::is_directory(env)) return fs::path(env);
+    return std::nullopt;
+  }
+  const fs::path beside = fs::path(MTPSIM_SOURCE_DIR).parent_path() / "shared";
+  if (fs::is_directory(beside)) return beside;
+  return std::nullopt;
+}
+
+std::optional<fs::path> shared_file(const std::string& rel) {
+  const auto dir = shared_dir();
+  if (dir && fs::exists(*dir / rel)) return *dir / rel;
+  const std::string msg = "skipped: shared test data '" + rel +
+                          "' not found (looked in $MTPSIM_SHARED_DIR, then ../shared beside the source tree)";
+  if (const char* req = std::getenv("MTPSIM_REQUIRE_SHARED"); req && *req && std::string(req) != "0") {
+    FAIL(msg);
+  }
+  WARN(msg);
+  return std::nullopt;
+}
+
+fs::path source_dir() { return MTPSIM_SOURCE_DIR; }
+
+ScratchDir::ScratchDir(const std::string& name) {
+  path_ = fs::path(MTPSIM_BINARY_DIR) / "test-scratch" / name;
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+  fs::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+}  // namespace mtp::test

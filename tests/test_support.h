@@ -1,0 +1,28 @@
+// test_support.h: finding the shared test data and making scratch directories.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace mtp::test {
+
+// ../shared beside the source tree, or $MTPSIM_SHARED_DIR. When it is absent, tests that need it WARN
+// and return (a user's machine), unless $MTPSIM_REQUIRE_SHARED is set (CI), where absence fails.
+std::optional<std::filesystem::path> shared_dir();
+// shared_dir()/rel if present; otherwise WARNs "skipped: ..." (or FAILs in CI) and returns nullopt.
+std::optional<std::filesystem::path> shared_file(const std::string& rel);
+
+std::filesystem::path source_dir();
+// A fresh empty directory under the build tree, removed at exit of the scope.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace mtp::test

@@ -94,7 +94,7 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
       if (line < b.line_end) return b;
     return rr.bands.back();
   };
-  std::vector<double> all_err, all_lat;
+  std::vector<double> all_err, all_lat, all_app, all_wait, all_display;
   for (const RefreshRecord& rr : loop.refreshes) {
     if (rr.vblank < measure_from) continue;
     const ShownBand& ref = band_of(rr, ref_line);
@@ -107,11 +107,22 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     d.pose_time = ref.pose_time;
     d.photon_time = panel.photon_time(rr.refresh, ref_line);
     d.latency_ms = (d.photon_time - d.pose_time).millis();
+    {
+      const TimePoint present = loop.frames[static_cast<std::size_t>(ref.frame_id)].render_done;
+      const TimePoint written = panel.line_write_time(rr.refresh, ref_line);
+      const TimePoint app_end = std::max(present, d.pose_time);
+      d.app_ms = (app_end - d.pose_time).millis();
+      d.wait_ms = (written - app_end).millis();
+      d.display_ms = (d.photon_time - written).millis();
+    }
     d.error_deg = rad_to_deg(angle_between(ref.pose.orientation, truth.pose_at(d.photon_time).pose.orientation));
     d.error_px = d.error_deg * deg_to_px;
     if (rr.repeat) ++r.repeated_refreshes;
     all_err.push_back(d.error_px);
     all_lat.push_back(d.latency_ms);
+    all_app.push_back(d.app_ms);
+    all_wait.push_back(d.wait_ms);
+    all_display.push_back(d.display_ms);
     r.frames.push_back(d);
     for (std::size_t i = 0; i < lines.size(); ++i) {
       const ShownBand& b = band_of(rr, lines[i]);
@@ -124,6 +135,9 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
   }
   r.error_px = summarize(std::move(all_err));
   r.latency_ms = summarize(std::move(all_lat));
+  r.app_ms = summarize(std::move(all_app));
+  r.wait_ms = summarize(std::move(all_wait));
+  r.display_ms = summarize(std::move(all_display));
   for (std::size_t i = 0; i < lines.size(); ++i)
     r.lines.push_back({lines[i], summarize(std::move(line_err[i])), summarize(std::move(line_lat[i]))});
   return r;
@@ -144,6 +158,7 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
   j["reference_line"] = spec.panel.rows / 2;
   j["error_px"] = to_json(r.error_px);
   j["latency_ms"] = to_json(r.latency_ms);
+  j["latency_spans_ms"] = {{"app", to_json(r.app_ms)}, {"wait", to_json(r.wait_ms)}, {"display", to_json(r.display_ms)}};
   nlohmann::json rows = nlohmann::json::array();
   for (const LineStats& l : r.lines)
     rows.push_back({{"line", l.line}, {"error_px", to_json(l.error_px)}, {"latency_ms", to_json(l.latency_ms)}});
@@ -153,12 +168,14 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
 }
 
 std::string frames_csv(const ExperimentResult& r) {
-  std::string out = "refresh,frame_id,repeat,vblank_ns,pose_time_ns,photon_time_ns,latency_ms,error_deg,error_px\n";
+  std::string out = "refresh,frame_id,repeat,vblank_ns,pose_time_ns,photon_time_ns,latency_ms,app_ms,wait_ms,display_ms,error_deg,"
+      "error_px\n";
   char buf[256];
   for (const DisplayedFrame& d : r.frames) {
-    std::snprintf(buf, sizeof buf, "%" PRId64 ",%" PRId64 ",%d,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6f,%.9g,%.9g\n",
+    std::snprintf(buf, sizeof buf, "%" PRId64 ",%" PRId64 ",%d,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6f,%.6f,%.6f,%.6f,%.9g,%.9g\n",
                   d.refresh, d.frame_id, d.repeat ? 1 : 0, d.vblank.ns_since_origin(), d.pose_time.ns_since_origin(),
-                  d.photon_time.ns_since_origin(), d.latency_ms, d.error_deg, d.error_px);
+                  d.photon_time.ns_since_origin(), d.latency_ms, d.app_ms, d.wait_ms, d.display_ms, d.error_deg,
+                  d.error_px);
     out += buf;
   }
   return out;
@@ -201,6 +218,9 @@ std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) 
       << fmt("%10.3f", d.max) << "\n";
   };
   row("  latency [ms]  ", r.latency_ms);
+  row("    app [ms]    ", r.app_ms);
+  row("    wait [ms]   ", r.wait_ms);
+  row("    display [ms]", r.display_ms);
   row("  MTP error [px]", r.error_px);
   return o.str();
 }

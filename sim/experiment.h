@@ -59,6 +59,10 @@ struct DisplayedFrame {
   bool repeat = false;
   TimePoint vblank, pose_time, photon_time;
   double latency_ms = 0;
+  // The latency in named spans, which add up to latency_ms: pose sample -> present (application;
+  // 0 for a pose taken after the present, by a late warp), -> the reference line's write time (queue
+  // and scanout above the line), -> photon time (pixel switching and persistence).
+  double app_ms = 0, wait_ms = 0, display_ms = 0;
   double error_deg = 0;
   double error_px = 0;
 };
@@ -73,6 +77,7 @@ struct ExperimentResult {
   std::vector<DisplayedFrame> frames;
   std::vector<LineStats> lines;
   Distribution error_px, latency_ms;
+  Distribution app_ms, wait_ms, display_ms;
   std::int64_t app_frames = 0, dropped_frames = 0, repeated_refreshes = 0;
   std::uint64_t events = 0;
 };

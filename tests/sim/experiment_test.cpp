@@ -115,3 +115,18 @@ TEST_CASE("Results appear whole or not at all", "[sim]") {
   CHECK(read_file(dir.path() / "r" / "b.csv") == "2\n");
   CHECK_FALSE(std::filesystem::exists(dir.path() / "r" / "a.csv"));
 }
+
+TEST_CASE("The named latency spans add up to the latency of every measured refresh", "[sim]") {
+  test::ScratchDir dir("spans");
+  const double render_ms = GENERATE(4.0, 12.0, 20.0);
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", render_ms));
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  REQUIRE_FALSE(r.frames.empty());
+  for (const DisplayedFrame& f : r.frames) {
+    REQUIRE_THAT(f.app_ms + f.wait_ms + f.display_ms, WithinAbs(f.latency_ms, 1e-9));
+    REQUIRE(f.wait_ms >= 0);
+    REQUIRE(f.display_ms >= 0);
+    // Without a late warp the application span is the render time.
+    REQUIRE_THAT(f.app_ms, WithinAbs(render_ms, 1e-6));
+  }
+}

@@ -130,3 +130,22 @@ TEST_CASE("The named latency spans add up to the latency of every measured refre
     REQUIRE_THAT(f.app_ms, WithinAbs(render_ms, 1e-6));
   }
 }
+
+TEST_CASE("For a sinusoid the MTP error is the angle travelled between pose sample and photon", "[sim]") {
+  test::ScratchDir dir("sinusoid");
+  const double amp = 30.0, f = GENERATE(0.25, 1.0, 4.0);
+  const auto file = write_file(dir.path() / "s.toml",
+                               "[experiment]\nduration_s = 3\n[motion]\nkind = \"sinusoid\"\namplitude_deg = 30\n"
+                               "frequency_hz = " + std::to_string(f) + "\n[metrics]\npixels_per_degree = 10\n");
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  REQUIRE(r.frames.size() > 200);
+  for (const DisplayedFrame& d : r.frames) {
+    const double w = 2 * kPi * f;
+    const double expect = 10.0 * amp * std::abs(std::sin(w * d.photon_time.seconds()) - std::sin(w * d.pose_time.seconds()));
+    REQUIRE_THAT(d.error_px, WithinAbs(expect, 1e-7));
+  }
+  // The peak error is near the peak speed (2π f A) times the latency.
+  const double peak_speed = 2 * kPi * f * amp;
+  CHECK(r.error_px.max <= 10.0 * peak_speed * r.latency_ms.max * 1e-3 * (1 + 1e-9));
+  CHECK(r.error_px.max >= 0.98 * 10.0 * peak_speed * r.latency_ms.min * 1e-3 * std::cos(2 * kPi * f / 90.0));
+}

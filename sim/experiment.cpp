@@ -8,6 +8,7 @@
 #include "sim/config.h"
 #include "sim/display_config.h"
 #include "sim/results_dir.h"
+#include "sim/tracker_config.h"
 
 namespace mtp::sim {
 
@@ -44,6 +45,7 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
   s.loop.render_time = app.get_ms("render_time_ms", 8.0, Range{0.0, 1e6, true, false});
   s.loop.image_count = static_cast<int>(app.get_int("image_count", 2, Range::closed(2, 3)));
   s.loop.end = TimePoint::origin() + s.duration;
+  read_presentation_config(root, s.panel, s.loop);
 
   const config::Table m = root.table("metrics");
   s.pixels_per_degree = m.get_double("pixels_per_degree", 15.0, Range{0.0, 1e4, true, false});
@@ -52,6 +54,7 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
 
   const TimePoint end = TimePoint::origin() + s.duration;
   s.motion = read_motion(root, s.seed, end);
+  s.tracker = read_tracker(root, *s.motion.truth, s.seed, end);
 
   doc->check_all_used();
   s.config_as_read = doc->as_read();
@@ -67,13 +70,8 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
 
   ExperimentResult r;
   r.events = loop.events;
-  r.app_frames = static_cast<std::int64_t>(loop.frames.size());
-  // Dropped: never shown although a later frame was (frames still in flight at the end are not).
-  std::int64_t last_shown = -1;
-  for (const FrameRecord& f : loop.frames)
-    if (f.times_shown > 0) last_shown = f.frame_id;
-  for (const FrameRecord& f : loop.frames)
-    if (f.times_shown == 0 && f.frame_id < last_shown) ++r.dropped_frames;
+  r.presentation = loop.presentation;
+  r.reference_line = panel.lines() / 2;
 
   // Lines measured per refresh: evenly spaced line centres, or all.
   const int n_lines = panel.lines();
@@ -84,7 +82,7 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     for (int i = 0; i < spec.metric_lines; ++i)
       lines.push_back(static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{spec.metric_lines})));
   }
-  const int ref_line = n_lines / 2;
+  const int ref_line = r.reference_line;
   std::vector<std::vector<double>> line_err(lines.size()), line_lat(lines.size());
 
   const TimePoint measure_from = TimePoint::origin() + spec.warmup;
@@ -106,6 +104,14 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     d.vblank = rr.vblank;
     d.pose_time = ref.pose_time;
     d.photon_time = panel.photon_time(rr.refresh, ref_line);
+    d.bands = static_cast<int>(rr.bands.size());
+    d.tear_lines = static_cast<int>(rr.tear_lines.size());
+    d.warped = ref.warped;
+    d.stale = ref.stale;
+    {
+      const FrameRecord& fr = loop.frames[static_cast<std::size_t>(ref.frame_id)];
+      if (fr.target_refresh >= 0) d.predicted_display = fr.predicted_display;
+    }
     d.latency_ms = (d.photon_time - d.pose_time).millis();
     {
       const TimePoint present = loop.frames[static_cast<std::size_t>(ref.frame_id)].render_done;
@@ -117,7 +123,6 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     }
     d.error_deg = rad_to_deg(angle_between(ref.pose.orientation, truth.pose_at(d.photon_time).pose.orientation));
     d.error_px = d.error_deg * deg_to_px;
-    if (rr.repeat) ++r.repeated_refreshes;
     all_err.push_back(d.error_px);
     all_lat.push_back(d.latency_ms);
     all_app.push_back(d.app_ms);
@@ -139,7 +144,8 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
   r.wait_ms = summarize(std::move(all_wait));
   r.display_ms = summarize(std::move(all_display));
   for (std::size_t i = 0; i < lines.size(); ++i)
-    r.lines.push_back({lines[i], summarize(std::move(line_err[i])), summarize(std::move(line_lat[i]))});
+    r.lines.push_back({lines[i], panel.physical_index(lines[i]), display::to_string(panel.eye_of_line(lines[i])),
+                       summarize(std::move(line_err[i])), summarize(std::move(line_lat[i]))});
   return r;
 }
 
@@ -151,31 +157,35 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
   j["seed"] = spec.seed;
   j["config"] = spec.config_as_read;
   j["motion"] = spec.motion.report;
-  j["frames"] = {{"measured", r.frames.size()},
-                 {"app_frames", r.app_frames},
-                 {"dropped", r.dropped_frames},
-                 {"repeated_refreshes", r.repeated_refreshes}};
-  j["reference_line"] = spec.panel.rows / 2;
+  j["measured_refreshes"] = r.frames.size();
+  j["presentation"] = to_json(r.presentation);
+  j["reference_line"] = r.reference_line;
   j["error_px"] = to_json(r.error_px);
   j["latency_ms"] = to_json(r.latency_ms);
   j["latency_spans_ms"] = {{"app", to_json(r.app_ms)}, {"wait", to_json(r.wait_ms)}, {"display", to_json(r.display_ms)}};
   nlohmann::json rows = nlohmann::json::array();
   for (const LineStats& l : r.lines)
-    rows.push_back({{"line", l.line}, {"error_px", to_json(l.error_px)}, {"latency_ms", to_json(l.latency_ms)}});
+    rows.push_back({{"line", l.line},
+                    {"physical", l.physical},
+                    {"eye", l.eye},
+                    {"error_px", to_json(l.error_px)},
+                    {"latency_ms", to_json(l.latency_ms)}});
   j["rows"] = std::move(rows);
   j["events"] = r.events;
   return j;
 }
 
 std::string frames_csv(const ExperimentResult& r) {
-  std::string out = "refresh,frame_id,repeat,vblank_ns,pose_time_ns,photon_time_ns,latency_ms,app_ms,wait_ms,display_ms,error_deg,"
-      "error_px\n";
+  std::string out = "refresh,frame_id,repeat,bands,tear_lines,warped,stale,vblank_ns,pose_time_ns,photon_time_ns,"
+      "predicted_display_ns,latency_ms,app_ms,wait_ms,display_ms,error_deg,error_px\n";
   char buf[256];
   for (const DisplayedFrame& d : r.frames) {
-    std::snprintf(buf, sizeof buf, "%" PRId64 ",%" PRId64 ",%d,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6f,%.6f,%.6f,%.6f,%.9g,%.9g\n",
-                  d.refresh, d.frame_id, d.repeat ? 1 : 0, d.vblank.ns_since_origin(), d.pose_time.ns_since_origin(),
-                  d.photon_time.ns_since_origin(), d.latency_ms, d.app_ms, d.wait_ms, d.display_ms, d.error_deg,
-                  d.error_px);
+    std::snprintf(buf, sizeof buf,
+                  "%" PRId64 ",%" PRId64 ",%d,%d,%d,%d,%d,%" PRId64 ",%" PRId64 ",%" PRId64 ",%s,%.6f,%.6f,%.6f,%.6f,%.9g,%.9g\n",
+                  d.refresh, d.frame_id, d.repeat ? 1 : 0, d.bands, d.tear_lines, d.warped ? 1 : 0, d.stale ? 1 : 0,
+                  d.vblank.ns_since_origin(), d.pose_time.ns_since_origin(), d.photon_time.ns_since_origin(),
+                  d.predicted_display ? std::to_string(d.predicted_display->ns_since_origin()).c_str() : "",
+                  d.latency_ms, d.app_ms, d.wait_ms, d.display_ms, d.error_deg, d.error_px);
     out += buf;
   }
   return out;
@@ -183,10 +193,11 @@ std::string frames_csv(const ExperimentResult& r) {
 
 std::string rows_csv(const ExperimentResult& r) {
   std::string out =
-      "line,count,error_px_mean,error_px_p50,error_px_p95,error_px_p99,error_px_max,latency_ms_mean,latency_ms_max\n";
+      "line,physical,eye,count,error_px_mean,error_px_p50,error_px_p95,error_px_p99,error_px_max,latency_ms_mean,latency_ms_max\n";
   char buf[256];
   for (const LineStats& l : r.lines) {
-    std::snprintf(buf, sizeof buf, "%d,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f\n", l.line, l.error_px.count,
+    std::snprintf(buf, sizeof buf, "%d,%d,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f\n", l.line, l.physical,
+                  l.eye.c_str(), l.error_px.count,
                   l.error_px.mean, l.error_px.p50, l.error_px.p95, l.error_px.p99, l.error_px.max, l.latency_ms.mean,
                   l.latency_ms.max);
     out += buf;
@@ -206,12 +217,13 @@ std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) 
   std::ostringstream o;
   o << "mtpsim " << MTPSIM_VERSION << "  experiment '" << spec.name << "'  seed " << spec.seed << "\n";
   o << "  motion: " << spec.motion.report.value("source", std::string("?")) << "\n";
-  o << "  display: " << spec.panel.refresh_hz << " Hz, "
-    << (spec.panel.order == display::ScanoutOrder::global ? "global" : "rolling") << " scanout, "
-    << spec.pixels_per_degree << " px/deg; render " << spec.loop.render_time.millis() << " ms, "
-    << spec.loop.image_count << " images\n";
-  o << "  measured refreshes: " << r.frames.size() << "  (app frames " << r.app_frames << ", dropped "
-    << r.dropped_frames << ", repeated refreshes " << r.repeated_refreshes << ")\n";
+  const display::PresentationStats& ps = r.presentation.stats;
+  o << "  display: " << display::describe(spec.panel) << "; " << spec.pixels_per_degree << " px/deg\n";
+  o << "  pipeline: " << r.presentation.arrangement << ", present " << r.presentation.present_mode << ", render "
+    << spec.loop.render_time.millis() << " ms, " << spec.loop.image_count << " images\n";
+  o << "  measured refreshes: " << r.frames.size() << "  (app frames " << ps.frames_presented << ", shown "
+    << ps.frames_shown << ", dropped " << ps.frames_dropped << ", repeated refreshes " << ps.repeated_refreshes
+    << ", torn " << ps.torn_refreshes << ")\n";
   o << "                    mean       p50       p95       p99       max\n";
   auto row = [&](const char* label, const Distribution& d) {
     o << label << fmt("%10.3f", d.mean) << fmt("%10.3f", d.p50) << fmt("%10.3f", d.p95) << fmt("%10.3f", d.p99)

@@ -12,6 +12,8 @@
 // Keys of [experiment]: name (string, default the file's stem), duration_s (number, 10, > 0),
 // warmup_s (number, 0.2, >= 0, < duration_s), seed (integer, 1, >= 0).
 // Keys of [app]: render_time_ms (number, 8, > 0), image_count (integer, 2, 2..3).
+// The [motion], [display] and [tracker] tables: sim/motion_config.h, sim/display_config.h,
+// sim/tracker_config.h.
 // Keys of [metrics]: pixels_per_degree (number, 15, > 0), lines (integer, 32, 0 = every line),
 //   rows_csv (bool, true).
 #pragma once
@@ -55,9 +57,12 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
 // One measured refresh.
 struct DisplayedFrame {
   std::int64_t refresh = 0;
-  std::int64_t frame_id = 0;
+  std::int64_t frame_id = 0;  // the frame shown on the reference line
   bool repeat = false;
+  int bands = 1, tear_lines = 0;      // bands of lines showing different frames; tears (vsync off)
+  bool warped = false, stale = false;  // the reference line's band: late-warped; a late beam-racing slice
   TimePoint vblank, pose_time, photon_time;
+  std::optional<TimePoint> predicted_display;  // the pacer's prediction for the frame, if it ran
   double latency_ms = 0;
   // The latency in named spans, which add up to latency_ms: pose sample -> present (application;
   // 0 for a pose taken after the present, by a late warp), -> the reference line's write time (queue
@@ -68,7 +73,9 @@ struct DisplayedFrame {
 };
 
 struct LineStats {
-  int line = 0;
+  int line = 0;      // in scanout order
+  int physical = 0;  // its row (column for a sideways panel)
+  std::string eye;   // left, right or both
   Distribution error_px;
   Distribution latency_ms;
 };
@@ -78,7 +85,8 @@ struct ExperimentResult {
   std::vector<LineStats> lines;
   Distribution error_px, latency_ms;
   Distribution app_ms, wait_ms, display_ms;
-  std::int64_t app_frames = 0, dropped_frames = 0, repeated_refreshes = 0;
+  PresentationReport presentation;  // repeated/dropped frames, tears, judder, warps, slices, pacer
+  int reference_line = 0;           // the line per-refresh metrics are measured on (the middle line)
   std::uint64_t events = 0;
 };
 

@@ -1,0 +1,52 @@
+#include "display/beam_racing.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace mtp::display {
+
+int slice_line_begin(int lines, int slices, int k) {
+  return static_cast<int>(std::int64_t{k} * lines / slices);
+}
+
+std::vector<SliceRun> race_refresh(const Panel& panel, std::int64_t refresh, const BeamRacingConfig& config,
+                                   const std::vector<Duration>& slice_times, TimePoint not_before) {
+  const int lines = panel.lines();
+  if (config.slices < 1 || config.slices > lines)
+    throw std::invalid_argument("mtpsim: beam racing: slices must be in [1, " + std::to_string(lines) + "]");
+  if (static_cast<int>(slice_times.size()) != config.slices)
+    throw std::invalid_argument("mtpsim: beam racing: one render time per slice is needed");
+  std::vector<SliceRun> runs;
+  runs.reserve(slice_times.size());
+  TimePoint free_at = not_before;
+  for (int k = 0; k < config.slices; ++k) {
+    SliceRun r;
+    r.slice = k;
+    r.line_begin = slice_line_begin(lines, config.slices, k);
+    r.line_end = slice_line_begin(lines, config.slices, k + 1);
+    r.due = panel.line_scan_time(refresh, r.line_begin);
+    r.start = std::max(r.due - config.lead, free_at);
+    r.done = r.start + slice_times[static_cast<std::size_t>(k)];
+    // The beam reads first at equal times, so a slice done exactly at its due time is late.
+    r.late = r.done >= r.due;
+    r.first_fresh_line =
+        r.late ? std::min(r.line_end, std::max(r.line_begin, panel.first_line_scanned_after(refresh, r.done)))
+               : r.line_begin;
+    free_at = r.done;
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+int late_slices(const std::vector<SliceRun>& runs) {
+  return static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const SliceRun& r) { return r.late; }));
+}
+
+int stale_lines(const std::vector<SliceRun>& runs) {
+  int n = 0;
+  for (const SliceRun& r : runs) n += r.first_fresh_line - r.line_begin;
+  return n;
+}
+
+}  // namespace mtp::display

@@ -1,0 +1,50 @@
+#include "display/frame_pacer.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mtp::display {
+
+FramePacer::FramePacer(const Panel& panel, PacerConfig config) : panel_(panel), config_(config) {
+  if (config_.history < 1) throw std::invalid_argument("mtpsim: frame pacer: history must be >= 1");
+}
+
+void FramePacer::push(std::deque<Duration>& h, Duration d) {
+  h.push_back(d);
+  while (static_cast<int>(h.size()) > config_.history) h.pop_front();
+}
+
+Duration FramePacer::max_of(const std::deque<Duration>& h) {
+  Duration m = Duration::zero();
+  for (const Duration d : h) m = std::max(m, d);
+  return m;
+}
+
+FrameTiming FramePacer::wait_frame(TimePoint now) {
+  const Duration before = config_.deadline_before_vblank + config_.safety;
+  // Before any measurement, assume the frame takes all the time a refresh leaves it.
+  const Duration render =
+      render_.empty() ? std::max(Duration::zero(), panel_.period(0) - before) : render_estimate();
+  auto deadline = [&](std::int64_t n) { return panel_.vblank_start(n) - before; };
+  // The first refresh whose deadline is at or after now + render, then later than the previous target.
+  std::int64_t n = panel_.refresh_at_or_after(now + render + before);
+  n = std::max(n, last_target_ + 1);
+  while (deadline(n) < now + render) ++n;
+  while (n - 1 > last_target_ && deadline(n - 1) >= now + render) --n;
+  last_target_ = n;
+
+  FrameTiming t;
+  t.target_refresh = n;
+  t.deadline = deadline(n);
+  t.wake = std::max(now, t.deadline - render);
+  t.display_refresh = n;
+  if (config_.compositor) {
+    const TimePoint warp_done =
+        panel_.vblank_start(n) - config_.deadline_before_vblank + compositor_estimate();
+    t.display_refresh = std::max(n, panel_.clock().index_after(warp_done));
+  }
+  t.predicted_display = panel_.photon_time(t.display_refresh, panel_.lines() / 2);
+  return t;
+}
+
+}  // namespace mtp::display

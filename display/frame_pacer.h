@@ -1,0 +1,61 @@
+// frame_pacer.h: an application frame pacer, as an OpenXR runtime's xrWaitFrame.
+//
+// Models: before each frame the application asks when to start and for which display time. The pacer
+// estimates the render time as the longest of the last `history` measured render times (before the
+// first measurement: the whole period less the deadline margins), and the compositor time likewise. It
+// targets the earliest refresh n after the previous target whose deadline (vblank n minus
+// `deadline_before_vblank`, the compositor margin when a compositor warps, minus a safety margin) the frame
+// can still make if started now; it wakes the application at the deadline minus the render estimate (not
+// before now), so the frame is rendered as late as is safe. The predicted display time is the photon time
+// (panel.h) of the panel's middle line on the refresh that will show the frame: n, or, with a compositor, the
+// refresh after the warp's estimated end. Ignores: the runtime's own scheduling noise, any refinement of the
+// prediction after the wait returns, and frames already queued for presentation (it assumes the queue is
+// empty when the frame is done, as a compositor's is).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+
+#include "display/panel.h"
+#include "sim/core/time.h"
+
+namespace mtp::display {
+
+struct PacerConfig {
+  bool enabled = false;
+  int history = 8;                                     // measured frames the estimates look back on, >= 1
+  Duration safety = Duration::us(500);                 // slack kept before the deadline
+  Duration deadline_before_vblank = Duration::zero();  // set by the caller: the compositor margin or 0
+  bool compositor = false;                             // a compositor warps (and its time delays the display)
+};
+
+struct FrameTiming {
+  std::int64_t target_refresh = 0;   // the refresh whose deadline the frame aims at
+  std::int64_t display_refresh = 0;  // the refresh predicted to show it
+  TimePoint wake;                    // when the application should start the frame
+  TimePoint deadline;
+  TimePoint predicted_display;  // photon time of the middle line of display_refresh
+};
+
+class FramePacer {
+ public:
+  FramePacer(const Panel& panel, PacerConfig config);
+
+  // The xrWaitFrame of a frame asked for at `now`: never targets the same refresh twice.
+  FrameTiming wait_frame(TimePoint now);
+  void report_render(Duration d) { push(render_, d); }
+  void report_compositor(Duration d) { push(compositor_, d); }
+  Duration render_estimate() const { return max_of(render_); }
+  Duration compositor_estimate() const { return max_of(compositor_); }
+
+ private:
+  void push(std::deque<Duration>& h, Duration d);
+  static Duration max_of(const std::deque<Duration>& h);
+
+  const Panel& panel_;
+  PacerConfig config_;
+  std::deque<Duration> render_, compositor_;
+  std::int64_t last_target_ = -1;
+};
+
+}  // namespace mtp::display

@@ -1,0 +1,132 @@
+#include "display/panel.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "sim/core/rational.h"
+
+namespace mtp::display {
+
+const char* to_string(ScanoutOrder o) {
+  switch (o) {
+    case ScanoutOrder::global:
+      return "global";
+    case ScanoutOrder::top_to_bottom:
+      return "top_to_bottom";
+    case ScanoutOrder::bottom_to_top:
+      return "bottom_to_top";
+    case ScanoutOrder::left_to_right:
+      return "left_to_right";
+  }
+  return "?";
+}
+
+const char* to_string(Eye e) {
+  switch (e) {
+    case Eye::left:
+      return "left";
+    case Eye::right:
+      return "right";
+    case Eye::both:
+      return "both";
+  }
+  return "?";
+}
+
+void validate(const PanelConfig& c) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("mtpsim: display panel: " + what); };
+  if (!(c.refresh_hz >= 1e-6 && c.refresh_hz <= 1e9)) fail("refresh_hz must be in [1e-6, 1e9]");
+  const Rational period = Rational::period_of_hz(c.refresh_hz);
+  const Duration shortest = Duration::ns(period.num / period.den);  // floor: the shortest refresh
+  if (c.rows <= 0 || c.columns <= 0) fail("rows and columns must be positive");
+  if (c.vblank < Duration::zero() || c.active < Duration::zero() || c.pixel_switch < Duration::zero() ||
+      c.persistence < Duration::zero())
+    fail("vblank, active, pixel_switch and persistence must not be negative");
+  if (c.vblank >= shortest)
+    fail("the vblank (" + to_string(c.vblank) + ") must be shorter than the refresh period (" +
+         to_string(shortest) + ")");
+  if (c.vblank + c.active > shortest)
+    fail("vblank + active scanout (" + to_string(c.vblank + c.active) + ") exceeds the refresh period (" +
+         to_string(shortest) + ")");
+  if (c.pixel_switch + c.persistence > shortest)
+    fail("pixel switching + persistence (" + to_string(c.pixel_switch + c.persistence) +
+         ") exceeds the refresh period (" + to_string(shortest) + ")");
+  if (c.order == ScanoutOrder::left_to_right && c.columns < 2)
+    fail("a left_to_right panel shared by both eyes needs at least 2 columns");
+}
+
+Panel::Panel(const PanelConfig& config, TimePoint t0)
+    : config_(config),
+      clock_((validate(config), PeriodicClock::at_hz(config.refresh_hz, t0))),
+      lines_(config.order == ScanoutOrder::left_to_right ? config.columns : config.rows) {}
+
+int Panel::physical_index(int line) const {
+  return config_.order == ScanoutOrder::bottom_to_top ? lines_ - 1 - line : line;
+}
+
+Eye Panel::eye_of_line(int line) const {
+  if (config_.order != ScanoutOrder::left_to_right) return Eye::both;  // one panel per eye, in step
+  return physical_index(line) < lines_ / 2 ? Eye::left : Eye::right;
+}
+
+Duration Panel::active(std::int64_t refresh) const {
+  return config_.active > Duration::zero() ? config_.active : period(refresh) - config_.vblank;
+}
+
+TimePoint Panel::line_scan_time(std::int64_t refresh, int line) const {
+  // Line l is read during [l, l+1)·active/lines; its scan time is the middle of that slot.
+  const std::int64_t num = active(refresh).count_ns() * (2 * std::int64_t{line} + 1);
+  return scanout_start(refresh) + Duration::ns(num / (2 * std::int64_t{lines_}));
+}
+
+int Panel::first_line_scanned_after(std::int64_t refresh, TimePoint t) const {
+  const Duration into = t - scanout_start(refresh);
+  if (into < Duration::zero()) return 0;
+  const Duration a = active(refresh);
+  if (a <= Duration::zero()) return lines_;
+  // Estimate from the constant rate, then correct the at most one-off rounding.
+  if (into >= a) return lines_;
+  auto l = static_cast<std::int64_t>(static_cast<long double>(into.count_ns()) * lines_ / a.count_ns());
+  l = std::clamp<std::int64_t>(l, 0, lines_);
+  while (l > 0 && line_scan_time(refresh, static_cast<int>(l - 1)) > t) --l;
+  while (l < lines_ && line_scan_time(refresh, static_cast<int>(l)) <= t) ++l;
+  return static_cast<int>(l);
+}
+
+TimePoint Panel::line_write_time(std::int64_t refresh, int line) const {
+  if (config_.order == ScanoutOrder::global) return scanout_end(refresh);
+  return line_scan_time(refresh, line);
+}
+
+TimePoint Panel::photon_time(std::int64_t refresh, int line) const {
+  const TimePoint w = line_write_time(refresh, line);
+  if (low_persistence()) return w + config_.pixel_switch + config_.persistence / 2;
+  return w + (config_.pixel_switch + hold(refresh, line)) / 2;
+}
+
+double Panel::light_level(std::int64_t refresh, int line, TimePoint t) const {
+  const TimePoint w = line_write_time(refresh, line);
+  const Duration s = config_.pixel_switch;
+  if (low_persistence()) return (t >= w + s && t < w + s + config_.persistence) ? 1.0 : 0.0;
+  const Duration h = hold(refresh, line);
+  const Duration x = t - w;
+  if (x < Duration::zero() || x >= h + s) return 0.0;
+  if (x < s) return x.seconds() / s.seconds();   // ramping in
+  if (x < h) return 1.0;                         // held
+  return 1.0 - (x - h).seconds() / s.seconds();  // ramping out as the next image ramps in
+}
+
+Duration Panel::emission_width(std::int64_t refresh, int line) const {
+  return low_persistence() ? config_.persistence : hold(refresh, line);
+}
+
+std::string describe(const PanelConfig& c) {
+  std::string s = std::to_string(c.refresh_hz) + " Hz, " + to_string(c.order) + " scanout, " +
+                  std::to_string(c.rows) + "x" + std::to_string(c.columns) + ", vblank " +
+                  to_string(c.vblank) + ", switching " + to_string(c.pixel_switch) + ", ";
+  s +=
+      c.persistence > Duration::zero() ? "persistence " + to_string(c.persistence) : std::string("full hold");
+  return s;
+}
+
+}  // namespace mtp::display

@@ -1,0 +1,124 @@
+// panel.h: when each scanout line of a refresh is read, switched and lit, and where it is.
+//
+// Models: a panel refreshing at a rational period (refresh n's vblank starts at tick n, exact over long
+// runs, see periodic_clock.h). Each refresh is a vblank interval, then the active scanout, during which
+// the beam reads the lines of the front buffer one after another at a constant rate (line l is read at
+// the middle of its slot [l, l+1)·active/lines), then idle time until the next vblank if the active
+// interval is shorter than the rest of the period. Scanout orders: rolling top to bottom, rolling
+// bottom to top, a landscape panel shared by both eyes whose lines are its columns, scanned left to
+// right (left eye first), and global: the lines are loaded in the same way, but every pixel switches at
+// once when the last line is loaded (at the end of the active scanout).
+//
+// Lines are numbered in scanout order (line 0 is read first); physical_index() maps a line to its row
+// (or column, for the sideways panel) and eye_of_line() to the eye that sees it.
+//
+// A pixel switches from the previous image to the new one as a linear ramp lasting the switching time,
+// starting at the line's write time. Persistence: a hold-type panel (persistence 0) keeps the pixel lit
+// until the line is written again, so the image of refresh n is emitted as a trapezoid (ramp up over the
+// switching time, full until the next write, ramp down as the next image ramps in); a low-persistence
+// panel lights the pixel only for a short illumination window that starts when the switching has
+// finished (the ramp happens in the dark, as with a strobed backlight or a pulsed OLED row).
+//
+// THE PHOTON TIME of a pixel, used everywhere in mtpsim (latency, MTP error): the centre (the
+// intensity-weighted mean time) of the light the pixel emits for that refresh's image.
+//   hold:            photon = write + (switch + hold) / 2, hold = the time until the line's next write
+//   low persistence: photon = write + switch + persistence / 2
+// All times are integer nanoseconds, computed in closed form from the refresh index (halves truncate
+// toward the earlier nanosecond), so they are exact for any refresh of a 24 h run.
+// Ignores: overdrive, the colour-dependence of switching, black-frame insertion beyond one window per
+// refresh, the panel's spatial layout beyond line order, and variable refresh rate.
+// Follows model notes §7.4 (scanout, vblank, global scanout, pixel switching).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "sim/core/periodic_clock.h"
+#include "sim/core/time.h"
+
+namespace mtp::display {
+
+enum class ScanoutOrder {
+  global,         // loaded top to bottom, every pixel switches at the end of the active scanout
+  top_to_bottom,  // rolling, row 0 (top) first
+  bottom_to_top,  // rolling, the bottom row first
+  left_to_right,  // a landscape panel shared by both eyes, scanned by columns, the left eye's first
+};
+const char* to_string(ScanoutOrder o);
+
+enum class Eye { left, right, both };
+const char* to_string(Eye e);
+
+struct PanelConfig {
+  double refresh_hz = 90.0;               // refresh rate, Hz (taken exactly to 1 µHz, see rational.h)
+  Duration vblank = Duration::us(1'000);  // vertical blanking at the start of each refresh; < the period
+  Duration active = Duration::zero();     // active scanout time; 0: the rest of the period after vblank
+  int rows = 1200;                        // pixel rows of the panel
+  int columns = 1080;                     // pixel columns (for left_to_right: both eyes' columns together)
+  ScanoutOrder order = ScanoutOrder::top_to_bottom;
+  Duration pixel_switch = Duration::us(100);  // pixel switching (response) time; 0.1 ms OLED-like
+  Duration persistence = Duration::zero();    // illumination window per refresh; 0: full-period hold
+};
+
+// Throws std::invalid_argument naming the field when a config is out of range (sizes not positive,
+// vblank + active or switch + persistence longer than the shortest refresh period, ...).
+void validate(const PanelConfig& config);
+
+class Panel {
+ public:
+  explicit Panel(const PanelConfig& config, TimePoint t0 = TimePoint::origin());
+
+  const PanelConfig& config() const { return config_; }
+  const PeriodicClock& clock() const { return clock_; }
+  // Lines in scanout order: rows, or columns for the left_to_right panel.
+  int lines() const { return lines_; }
+  // The row (column for left_to_right) of line `line`, and back (the mapping is its own inverse).
+  int physical_index(int line) const;
+  int line_of(int physical) const { return physical_index(physical); }
+  Eye eye_of_line(int line) const;
+  bool low_persistence() const { return config_.persistence > Duration::zero(); }
+
+  TimePoint vblank_start(std::int64_t refresh) const { return clock_.tick(refresh); }
+  TimePoint scanout_start(std::int64_t refresh) const { return vblank_start(refresh) + config_.vblank; }
+  // Length of refresh n (tick n+1 - tick n; the rational period makes it vary by 1 ns).
+  Duration period(std::int64_t refresh) const { return vblank_start(refresh + 1) - vblank_start(refresh); }
+  Duration active(std::int64_t refresh) const;
+  TimePoint scanout_end(std::int64_t refresh) const { return scanout_start(refresh) + active(refresh); }
+
+  // When the beam reads line `line` of refresh n from the front buffer (all orders; global included).
+  TimePoint line_scan_time(std::int64_t refresh, int line) const;
+  // The first line of refresh n whose scan time is after t (0 if t is before the scanout, lines() if the
+  // scanout is over): the tear line of a buffer swap at t (the display reads first at equal times).
+  int first_line_scanned_after(std::int64_t refresh, TimePoint t) const;
+  // When the pixels of the line start switching to refresh n's image (rolling: the scan time; global:
+  // the end of the active scanout, for every line).
+  TimePoint line_write_time(std::int64_t refresh, int line) const;
+  // The photon time (see the top of this file): the centre of the light of refresh n's image on the line.
+  TimePoint photon_time(std::int64_t refresh, int line) const;
+  // The line's emission of refresh n's image: the fraction of its full level at time t, in [0, 1].
+  double light_level(std::int64_t refresh, int line, TimePoint t) const;
+  // Its width at half maximum (hold: the hold time; low persistence: the window).
+  Duration emission_width(std::int64_t refresh, int line) const;
+  // The smear of an image seen by an eye tracking while the head turns at speed_deg_s: the angle swept
+  // during the emission (width at half maximum), degrees.
+  double smear_deg(std::int64_t refresh, int line, double speed_deg_s) const {
+    return speed_deg_s * emission_width(refresh, line).seconds();
+  }
+
+  // The refresh whose vblank starts at or after t, and the one in progress at t.
+  std::int64_t refresh_at_or_after(TimePoint t) const { return clock_.index_at_or_after(t); }
+  std::int64_t refresh_at(TimePoint t) const { return clock_.index_at_or_before(t); }
+
+ private:
+  Duration hold(std::int64_t refresh, int line) const {
+    return line_write_time(refresh + 1, line) - line_write_time(refresh, line);
+  }
+
+  PanelConfig config_;
+  PeriodicClock clock_;
+  int lines_;
+};
+
+std::string describe(const PanelConfig& c);  // "90 Hz, rolling top_to_bottom, vblank 1 ms, ..."
+
+}  // namespace mtp::display

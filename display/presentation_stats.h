@@ -1,0 +1,42 @@
+// presentation_stats.h: repeated and dropped frames, tearing and judder of a presented sequence.
+//
+// Models: counts over the refreshes a run displayed and the frames it presented. A refresh is repeated
+// when every line shows the frame the previous refresh ended with (the new frame missed its vblank); a
+// frame is dropped when it was presented but no refresh showed any of its lines while a later frame was
+// shown (frames still queued when the run ends are pending, not dropped). Judder is the
+// irregularity of how long each shown frame stayed on screen, in refresh periods: its standard
+// deviation, its maximum, and how often it changes from one shown frame to the next (a 1.5-period
+// render time shows frames for 1, 2, 1, 2, ... periods: a cadence change per frame). Ignores: perceptual
+// weighting of judder (the counts are what a frame-timing tool reports).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "display/presenter.h"
+
+namespace mtp::display {
+
+struct PresentationStats {
+  std::int64_t refreshes = 0;
+  std::int64_t refreshes_with_frame = 0;  // refreshes showing some frame (not black)
+  std::int64_t repeated_refreshes = 0;
+  std::int64_t torn_refreshes = 0;  // refreshes with at least one tear line
+  std::int64_t tear_lines = 0;      // tears in all (a refresh can tear more than once)
+  std::int64_t frames_presented = 0;
+  std::int64_t frames_shown = 0;
+  std::int64_t frames_dropped = 0;    // never shown, though a later frame was
+  std::int64_t frames_pending = 0;    // never shown, presented after the last frame that was (end of run)
+  double display_periods_mean = 0;    // refreshes each shown frame appeared in
+  double display_periods_stddev = 0;  // judder
+  int display_periods_max = 0;
+  std::int64_t cadence_changes = 0;  // consecutive shown frames on screen for different counts
+};
+
+// `presented`: the ids of every frame presented, increasing. Refreshes in order.
+PresentationStats presentation_stats(const std::vector<ScreenRefresh>& refreshes,
+                                     const std::vector<std::int64_t>& presented);
+// The same, from a presenter's own records.
+PresentationStats presentation_stats(const Presenter& p);
+
+}  // namespace mtp::display

@@ -1,0 +1,124 @@
+#include "display/presenter.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace mtp::display {
+
+const char* to_string(PresentMode m) {
+  switch (m) {
+    case PresentMode::fifo:
+      return "fifo";
+    case PresentMode::mailbox:
+      return "mailbox";
+    case PresentMode::immediate:
+      return "immediate";
+  }
+  return "?";
+}
+
+Presenter::Presenter(const Panel& panel, PresentConfig config) : panel_(panel), config_(config) {
+  if (config_.image_count < 2 || config_.image_count > 16)
+    throw std::invalid_argument("mtpsim: presenter: image_count must be in [2, 16], got " +
+                                std::to_string(config_.image_count));
+  for (int i = config_.image_count - 1; i >= 0; --i) free_.push_back(i);
+}
+
+void Presenter::advance_to(TimePoint t) {
+  if (t < now_) throw std::logic_error("mtpsim: presenter: time went back");
+  now_ = t;
+  while (panel_.vblank_start(next_refresh_) <= t) vblank(next_refresh_++);
+}
+
+std::optional<int> Presenter::acquire(TimePoint t) {
+  advance_to(t);
+  if (free_.empty()) return std::nullopt;
+  const int image = free_.back();
+  free_.pop_back();
+  return image;
+}
+
+PresentedFrame* Presenter::find_frame(std::int64_t id) {
+  auto it = std::lower_bound(frames_.begin(), frames_.end(), id,
+                             [](const PresentedFrame& f, std::int64_t v) { return f.frame_id < v; });
+  return it != frames_.end() && it->frame_id == id ? &*it : nullptr;
+}
+
+void Presenter::count_shown(const ScreenRefresh& r, int sign) {
+  std::int64_t last = -2;
+  for (const ScreenBand& b : r.bands) {
+    if (b.frame_id == last || b.frame_id < 0) continue;  // ids only grow along a refresh's bands
+    last = b.frame_id;
+    PresentedFrame* f = find_frame(b.frame_id);
+    if (!f) continue;
+    f->refreshes_shown += sign;
+    if (sign > 0 && f->first_refresh < 0) f->first_refresh = r.refresh;
+    if (f->refreshes_shown == 0) f->first_refresh = -1;
+  }
+}
+
+void Presenter::vblank(std::int64_t n) {
+  bool latched = false;
+  if (config_.mode != PresentMode::immediate && !queue_.empty()) {
+    const PresentedFrame& f = frames_[static_cast<std::size_t>(queue_.front())];
+    queue_.pop_front();
+    if (front_image_ >= 0) free_.push_back(front_image_);
+    front_image_ = f.image;
+    front_frame_ = f.frame_id;
+    latched = true;
+  }
+  ScreenRefresh r;
+  r.refresh = n;
+  r.latched = latched;
+  r.bands.push_back({0, panel_.lines(), front_frame_});
+  count_shown(r, +1);
+  refreshes_.push_back(std::move(r));
+}
+
+void Presenter::present(TimePoint t, int image, std::int64_t frame_id) {
+  advance_to(t);
+  if (image < 0 || image >= config_.image_count || image == front_image_ ||
+      std::find(free_.begin(), free_.end(), image) != free_.end())
+    throw std::logic_error("mtpsim: presenter: present of an image that was not acquired");
+  if (!frames_.empty() && frame_id <= frames_.back().frame_id)
+    throw std::logic_error("mtpsim: presenter: frame ids must increase");
+  frames_.push_back({frame_id, image, t, false, -1, 0});
+  const int index = static_cast<int>(frames_.size()) - 1;
+
+  switch (config_.mode) {
+    case PresentMode::fifo:
+      queue_.push_back(index);
+      return;
+    case PresentMode::mailbox:
+      if (!queue_.empty()) {
+        PresentedFrame& old = frames_[static_cast<std::size_t>(queue_.front())];
+        old.replaced = true;
+        free_.push_back(old.image);
+        queue_.clear();
+      }
+      queue_.push_back(index);
+      return;
+    case PresentMode::immediate:
+      break;
+  }
+  // Immediate: swap the front buffer now; the beam shows the new frame from the next line it reads.
+  if (front_image_ >= 0) free_.push_back(front_image_);
+  front_image_ = image;
+  front_frame_ = frame_id;
+  if (refreshes_.empty()) return;
+  ScreenRefresh& r = refreshes_.back();
+  const int line = panel_.first_line_scanned_after(r.refresh, t);
+  if (line >= panel_.lines()) return;  // this scanout is over: the next refresh shows it whole
+  count_shown(r, -1);
+  while (!r.bands.empty() && r.bands.back().line_begin >= line) r.bands.pop_back();
+  while (!r.tear_lines.empty() && r.tear_lines.back() >= line) r.tear_lines.pop_back();
+  if (!r.bands.empty()) {
+    r.bands.back().line_end = line;
+    r.tear_lines.push_back(line);
+  }
+  r.bands.push_back({line, panel_.lines(), frame_id});
+  count_shown(r, +1);
+}
+
+}  // namespace mtp::display

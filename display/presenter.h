@@ -1,0 +1,97 @@
+// presenter.h: a swapchain and its present modes, deciding which frame each scanout line shows.
+//
+// Models the semantics of Vulkan's present modes on a panel (panel.h), driven by explicit, time-ordered
+// calls (acquire, present, advance_to); no event queue is needed, and at equal times the display acts
+// first (an image presented exactly at a vblank misses it, as in sim/phases.h):
+//   fifo       vsync on: presented images wait in a queue; each vblank latches the oldest one, if any,
+//              and releases the image it replaces on screen. With 2 images (double buffering) the app
+//              waits for each vblank; with 3 (triple) it can run one frame ahead.
+//   mailbox    vsync on, one queued image: a present replaces the queued image (which is released and
+//              never shown); each vblank latches the queued image, if any.
+//   immediate  vsync off: a present swaps the front buffer at once; lines the beam reads after the swap
+//              show the new frame, so a swap during the active scanout tears the refresh at that line.
+// acquire() returns a free image or nothing (the caller blocks until a vblank releases one). Each
+// refresh records its bands: runs of lines [begin, end) showing one frame (-1: nothing presented yet).
+// Ignores: the presentation engine's own latency (a latched image scans out in the same refresh),
+// out-of-order acquire, and vendor-specific queue depths beyond image_count.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "display/panel.h"
+#include "sim/core/time.h"
+
+namespace mtp::display {
+
+enum class PresentMode { fifo, mailbox, immediate };
+const char* to_string(PresentMode m);
+
+struct PresentConfig {
+  PresentMode mode = PresentMode::fifo;
+  int image_count = 2;  // swapchain images, 2 (double buffering) .. 16
+};
+
+// Lines [line_begin, line_end) of a refresh showing one frame.
+struct ScreenBand {
+  int line_begin = 0, line_end = 0;
+  std::int64_t frame_id = -1;  // -1: nothing presented yet
+};
+
+struct ScreenRefresh {
+  std::int64_t refresh = 0;
+  std::vector<ScreenBand> bands;  // in line order, covering every line
+  std::vector<int> tear_lines;    // first line of each band that a swap during the scanout started
+  bool latched = false;           // fifo/mailbox: this vblank latched a new image
+};
+
+struct PresentedFrame {
+  std::int64_t frame_id = 0;
+  int image = 0;
+  TimePoint present_time;
+  bool replaced = false;            // mailbox: replaced in the queue before any vblank latched it
+  std::int64_t first_refresh = -1;  // first refresh that showed any of its lines
+  int refreshes_shown = 0;          // refreshes showing at least one of its lines
+};
+
+class Presenter {
+ public:
+  Presenter(const Panel& panel, PresentConfig config);
+
+  // Runs every vblank at or before t. Time never goes back (std::logic_error otherwise).
+  void advance_to(TimePoint t);
+  // A free image at time t, or nothing while every image is queued, on screen or held by the app.
+  std::optional<int> acquire(TimePoint t);
+  // Presents an acquired image, holding frame `frame_id` (ids must increase), at time t.
+  void present(TimePoint t, int image, std::int64_t frame_id);
+
+  int free_image_count() const { return static_cast<int>(free_.size()); }
+  std::size_t queued() const { return queue_.size(); }
+  std::int64_t front_frame() const { return front_frame_; }
+  // Every refresh whose vblank has passed. In immediate mode the last one's bands change until its
+  // scanout ends; refresh counts in frames() include it.
+  const std::vector<ScreenRefresh>& refreshes() const { return refreshes_; }
+  const std::vector<PresentedFrame>& frames() const { return frames_; }
+  const PresentConfig& config() const { return config_; }
+  const Panel& panel() const { return panel_; }
+
+ private:
+  void vblank(std::int64_t n);
+  void count_shown(const ScreenRefresh& r, int sign);
+  PresentedFrame* find_frame(std::int64_t id);
+
+  const Panel& panel_;
+  PresentConfig config_;
+  TimePoint now_ = TimePoint::min();
+  std::int64_t next_refresh_ = 0;
+  std::vector<int> free_;
+  std::deque<int> queue_;  // indices into frames_
+  int front_image_ = -1;
+  std::int64_t front_frame_ = -1;
+  std::vector<ScreenRefresh> refreshes_;
+  std::vector<PresentedFrame> frames_;
+};
+
+}  // namespace mtp::display

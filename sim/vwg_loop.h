@@ -1,0 +1,111 @@
+// vwg_loop.h: the virtual-world-generator frame loop, from pose sample to the lines a refresh shows.
+//
+// Models: the pipeline from the application to the panel, in one of three arrangements:
+//   direct       the application, for each frame, waits for its pacer (if any, xrWaitFrame-like, see
+//                display/frame_pacer.h), acquires a swapchain image (blocking while none is free), samples
+//                the tracked pose, renders for render_time and presents; the presenter (display/presenter.h:
+//                fifo, mailbox or immediate with image_count images) decides which frame each line of each
+//                refresh shows, tears included.
+//   compositor   the application submits finished frames to a compositor (not blocked by images; paced by
+//                the pacer if enabled, else back to back) which, `margin` before every vblank, takes the
+//                newest finished frame, samples the pose and warps its orientation to it in warp_time,
+//                then presents to the panel through the presenter (display/compositor_timing.h).
+//   beam racing  front-buffer rendering: every refresh is rendered in slices just ahead of the beam, each
+//                for the pose at its start, for render_time / slices each (display/beam_racing.h); each
+//                slice is one FrameRecord; a late slice leaves its first lines showing the previous refresh.
+// Output: what each application frame (or slice) did, and for every refresh which frame (and which pose
+// and pose time) each band of lines shows. Metrics (MTP error against ground truth at the photon time
+// of each line) are computed from these records in experiment.cpp.
+// Ignores: render-time variation (render_time is fixed), GPU sharing between the app and the compositor.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "display/beam_racing.h"
+#include "display/compositor_timing.h"
+#include "display/frame_pacer.h"
+#include "display/panel.h"
+#include "display/presentation_stats.h"
+#include "display/presenter.h"
+#include "sim/core/pose.h"
+#include "sim/core/time.h"
+#include "tracking/motion_source.h"
+
+namespace mtp::sim {
+
+struct LoopConfig {
+  Duration render_time = Duration::ms(8);  // application CPU+GPU time per frame ([app] render_time_ms)
+  int image_count = 2;                     // swapchain images (2: double buffering), 2..16
+  TimePoint end = TimePoint::origin() + Duration::s(10);  // no frame starts at or after this time
+  display::PresentMode present_mode = display::PresentMode::fifo;
+  display::CompositorConfig compositor;  // enabled: the compositor arrangement
+  display::PacerConfig pacer;            // enabled: frames start when the pacer says
+  bool beam_racing = false;              // the beam racing arrangement
+  display::BeamRacingConfig beam;
+};
+
+// One application frame (or, with beam racing, one slice). frame_id is its index in LoopResult::frames.
+struct FrameRecord {
+  std::int64_t frame_id = 0;
+  TimePoint start;                  // the app got an image and began the frame
+  TimePoint pose_sample;            // when the tracked pose was read
+  TimePoint render_done;            // = present (or submit) time
+  Pose render_pose;                 // the pose the frame was rendered for
+  std::int64_t first_refresh = -1;  // first refresh that showed it; -1: never shown (dropped)
+  int times_shown = 0;              // refreshes that showed any of its lines
+  // Pacing: the refresh the pacer aimed the frame at and the display time it predicted (photon time of
+  // the middle line); target_refresh -1 when no pacer ran.
+  std::int64_t target_refresh = -1;
+  TimePoint predicted_display;
+  int slice = -1;  // beam racing: the slice index within its refresh (target_refresh); -1 otherwise
+};
+
+// A band of scanout lines [line_begin, line_end) of one refresh that shows one frame.
+struct ShownBand {
+  int line_begin = 0, line_end = 0;
+  std::int64_t frame_id = -1;  // -1: nothing presented yet (the band shows black)
+  Pose pose;                   // the orientation the shown pixels were rendered (or warped) for
+  TimePoint pose_time;         // when that pose was sampled
+  bool warped = false;         // the pose is a compositor warp's, not the frame's render pose
+  bool stale = false;          // beam racing: a late slice left these lines showing the previous refresh
+};
+
+// One refresh of the panel.
+struct RefreshRecord {
+  std::int64_t refresh = 0;
+  TimePoint vblank;
+  std::vector<ShownBand> bands;  // in line order, covering every line
+  bool repeat = false;           // every line shows the frame the previous refresh ended with
+  std::vector<int> tear_lines;   // vsync off: lines where a swap during the scanout started a new band
+  int late_slices = 0;           // beam racing
+};
+
+// How the presentation went, over every refresh of the run (warm-up included).
+struct PresentationReport {
+  std::string arrangement;  // "direct", "compositor" or "beam_racing"
+  std::string present_mode;
+  display::PresentationStats stats;        // repeated/dropped frames, tears, judder (frames: app frames)
+  std::int64_t warps = 0, late_warps = 0;  // compositor outputs; those done at or after their vblank
+  std::int64_t slices = 0, late_slices = 0, stale_lines = 0;  // beam racing
+  // Pacer: paced frames whose middle line was shown, and the error of their predicted display time (the
+  // photon time of the middle line on the first refresh whose middle line shows the frame, minus it).
+  std::int64_t paced_frames_shown = 0;
+  double prediction_error_ms_mean = 0;
+  double prediction_error_ms_max_abs = 0;
+};
+
+struct LoopResult {
+  std::vector<FrameRecord> frames;
+  std::vector<RefreshRecord> refreshes;
+  std::uint64_t events = 0;
+  PresentationReport presentation;
+};
+
+// Runs the loop until config.end: refreshes whose vblank is before it, frames started before it.
+// Throws std::invalid_argument on an inconsistent config (beam racing with a compositor).
+LoopResult run_vwg_loop(const display::Panel& panel, const LoopConfig& config,
+                        const tracking::MotionSource& tracker);
+
+}  // namespace mtp::sim

@@ -1,0 +1,127 @@
+// Beam racing and frame pacing against closed forms: late slices of a GPU slower than the beam, the
+// lines a late slice leaves stale, xrWaitFrame-like wake and predicted display times.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "display/beam_racing.h"
+#include "display/compositor_timing.h"
+#include "display/frame_pacer.h"
+
+using namespace mtp;
+using namespace mtp::display;
+
+namespace {
+
+// 100 Hz, 2 ms vblank, 8 ms of 800 lines (10 µs slots); 8 slices of 100 lines are due 1 ms apart.
+PanelConfig panel_100hz() {
+  PanelConfig c;
+  c.refresh_hz = 100.0;
+  c.vblank = 2_ms;
+  c.rows = 800;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("Slices rendered faster than the beam with enough lead are never late", "[display]") {
+  const Panel panel(panel_100hz());
+  const BeamRacingConfig cfg{8, 1_ms};
+  const std::vector<Duration> times(8, 900_us);
+  const auto runs = race_refresh(panel, 4, cfg, times);
+  REQUIRE(runs.size() == 8);
+  CHECK(late_slices(runs) == 0);
+  CHECK(stale_lines(runs) == 0);
+  for (int k = 0; k < 8; ++k) {
+    CHECK(runs[k].line_begin == 100 * k);
+    CHECK(runs[k].due.ns_since_origin() == 40'000'000 + 2'000'000 + 1'000'000 * k + 5'000);
+    CHECK(runs[k].start == runs[k].due - 1_ms);  // just in time: each slice's pose is 1 ms old
+  }
+}
+
+TEST_CASE("A GPU slower than the beam makes slices late from k >= (lead - s) / (s - D)", "[display]") {
+  // Back to back from slice 0, slice k is done at due_0 - lead + (k+1)s and due at due_0 + kD (D = 1 ms):
+  // late iff k (s - D) >= lead - s.
+  const Panel panel(panel_100hz());
+  const Duration s = GENERATE(1500_us, 1200_us, 2_ms);
+  const Duration lead = GENERATE(1500_us, 3_ms, 4_ms);
+  const std::vector<Duration> times(8, s);
+  const auto runs = race_refresh(panel, 2, {8, lead}, times);
+  int expected = 0;
+  for (int k = 0; k < 8; ++k) {
+    const bool late = (s - 1_ms) * k >= lead - s;
+    CHECK(runs[k].late == late);
+    expected += late ? 1 : 0;
+    CHECK(runs[k].done == runs[0].due - lead + s * (k + 1));
+    if (late) {
+      // Lines read before the slice was done show the previous refresh's content.
+      const std::int64_t behind = (runs[k].done - runs[k].due).count_ns();  // >= 0
+      const int stale = static_cast<int>(std::min<std::int64_t>(100, behind / 10'000 + 1));
+      CHECK(runs[k].first_fresh_line - runs[k].line_begin == stale);
+    }
+  }
+  CHECK(late_slices(runs) == expected);
+  if (s == 1500_us && lead == 3_ms) CHECK(expected == 5);  // slices 3..7; slice 3 is done exactly on time
+}
+
+TEST_CASE("A beam racing config with more slices than lines is refused", "[display]") {
+  const Panel panel(panel_100hz());
+  CHECK_THROWS_AS(race_refresh(panel, 0, {801, 1_ms}, std::vector<Duration>(801, 1_us)),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(race_refresh(panel, 0, {4, 1_ms}, std::vector<Duration>(3, 1_us)), std::invalid_argument);
+}
+
+TEST_CASE("The frame pacer wakes the app at the deadline minus the longest recent render", "[display]") {
+  const Panel panel(panel_100hz());
+  PacerConfig cfg;
+  cfg.enabled = true;
+  cfg.history = 3;
+  cfg.safety = 500_us;
+  FramePacer pacer(panel, cfg);
+  pacer.report_render(4_ms);
+  pacer.report_render(5_ms);
+  pacer.report_render(3_ms);
+  CHECK(pacer.render_estimate() == 5_ms);
+  const TimePoint now = panel.vblank_start(3) + 1_ms;
+  const FrameTiming t = pacer.wait_frame(now);
+  // Deadline of refresh 4: 40 ms - 0.5 ms = 39.5 ms >= 31 + 5 ms; wake 5 ms before it.
+  CHECK(t.target_refresh == 4);
+  CHECK(t.deadline.ns_since_origin() == 39'500'000);
+  CHECK(t.wake.ns_since_origin() == 34'500'000);
+  CHECK(t.display_refresh == 4);
+  CHECK(t.predicted_display == panel.photon_time(4, 400));
+  // Asked again at once: the next refresh, never the same one twice.
+  CHECK(pacer.wait_frame(now).target_refresh == 5);
+  // A render too long for refresh 6's deadline from 52 ms on skips to 7; older measurements age out.
+  pacer.report_render(9_ms);
+  CHECK(pacer.wait_frame(panel.vblank_start(5) + 2_ms).target_refresh == 7);
+}
+
+TEST_CASE("With a compositor the pacer aims at the warp and predicts the refresh after it", "[display]") {
+  const Panel panel(panel_100hz());
+  CompositorConfig comp;
+  comp.margin = 2_ms;
+  PacerConfig cfg;
+  cfg.enabled = true;
+  cfg.safety = Duration::zero();
+  cfg.deadline_before_vblank = comp.margin;
+  cfg.compositor = true;
+  FramePacer pacer(panel, cfg);
+  pacer.report_render(6_ms);
+  SECTION("a warp that fits in its margin shows at the target refresh") {
+    pacer.report_compositor(1500_us);
+    const FrameTiming t = pacer.wait_frame(TimePoint::origin() + 1_ms);
+    CHECK(t.target_refresh == 1);
+    CHECK(t.deadline == warp_start(panel, comp, 1));
+    CHECK(t.wake.ns_since_origin() == 2'000'000);
+    CHECK(t.display_refresh == 1);
+  }
+  SECTION("a warp longer than its margin shows a refresh later") {
+    pacer.report_compositor(2500_us);
+    const FrameTiming t = pacer.wait_frame(TimePoint::origin() + 1_ms);
+    CHECK(t.display_refresh == 2);
+    CHECK(t.predicted_display == panel.photon_time(2, 400));
+    CHECK(refresh_showing_output_done_at(panel, warp_start(panel, comp, 1) + 2500_us) == 2);
+  }
+}

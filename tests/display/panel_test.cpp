@@ -1,0 +1,214 @@
+// Panel timing against closed forms: line scan, write and photon times for every scanout order, exact
+// 24 h into a run; the photon time as the centre of the emitted light; persistence and smear.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <stdexcept>
+
+#include "display/panel.h"
+
+using namespace mtp;
+using namespace mtp::display;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+// The book's example (model notes §7.4): 100 Hz, 2 ms vblank, 8 ms of lines; 800 lines make 10 µs slots.
+PanelConfig book_panel(ScanoutOrder order) {
+  PanelConfig c;
+  c.refresh_hz = 100.0;
+  c.vblank = 2_ms;
+  c.rows = 800;
+  c.columns = 1600;
+  c.order = order;
+  c.pixel_switch = 100_us;
+  return c;
+}
+
+// 90 Hz ticks from the definition: round(n * 1e9 / 90) ns, half up.
+std::int64_t tick90(std::int64_t n) {
+  return (n * 200'000'000 + 9) / 18;
+}
+
+// The centre of a line's light for refresh n, integrated numerically (step dt).
+double numeric_centroid_s(const Panel& p, std::int64_t n, int line, Duration dt) {
+  const TimePoint from = p.line_write_time(n, line) - 1_ms;
+  const TimePoint to = p.line_write_time(n, line) + p.period(n) * 2;
+  double sum = 0, weighted = 0;
+  for (TimePoint t = from; t < to; t += dt) {
+    const double mid = (t + dt / 2).seconds();
+    const double level = p.light_level(n, line, t + dt / 2);
+    sum += level;
+    weighted += level * mid;
+  }
+  return weighted / sum;
+}
+
+// Width at half maximum of the light, numerically (the time the level is at least 0.5).
+Duration numeric_half_width(const Panel& p, std::int64_t n, int line, Duration dt) {
+  const TimePoint from = p.line_write_time(n, line) - 1_ms;
+  const TimePoint to = p.line_write_time(n, line) + p.period(n) * 2;
+  Duration lit = Duration::zero();
+  for (TimePoint t = from; t < to; t += dt)
+    if (p.light_level(n, line, t + dt / 2) >= 0.5) lit += dt;
+  return lit;
+}
+
+}  // namespace
+
+TEST_CASE("A rolling panel reads line l at the middle of its slot after the vblank", "[display]") {
+  const Panel p(book_panel(ScanoutOrder::top_to_bottom));
+  REQUIRE(p.lines() == 800);
+  const std::int64_t n = GENERATE(0, 1, 7, 12345);
+  const int line = GENERATE(0, 1, 399, 799);
+  const std::int64_t v = n * 10'000'000;
+  CHECK(p.vblank_start(n).ns_since_origin() == v);
+  CHECK(p.scanout_start(n).ns_since_origin() == v + 2'000'000);
+  CHECK(p.line_scan_time(n, line).ns_since_origin() == v + 2'000'000 + 10'000 * line + 5'000);
+  CHECK(p.line_write_time(n, line) == p.line_scan_time(n, line));
+  // Hold type: the light is centred half the switching time plus half the 10 ms hold after the write.
+  CHECK(p.photon_time(n, line).ns_since_origin() ==
+        v + 2'000'000 + 10'000 * line + 5'000 + 50'000 + 5'000'000);
+}
+
+TEST_CASE("A bottom-to-top panel scans the bottom row first", "[display]") {
+  const Panel p(book_panel(ScanoutOrder::bottom_to_top));
+  const int row = GENERATE(0, 100, 799);
+  const int line = p.line_of(row);
+  CHECK(line == 799 - row);
+  CHECK(p.physical_index(line) == row);
+  CHECK(p.line_scan_time(3, line).ns_since_origin() == 30'000'000 + 2'000'000 + 10'000 * (799 - row) + 5'000);
+  CHECK(p.eye_of_line(line) == Eye::both);
+}
+
+TEST_CASE("A landscape panel shared by both eyes scans columns left to right with the left eye first",
+          "[display]") {
+  const Panel p(book_panel(ScanoutOrder::left_to_right));
+  REQUIRE(p.lines() == 1600);  // columns
+  CHECK(p.eye_of_line(0) == Eye::left);
+  CHECK(p.eye_of_line(799) == Eye::left);
+  CHECK(p.eye_of_line(800) == Eye::right);
+  CHECK(p.eye_of_line(1599) == Eye::right);
+  // 8 ms over 1600 columns: 5 µs slots.
+  const int column = GENERATE(0, 800, 1599);
+  CHECK(p.line_scan_time(2, column).ns_since_origin() == 20'000'000 + 2'000'000 + 5'000 * column + 2'500);
+  // The right eye's first column is lit half the active scanout (4 ms) after the left eye's.
+  CHECK(p.photon_time(2, 800) - p.photon_time(2, 0) == 4_ms);
+}
+
+TEST_CASE("A global panel switches every pixel at once when the last line is loaded", "[display]") {
+  PanelConfig c = book_panel(ScanoutOrder::global);
+  c.vblank = 500_us;  // a short vblank
+  const Panel p(c);
+  const int line = GENERATE(0, 400, 799);
+  CHECK(p.line_write_time(5, line).ns_since_origin() == 60'000'000);  // end of refresh 5's scanout
+  CHECK(p.photon_time(5, line).ns_since_origin() == 60'000'000 + 50'000 + 5'000'000);
+  // The lines are still read (loaded) one by one, in 9.5 ms / 800 slots.
+  CHECK(p.line_scan_time(5, line).ns_since_origin() ==
+        50'500'000 + (9'500'000 * (2 * std::int64_t{line} + 1)) / 1600);
+}
+
+TEST_CASE("An active scanout shorter than the rest of the period leaves idle time before the vblank",
+          "[display]") {
+  PanelConfig c = book_panel(ScanoutOrder::top_to_bottom);
+  c.active = 4_ms;
+  const Panel p(c);
+  CHECK(p.line_scan_time(1, 799).ns_since_origin() == 10'000'000 + 2'000'000 + 5'000 * 799 + 2'500);
+  CHECK(p.scanout_end(1).ns_since_origin() == 16'000'000);
+}
+
+TEST_CASE("Photon times of a 90 Hz panel are exact to the nanosecond 24 hours into a run", "[display]") {
+  PanelConfig c;
+  c.refresh_hz = 90.0;
+  c.vblank = 1_ms;
+  c.rows = 1200;
+  c.pixel_switch = 100_us;
+  c.order = GENERATE(ScanoutOrder::top_to_bottom, ScanoutOrder::bottom_to_top, ScanoutOrder::global,
+                     ScanoutOrder::left_to_right);
+  c.persistence = GENERATE(Duration::zero(), 2_ms);
+  const Panel p(c);
+  const std::int64_t n = 90LL * 86'400;  // the first refresh after 24 h
+  REQUIRE(p.vblank_start(n).ns_since_origin() == 86'400'000'000'000);
+  const int physical = GENERATE(0, 599, 1199);
+  const int line = p.line_of(physical);
+  const std::int64_t lines = p.lines();
+  auto write = [&](std::int64_t k) {
+    const std::int64_t active = tick90(k + 1) - tick90(k) - 1'000'000;
+    const std::int64_t scan_start = tick90(k) + 1'000'000;
+    if (c.order == ScanoutOrder::global) return scan_start + active;
+    return scan_start + active * (2 * line + 1) / (2 * lines);
+  };
+  if (c.order == ScanoutOrder::bottom_to_top) CHECK(line == 1199 - physical);
+  const std::int64_t expected = c.persistence > Duration::zero()
+                                    ? write(n) + 100'000 + 1'000'000
+                                    : write(n) + (100'000 + (write(n + 1) - write(n))) / 2;
+  CHECK(p.line_write_time(n, line).ns_since_origin() == write(n));
+  CHECK(p.photon_time(n, line).ns_since_origin() == expected);
+  // And the literal value for the middle row of a rolling panel (python: integer arithmetic).
+  if (c.order == ScanoutOrder::top_to_bottom)
+    CHECK(p.line_scan_time(n, 600).ns_since_origin() == 86'400'006'059'768);
+}
+
+TEST_CASE("The photon time is the centre of the light the pixel emits", "[display]") {
+  PanelConfig c = book_panel(GENERATE(ScanoutOrder::top_to_bottom, ScanoutOrder::global));
+  c.pixel_switch = GENERATE(100_us, 4_ms);  // OLED-like, LCD-like
+  c.persistence = GENERATE(Duration::zero(), 1_ms, 5_ms);
+  if (c.pixel_switch + c.persistence > 10_ms) return;
+  const Panel p(c);
+  const int line = GENERATE(0, 555);
+  const double centroid = numeric_centroid_s(p, 4, line, 1_us);
+  CHECK_THAT(p.photon_time(4, line).seconds(), WithinAbs(centroid, 1e-6));
+}
+
+TEST_CASE("Low persistence cuts the smear of a constant-speed turn in proportion to the window",
+          "[display]") {
+  // An eye holding a world-fixed point while the head turns at 100 deg/s sweeps the shown image across the
+  // retina for as long as it is lit: the smear is speed x light duration (at half maximum).
+  PanelConfig hold = book_panel(ScanoutOrder::top_to_bottom);
+  hold.pixel_switch = 50_us;
+  PanelConfig low = hold;
+  low.persistence = GENERATE(5_ms, 2500_us, 1_ms);
+  const Panel ph(hold), pl(low);
+  const double speed = 100.0;
+  const double smear_hold = speed * numeric_half_width(ph, 3, 200, 1_us).seconds();
+  const double smear_low = speed * numeric_half_width(pl, 3, 200, 1_us).seconds();
+  CHECK_THAT(smear_hold, WithinRel(speed * 0.010, 1e-3));  // the whole 10 ms period
+  const double predicted_ratio = low.persistence.seconds() / 0.010;
+  CHECK_THAT(smear_low / smear_hold, WithinRel(predicted_ratio, 2e-3));
+  CHECK_THAT(pl.smear_deg(3, 200, speed) / ph.smear_deg(3, 200, speed), WithinRel(predicted_ratio, 1e-9));
+  if (low.persistence == 5_ms) CHECK_THAT(smear_low / smear_hold, WithinRel(0.5, 2e-3));  // half the period
+}
+
+TEST_CASE("The tear line of a swap is the first line the beam reads after it", "[display]") {
+  const Panel p(book_panel(ScanoutOrder::top_to_bottom));
+  const TimePoint s = p.scanout_start(2);
+  CHECK(p.first_line_scanned_after(2, p.vblank_start(2)) == 0);   // in the vblank: no tear
+  CHECK(p.first_line_scanned_after(2, s + 3200_us) == 320);       // 3.2 ms into 10 µs slots
+  CHECK(p.first_line_scanned_after(2, s + 3'205'000_ns) == 321);  // line 320 reads first
+  CHECK(p.first_line_scanned_after(2, s + 3'204'999_ns) == 320);
+  CHECK(p.first_line_scanned_after(2, p.scanout_end(2)) == 800);  // scanout over
+  const int line = GENERATE(0, 1, 417, 798, 799);
+  CHECK(p.first_line_scanned_after(2, p.line_scan_time(2, line)) == line + 1);
+  CHECK(p.first_line_scanned_after(2, p.line_scan_time(2, line) - 1_ns) == line);
+}
+
+TEST_CASE("A panel config out of range is refused with the field named", "[display]") {
+  PanelConfig c = book_panel(ScanoutOrder::top_to_bottom);
+  SECTION("a vblank as long as the period") {
+    c.vblank = 10_ms;
+    CHECK_THROWS_WITH(Panel(c), Catch::Contains("vblank"));
+  }
+  SECTION("vblank plus active longer than the period") {
+    c.active = 8'000'001_ns;
+    CHECK_THROWS_WITH(Panel(c), Catch::Contains("active"));
+  }
+  SECTION("persistence that overlaps the next refresh") {
+    c.persistence = 9950_us;
+    CHECK_THROWS_WITH(Panel(c), Catch::Contains("persistence"));
+  }
+  SECTION("no rows") {
+    c.rows = 0;
+    CHECK_THROWS_AS(Panel(c), std::invalid_argument);
+  }
+}

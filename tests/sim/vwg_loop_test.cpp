@@ -1,0 +1,232 @@
+// The frame loop's arrangements against closed forms: vsync-off tearing bands, the late warp's pose
+// time, beam racing's late slices and fresh poses, and the pacer's predicted display time.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <cstdlib>
+
+#include "sim/vwg_loop.h"
+#include "tracking/synthetic_motion.h"
+
+using namespace mtp;
+using namespace mtp::sim;
+
+namespace {
+
+display::PanelConfig panel_100hz() {  // 2 ms vblank, 8 ms of 800 lines: 10 µs line slots
+  display::PanelConfig c;
+  c.refresh_hz = 100.0;
+  c.vblank = 2_ms;
+  c.rows = 800;
+  return c;
+}
+
+display::PanelConfig panel_90hz() {
+  display::PanelConfig c;
+  c.refresh_hz = 90.0;
+  c.vblank = 1_ms;
+  c.rows = 1200;
+  return c;
+}
+
+// Every refresh's bands cover the lines in order.
+void check_bands_cover(const LoopResult& r, int lines) {
+  for (const RefreshRecord& rr : r.refreshes) {
+    REQUIRE_FALSE(rr.bands.empty());
+    CHECK(rr.bands.front().line_begin == 0);
+    CHECK(rr.bands.back().line_end == lines);
+    for (std::size_t i = 1; i < rr.bands.size(); ++i)
+      CHECK(rr.bands[i].line_begin == rr.bands[i - 1].line_end);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("With vsync off a 5 ms render tears every 100 Hz refresh at line 300", "[sim]") {
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 5_ms;
+  cfg.present_mode = display::PresentMode::immediate;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 800);
+  REQUIRE(r.refreshes.size() == 100);
+  // Frame k presents at (k+1)·5 ms: at a vblank (shown whole) and 3 ms into the scanout (line 300).
+  for (std::size_t n = 1; n < r.refreshes.size(); ++n) {
+    const RefreshRecord& rr = r.refreshes[n];
+    const auto k = static_cast<std::int64_t>(2 * n);
+    REQUIRE(rr.bands.size() == 2);
+    CHECK(rr.bands[0].frame_id == k - 1);
+    CHECK(rr.bands[1].frame_id == k);
+    CHECK(rr.bands[1].line_begin == 300);
+    CHECK(rr.tear_lines == std::vector<int>{300});
+    CHECK(rr.bands[1].pose_time == TimePoint::origin() + 5_ms * k);  // the frame's start
+  }
+  CHECK(r.presentation.stats.torn_refreshes == 100);  // refresh 0 tears from black to frame 0
+  CHECK(r.presentation.stats.frames_dropped == 0);
+}
+
+TEST_CASE("A late warp shows each refresh with the pose sampled its margin before the vblank", "[sim]") {
+  const display::Panel panel(panel_90hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 8_ms;
+  cfg.image_count = 3;
+  cfg.compositor.enabled = true;
+  cfg.compositor.margin = GENERATE(2_ms, 1_ms);
+  cfg.compositor.warp_time = 1500_us;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 1200);
+  const bool late = cfg.compositor.warp_time >= cfg.compositor.margin;
+  for (std::size_t n = 3; n < r.refreshes.size(); ++n) {
+    const RefreshRecord& rr = r.refreshes[n];
+    REQUIRE(rr.bands.size() == 1);
+    const ShownBand& b = rr.bands[0];
+    CHECK(b.warped);
+    // In time: warped for refresh n; late: the previous refresh's warp, latched a refresh later.
+    const std::int64_t warped_for = rr.refresh - (late ? 1 : 0);
+    CHECK(b.pose_time == panel.vblank_start(warped_for) - cfg.compositor.margin);
+    CHECK(b.pose.orientation == turn.pose_at(b.pose_time).pose.orientation);
+    // The frame warped is the newest the app had finished by then.
+    const FrameRecord& f = r.frames[static_cast<std::size_t>(b.frame_id)];
+    CHECK(f.render_done <= b.pose_time);
+    if (static_cast<std::size_t>(b.frame_id + 1) < r.frames.size())
+      CHECK(r.frames[static_cast<std::size_t>(b.frame_id + 1)].render_done >= b.pose_time);
+  }
+  CHECK(r.presentation.late_warps == (late ? r.presentation.warps : 0));
+}
+
+TEST_CASE("Beam racing slices slower than the beam are late from the closed-form slice on", "[sim]") {
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.beam = {8, 3_ms};
+  cfg.render_time = 12_ms;  // 1.5 ms a slice against 1 ms of beam a slice: late from slice 3 on
+  cfg.end = TimePoint::origin() + 200_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 800);
+  REQUIRE(r.refreshes.size() == 20);
+  CHECK(r.refreshes[0].late_slices == 5);
+  CHECK(r.presentation.slices == 160);
+  // Fresh lines show their slice, rendered for the pose at the slice's start.
+  for (const RefreshRecord& rr : r.refreshes) {
+    for (const ShownBand& b : rr.bands) {
+      if (b.stale || b.frame_id < 0) continue;
+      const FrameRecord& f = r.frames[static_cast<std::size_t>(b.frame_id)];
+      CHECK(f.target_refresh == rr.refresh);
+      CHECK(b.pose_time == f.start);
+      CHECK(b.line_begin >= 100 * f.slice);
+      CHECK(b.line_end == 100 * (f.slice + 1));
+    }
+  }
+  CHECK(r.presentation.late_slices >= 5 * 20 - 5);  // back-to-back slices may push later refreshes further
+  CHECK(r.presentation.stale_lines > 0);
+}
+
+TEST_CASE("Beam racing with a fast GPU renders every slice for a pose taken lead before the beam", "[sim]") {
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.beam = {8, 1_ms};
+  cfg.render_time = 4_ms;  // 0.5 ms a slice
+  cfg.end = TimePoint::origin() + 100_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  CHECK(r.presentation.late_slices == 0);
+  for (const RefreshRecord& rr : r.refreshes) {
+    REQUIRE(rr.bands.size() == 8);
+    for (int k = 0; k < 8; ++k)
+      CHECK(rr.bands[k].pose_time == panel.line_scan_time(rr.refresh, 100 * k) - 1_ms);
+  }
+}
+
+TEST_CASE("The pacer starts frames just in time and predicts their display time exactly", "[sim]") {
+  const display::Panel panel(panel_90hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 4_ms;
+  cfg.pacer.enabled = true;
+  cfg.pacer.safety = 500_us;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  REQUIRE(r.frames.size() > 80);
+  for (std::size_t i = 2; i + 1 < r.frames.size(); ++i) {
+    const FrameRecord& f = r.frames[i];
+    REQUIRE(f.first_refresh >= 0);
+    CHECK(f.first_refresh == f.target_refresh);
+    CHECK(f.start == panel.vblank_start(f.first_refresh) - 4500_us);  // deadline minus the render estimate
+    CHECK(f.predicted_display == panel.photon_time(f.first_refresh, 600));
+  }
+  CHECK(r.presentation.prediction_error_ms_max_abs < 1e-12);
+  CHECK(r.presentation.stats.repeated_refreshes <= 2);
+}
+
+TEST_CASE("Mailbox with a fast app shows at each vblank the newest frame finished before it", "[sim]") {
+  const display::Panel panel(panel_90hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 3_ms;
+  cfg.image_count = 3;
+  cfg.present_mode = display::PresentMode::mailbox;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  // Never blocked (a present frees the image it replaces): frame k is done at (k+1)·3 ms.
+  for (std::size_t k = 0; k < r.frames.size(); ++k)
+    REQUIRE(r.frames[k].start == TimePoint::origin() + 3_ms * static_cast<std::int64_t>(k));
+  for (const RefreshRecord& rr : r.refreshes) {
+    const std::int64_t v = (rr.vblank - TimePoint::origin()).count_ns();
+    const std::int64_t newest = (v - 1) / 3'000'000 - 1;  // the largest k with (k+1)·3 ms < v
+    CHECK(rr.bands.front().frame_id == newest);
+  }
+  CHECK(r.presentation.stats.frames_dropped > r.presentation.stats.frames_shown);
+}
+
+TEST_CASE("A paced app behind a compositor is shown when the pacer predicted", "[sim]") {
+  const display::Panel panel(panel_90hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 6_ms;
+  cfg.image_count = 3;
+  cfg.compositor.enabled = true;
+  cfg.compositor.margin = 2_ms;
+  cfg.compositor.warp_time = 1_ms;
+  cfg.pacer.enabled = true;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  std::size_t checked = 0;
+  for (std::size_t i = 1; i + 1 < r.frames.size(); ++i) {
+    const FrameRecord& f = r.frames[i];
+    REQUIRE(f.first_refresh >= 0);
+    CHECK(f.first_refresh == f.target_refresh);
+    CHECK(f.render_done == panel.vblank_start(f.target_refresh) - 2_ms - 500_us);  // margin and safety
+    CHECK(f.predicted_display == panel.photon_time(f.first_refresh, 600));
+    ++checked;
+  }
+  CHECK(checked > 80);
+  CHECK(r.presentation.late_warps == 0);
+  CHECK(r.presentation.prediction_error_ms_max_abs < 1e-12);
+}
+
+TEST_CASE("A landscape panel shared by both eyes shows bands over its columns with the left eye first",
+          "[sim]") {
+  display::PanelConfig pc = panel_90hz();
+  pc.order = display::ScanoutOrder::left_to_right;
+  pc.rows = 1200;
+  pc.columns = 2160;
+  const display::Panel panel(pc);
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 5_ms;
+  cfg.present_mode = display::PresentMode::immediate;
+  cfg.end = TimePoint::origin() + 500_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 2160);
+  // The right eye's first column is read half an active scanout after the left eye's.
+  CHECK(panel.eye_of_line(1079) == display::Eye::left);
+  CHECK(panel.eye_of_line(1080) == display::Eye::right);
+  const Duration apart = panel.photon_time(10, 1080) - panel.photon_time(10, 0);
+  CHECK(std::abs((apart - panel.active(10) / 2).count_ns()) <= 1);  // slot centres round to the ns
+}

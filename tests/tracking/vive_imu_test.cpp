@@ -1,0 +1,247 @@
+// The Vive IMU parser on the real libsurvive capture (README section 2a) and on hand-made reports.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "test_support.h"
+#include "tracking/usbmon_replay.h"
+#include "tracking/vive_imu.h"
+
+using namespace mtp;
+using namespace mtp::tracking;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+const char* kViveCapture = "traces/public/libsurvive-extras-data/tests/vive_cal.pcap.gz";
+
+std::shared_ptr<const UsbmonCapture> vive_capture() {
+  static std::shared_ptr<const UsbmonCapture> cap;
+  if (!cap) {
+    const auto f = test::shared_file(kViveCapture);
+    if (!f) return nullptr;
+    cap = std::make_shared<UsbmonCapture>(UsbmonCapture::load(*f));
+  }
+  return cap;
+}
+
+struct Parsed {
+  ViveImuConfig config;
+  std::vector<ImuSample> samples;
+  ViveImuStats stats;
+  std::uint64_t reports = 0;
+};
+
+Parsed parse_all(std::shared_ptr<const UsbmonCapture> cap, bool calibrate) {
+  auto t = open_usbmon_replay(cap, DeviceSelector::parse("28de:2000"), {0x81});
+  Parsed p;
+  p.config = read_vive_config(*t);
+  ViveImuParser parser(calibrate ? p.config : ViveImuConfig{});
+  while (auto r = t->read(Duration::ms(100))) {
+    ++p.reports;
+    parser.decode(*r, p.samples);
+  }
+  REQUIRE(t->ended());
+  p.stats = parser.stats();
+  return p;
+}
+
+std::vector<std::uint8_t> report(std::initializer_list<std::pair<std::uint32_t, std::uint8_t>> slots,
+                                 std::int16_t ax = 0, std::int16_t ay = -8192, std::int16_t az = 0) {
+  std::vector<std::uint8_t> r(52, 0);
+  r[0] = 0x20;
+  int i = 0;
+  for (auto [ticks, seq] : slots) {
+    std::uint8_t* p = r.data() + 1 + 17 * i++;
+    const std::int16_t a[6] = {ax, ay, az, 0, 0, 0};
+    std::memcpy(p, a, 12);
+    std::memcpy(p + 12, &ticks, 4);
+    p[16] = seq;
+  }
+  return r;
+}
+
+HidReport at(std::int64_t ms, std::vector<std::uint8_t> data) {
+  return HidReport{TimePoint::from_ns(ms * 1'000'000), 0x81, std::move(data)};
+}
+
+}  // namespace
+
+TEST_CASE("The Vive capture's 0x11 feature reports inflate to the 16 650-byte JSON config", "[tracking]") {
+  const auto cap = vive_capture();
+  if (!cap) return;
+  auto t = open_usbmon_replay(cap, DeviceSelector::parse("28de:2000"));
+  const ViveImuConfig c = read_vive_config(*t);
+  CHECK(c.json.size() == 16650);
+  CHECK_THAT(c.acc_bias.x, WithinAbs(0.04207, 1e-12));
+  CHECK_THAT(c.acc_scale.z, WithinAbs(0.9986, 1e-12));
+  CHECK_THAT(c.gyro_bias.y, WithinAbs(-0.02049, 1e-12));
+  CHECK(c.gyro_scale == Vec3(1, 1, 1));
+}
+
+TEST_CASE("The Vive capture yields 22 075 unique IMU samples from 20 569 reports at 1000 Hz", "[tracking]") {
+  const auto cap = vive_capture();
+  if (!cap) return;
+  const Parsed p = parse_all(cap, true);
+  CHECK(p.stats.imu_reports == 20569);
+  CHECK(p.stats.other_reports == 1);  // a 1-byte report of ID 0 at the start
+  // README: 22 075 unique (ticks, seq) pairs; the first report's two history slots are counted as stale.
+  CHECK(p.stats.samples + p.stats.stale == 22075);
+  CHECK(p.stats.stale == 2);
+  CHECK(p.samples.size() == p.stats.samples);
+  // Every report carries 3 slots: each is emitted, repeated, or stale.
+  CHECK(p.stats.samples + p.stats.repeated + p.stats.stale == 3 * p.stats.imu_reports);
+
+  // Strictly increasing times; the median interval is 1 ms (47 983.5 ticks of 48 MHz).
+  std::vector<std::int64_t> dt;
+  for (std::size_t i = 1; i < p.samples.size(); ++i) {
+    dt.push_back((p.samples[i].sample_time - p.samples[i - 1].sample_time).count_ns());
+    REQUIRE(dt.back() > 0);
+  }
+  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+  const double median_ms = dt[dt.size() / 2] * 1e-6;
+  CHECK_THAT(median_ms, WithinAbs(1.0, 0.002));
+  // Sequence numbers (unwrapped) account for every sample, emitted or lost.
+  CHECK(p.samples.back().sequence - p.samples.front().sequence + 1 == p.stats.samples + p.stats.lost);
+  const double span_s = (p.samples.back().sample_time - p.samples.front().sample_time).seconds();
+  // Ticks 1 781 385 250 (seq 171, the first kept) to the last, less the clock offset's steps.
+  const double tick_span_s = (1781289284.0 + 22.3562860625 * 48e6 - 1781385250.0) / 48e6;
+  CHECK_THAT(span_s, WithinAbs(tick_span_s - p.stats.clock_step_total.seconds(), 2e-9));
+  // Mean interval over consecutive sequence numbers, apart from one stall: at seq 81 -> 82 the device's
+  // ticks jump 120 ms (5 758 011 ticks) without a sequence gap.
+  double sum_ms = 0;
+  int n = 0, stalls = 0;
+  for (std::size_t i = 1; i < p.samples.size(); ++i) {
+    if (p.samples[i].sequence != p.samples[i - 1].sequence + 1) continue;
+    const double d = (p.samples[i].sample_time - p.samples[i - 1].sample_time).millis();
+    if (d > 100) {
+      ++stalls;
+      CHECK_THAT(d, WithinAbs(5758011 / 48e3, 0.7));  // within the clock offset's steps
+    } else {
+      sum_ms += d, ++n;
+    }
+  }
+  CHECK(stalls == 1);
+  const double rate_hz = 1000.0 * n / sum_ms;
+  WARN("Vive IMU: " << p.stats.samples << " samples, " << p.stats.lost << " lost, " << p.stats.stale
+                    << " stale, rate " << rate_hz << " Hz over consecutive samples, clock offset stepped "
+                    << p.stats.clock_steps << " times by " << to_string(p.stats.clock_step_total));
+  CHECK_THAT(rate_hz, WithinRel(1000.0, 0.001));
+  // Arrival never precedes the sample, and the offset converged within the first report's latency.
+  for (const auto& s : p.samples) REQUIRE(s.arrival_time >= s.sample_time);
+  CHECK(p.stats.clock_step_total < Duration::ms(1));
+}
+
+TEST_CASE("At rest the Vive accelerometer reads 1 g, closer to it with the factory calibration",
+          "[tracking]") {
+  const auto cap = vive_capture();
+  if (!cap) return;
+  const Parsed cal = parse_all(cap, true), raw = parse_all(cap, false);
+  const auto mean_accel = [](const Parsed& p) {
+    Vec3 m(0);
+    for (const auto& s : p.samples) m += s.accel_m_s2;
+    return m / static_cast<double>(p.samples.size());
+  };
+  const double g_cal = glm::length(mean_accel(cal)), g_raw = glm::length(mean_accel(raw));
+  WARN("gravity: raw " << g_raw << " m/s^2 (" << g_raw / kStandardGravity << " g), calibrated " << g_cal
+                       << " m/s^2 (" << g_cal / kStandardGravity << " g)");
+  CHECK_THAT(g_cal, WithinRel(kStandardGravity, 0.001));
+  CHECK(std::abs(g_cal - kStandardGravity) < std::abs(g_raw - kStandardGravity));
+  // Head axes: the resting headset's specific force points mostly up (+Y).
+  const Vec3 up = glm::normalize(mean_accel(cal));
+  CHECK(up.y > 0.9);
+}
+
+TEST_CASE("The Vive's resting gyro reads its bias, within 0.5 deg/s of the factory gyro_bias", "[tracking]") {
+  const auto cap = vive_capture();
+  if (!cap) return;
+  const Parsed raw = parse_all(cap, false);
+  ViveImuParser head_less(ViveImuConfig{}, {}, false);  // raw IMU axes, like the config's bias
+  Vec3 bias(0);
+  double peak = 0;
+  {
+    auto t = open_usbmon_replay(cap, DeviceSelector::parse("28de:2000"), {0x81});
+    std::vector<ImuSample> v;
+    while (auto r = t->read(Duration::ms(100))) head_less.decode(*r, v);
+    for (const auto& s : v) {
+      bias += s.gyro_rad_s;
+      peak = std::max(peak, rad_to_deg(glm::length(s.gyro_rad_s)));
+    }
+    bias /= static_cast<double>(v.size());
+  }
+  const Vec3 cfg = raw.config.gyro_bias;
+  WARN("gyro bias estimated " << rad_to_deg(bias.x) << ", " << rad_to_deg(bias.y) << ", "
+                              << rad_to_deg(bias.z) << " deg/s; config " << rad_to_deg(cfg.x) << ", "
+                              << rad_to_deg(cfg.y) << ", " << rad_to_deg(cfg.z) << " deg/s; peak |gyro| "
+                              << peak << " deg/s");
+  CHECK(peak < 2.0);  // README: peak 1.3 deg/s, all of it bias and noise
+  for (int k = 0; k < 3; ++k) CHECK(std::abs(rad_to_deg(bias[k] - cfg[k])) < 0.5);
+  CHECK(glm::length(bias - cfg) < glm::length(bias));  // subtracting the factory bias helps
+}
+
+TEST_CASE("The first report keeps only its newest sample and counts the two history slots as stale",
+          "[tracking]") {
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  // Ring order is round-robin: the newest (seq 12) sits in slot 1.
+  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 1);
+  CHECK(p.stats().stale == 2);
+  CHECK(out[0].sample_time == TimePoint::from_ns(100'000'000));
+  // Next report: slot 2 now carries seq 13, 48 000 ticks (1 ms) later.
+  CHECK(p.decode(at(101, report({{3000, 11}, {51000, 12}, {99000, 13}})), out) == 1);
+  CHECK(out[1].sample_time - out[0].sample_time == Duration::ms(1));
+  CHECK(p.stats().repeated == 2);
+}
+
+TEST_CASE("Sequence gaps count lost samples and the 32-bit tick counter unwraps", "[tracking]") {
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  const std::uint32_t near_wrap = 0xFFFFFFFFu - 47'999u;  // 1 ms before the wrap
+  p.decode(at(0, report({{near_wrap - 96000, 254}, {near_wrap - 48000, 255}, {near_wrap, 0}})), out);
+  // Seq 1 and 2 lost; 3, 4, 5 arrive in one report across the wrap.
+  p.decode(
+      at(5, report({{near_wrap + 4 * 48000, 4}, {near_wrap + 5 * 48000, 5}, {near_wrap + 3 * 48000, 3}})),
+      out);
+  REQUIRE(out.size() == 4);
+  CHECK(p.stats().lost == 2);
+  CHECK(p.stats().tick_wraps == 1);
+  for (int k = 1; k < 4; ++k) CHECK(out[k].sample_time - out[0].sample_time == Duration::ms(2 + k));
+  CHECK(out[3].sequence == 5);
+}
+
+TEST_CASE("Scaling: 8192 counts are 1 g and the config's scale and bias apply before the axis flip",
+          "[tracking]") {
+  ViveImuConfig c;
+  c.acc_scale = {1, 0.5, 1};
+  c.acc_bias = {0, 1, 0};
+  c.gyro_bias = {0.1, 0, 0};
+  ViveImuParser p(c);
+  ViveRawSample s;
+  s.accel = {0, -8192, 0};
+  s.gyro = {32767, 0, -16384};
+  const ImuSample x = p.scale(s);
+  CHECK_THAT(x.accel_m_s2.y, WithinAbs(0.5 * kStandardGravity + 1.0, 1e-12));  // -(0.5·(-g) - 1)
+  CHECK_THAT(x.gyro_rad_s.x, WithinAbs(-(deg_to_rad(500.0) * 32767 / 32768 - 0.1), 1e-12));
+  CHECK_THAT(x.gyro_rad_s.z, WithinAbs(-deg_to_rad(250.0), 1e-12));
+  CHECK(x.gyro_saturated);
+  CHECK_FALSE(x.accel_saturated);
+}
+
+TEST_CASE("Malformed Vive input is rejected with a message saying what is wrong", "[tracking]") {
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  std::vector<std::uint8_t> short_report(40, 0);
+  short_report[0] = 0x20;
+  CHECK_THROWS_WITH(p.decode(at(0, short_report), out), Catch::Contains("40 bytes") && Catch::Contains("52"));
+  p.decode(at(0, report({{1000, 1}, {2000, 2}, {3000, 3}})), out);
+  CHECK_THROWS_WITH(p.decode(at(1, report({{1000, 1}, {2000, 2}, {2500, 4}})), out),
+                    Catch::Contains("before the previous sample"));
+  CHECK_THROWS_WITH(inflate_vive_config({{0x11, 3, 0x78, 0x9c, 0x01}}), Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(inflate_vive_config({{0x11, 70, 1}}), Catch::Contains("chunk 0"));
+  CHECK_THROWS_WITH(parse_vive_config("{\"acc_bias\": [1, 2]}", "dev"), Catch::Contains("acc_bias"));
+  CHECK_THROWS_WITH(parse_vive_config("{not json", "dev"), Catch::Contains("not valid JSON"));
+}

@@ -1,6 +1,7 @@
 #include "display/panel.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "sim/core/rational.h"
@@ -121,11 +122,16 @@ Duration Panel::emission_width(std::int64_t refresh, int line) const {
 }
 
 std::string describe(const PanelConfig& c) {
-  std::string s = std::to_string(c.refresh_hz) + " Hz, " + to_string(c.order) + " scanout, " +
-                  std::to_string(c.rows) + "x" + std::to_string(c.columns) + ", vblank " +
-                  to_string(c.vblank) + ", switching " + to_string(c.pixel_switch) + ", ";
-  s +=
-      c.persistence > Duration::zero() ? "persistence " + to_string(c.persistence) : std::string("full hold");
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%g Hz, %s scanout, %dx%d, vblank %g ms, switching %g ms, ", c.refresh_hz,
+                to_string(c.order), c.rows, c.columns, c.vblank.millis(), c.pixel_switch.millis());
+  std::string s = buf;
+  if (c.persistence > Duration::zero()) {
+    std::snprintf(buf, sizeof buf, "persistence %g ms", c.persistence.millis());
+    s += buf;
+  } else {
+    s += "full hold";
+  }
   return s;
 }
 

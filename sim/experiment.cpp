@@ -66,7 +66,9 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
   const display::Panel panel(spec.panel);
   const tracking::MotionSource& truth = *spec.motion.truth;
   const tracking::MotionSource& tracker = spec.tracker ? *spec.tracker : truth;
-  const LoopResult loop = run_vwg_loop(panel, spec.loop, tracker);
+  LoopConfig loop_config = spec.loop;
+  if (spec.progress) loop_config.progress = [&spec](double done) { spec.progress("simulating", done); };
+  const LoopResult loop = run_vwg_loop(panel, loop_config, tracker);
 
   ExperimentResult r;
   r.events = loop.events;
@@ -93,7 +95,11 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     return rr.bands.back();
   };
   std::vector<double> all_err, all_lat, all_app, all_wait, all_display;
-  for (const RefreshRecord& rr : loop.refreshes) {
+  const std::size_t progress_step = std::max<std::size_t>(1, loop.refreshes.size() / 100);
+  for (std::size_t k = 0; k < loop.refreshes.size(); ++k) {
+    const RefreshRecord& rr = loop.refreshes[k];
+    if (spec.progress && k % progress_step == 0)
+      spec.progress("measuring", static_cast<double>(k) / static_cast<double>(loop.refreshes.size()));
     if (rr.vblank < measure_from) continue;
     const ShownBand& ref = band_of(rr, ref_line);
     if (ref.frame_id < 0) continue;
@@ -138,6 +144,7 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
       line_lat[i].push_back((photon - b.pose_time).millis());
     }
   }
+  if (spec.progress) spec.progress("measuring", 1.0);
   r.error_px = summarize(std::move(all_err));
   r.latency_ms = summarize(std::move(all_lat));
   r.app_ms = summarize(std::move(all_app));

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -48,6 +49,8 @@ struct ExperimentSpec {
   MotionSetup motion;
   std::unique_ptr<tracking::MotionSource> tracker;  // null: the app reads ground truth
   nlohmann::json config_as_read;
+  // Progress of a run: (stage, fraction done), stage "simulating" then "measuring". Optional.
+  std::function<void(const char* stage, double done)> progress;
 };
 
 // Parses and validates the file completely (unknown keys included) before any work; throws

@@ -282,6 +282,26 @@ void finish(const Panel& panel, const LoopConfig& cfg, LoopResult& out) {
 
 }  // namespace
 
+namespace {
+// Runs q to config.end, in a hundred steps of simulated time when progress is wanted (the events and
+// their order are the same either way).
+void run_queue(EventQueue& q, const LoopConfig& config) {
+  if (!config.progress || config.end <= q.now()) {
+    q.run_until(config.end);
+    return;
+  }
+  constexpr int kSteps = 100;
+  const TimePoint start = q.now();
+  const Duration step = (config.end - start) / kSteps;
+  for (int i = 1; i < kSteps; ++i) {
+    q.run_until(start + step * i);
+    config.progress(static_cast<double>(i) / kSteps);
+  }
+  q.run_until(config.end);
+  config.progress(1.0);
+}
+}  // namespace
+
 LoopResult run_vwg_loop(const display::Panel& panel, const LoopConfig& config,
                         const tracking::MotionSource& tracker) {
   if (config.beam_racing && config.compositor.enabled)
@@ -297,7 +317,7 @@ LoopResult run_vwg_loop(const display::Panel& panel, const LoopConfig& config,
     std::int64_t n = panel.refresh_at_or_after(panel.vblank_start(0) + config.compositor.margin);
     const TimePoint first = display::warp_start(panel, config.compositor, n);
     if (first < config.end) c.q.schedule(first, phase::compositor, [&c, n] { c.warp(n); });
-    c.q.run_until(config.end);
+    run_queue(c.q, config);
     c.pres.advance_to(config.end);
     c.out.refreshes = records_from(c.pres, config.end, [&c](const display::ScreenBand& b) {
       ShownBand s{b.line_begin, b.line_end, -1, Pose{}, TimePoint{}, false, false};
@@ -317,7 +337,7 @@ LoopResult run_vwg_loop(const display::Panel& panel, const LoopConfig& config,
   } else {
     Direct d(panel, config, tracker);
     d.q.schedule(panel.vblank_start(0), phase::app, [&d] { d.next_frame(); });
-    d.q.run_until(config.end);
+    run_queue(d.q, config);
     d.pres.advance_to(config.end);
     d.out.refreshes = records_from(d.pres, config.end, [&d](const display::ScreenBand& b) {
       ShownBand s{b.line_begin, b.line_end, b.frame_id, Pose{}, TimePoint{}, false, false};

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct LoopConfig {
   display::PacerConfig pacer;            // enabled: frames start when the pacer says
   bool beam_racing = false;              // the beam racing arrangement
   display::BeamRacingConfig beam;
+  // Called with the fraction of the simulated span done (0..1], a hundred times per run; for progress
+  // reports on long runs. Does not change the run.
+  std::function<void(double)> progress;
 };
 
 // One application frame (or, with beam racing, one slice). frame_id is its index in LoopResult::frames.

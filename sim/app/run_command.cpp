@@ -27,7 +27,19 @@ void add_run_command(CLI::App& app, int& exit_code) {
     try {
       const auto t0 = std::chrono::steady_clock::now();
       sim::ExperimentSpec spec = sim::load_experiment(opt->config, opt->seed);
+      // Progress on stderr once a run has taken more than a second, at most twice a second.
+      auto last = t0;
+      bool shown = false;
+      spec.progress = [&](const char* stage, double done) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - t0 < std::chrono::seconds(1) || (now - last < std::chrono::milliseconds(500) && done < 1.0)) return;
+        last = now;
+        shown = true;
+        std::fprintf(stderr, "\rmtpsim: %s: %s %3.0f%%", spec.name.c_str(), stage, 100.0 * done);
+        if (done >= 1.0) std::fprintf(stderr, "\n");
+      };
       const sim::ExperimentResult result = sim::run_experiment(spec);
+      if (shown) std::fprintf(stderr, "mtpsim: %s: writing results\n", spec.name.c_str());
       const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
                                                              : std::filesystem::path(opt->out_dir);
       sim::write_results(spec, result, dir);

@@ -4,7 +4,7 @@
 //            parse, validate and build the trace. Formats: Nasrabadi CSV, canonical CSV, canonical gzip.
 //   queries: PoseHistory::pose_at (binary search + slerp or squad) against a plain array lookup (binary
 //            search returning the sample before, no interpolation), for random and for in-order times.
-// Usage: trace_bench [rows=400000] [queries=2000000]. Files are written to a temporary folder.
+// Usage: trace_bench [rows=200000] [queries=1000000]. Files are written to a temporary folder.
 #include <zlib.h>
 #include <algorithm>
 #include <chrono>
@@ -47,8 +47,8 @@ volatile double g_sink = 0;
 }  // namespace
 
 int main(int argc, char** argv) {
-  const long rows = argc > 1 ? std::atol(argv[1]) : 400000;
-  const long queries = argc > 2 ? std::atol(argv[2]) : 2000000;
+  const long rows = argc > 1 ? std::atol(argv[1]) : 200000;
+  const long queries = argc > 2 ? std::atol(argv[2]) : 1000000;
   const fs::path dir = fs::temp_directory_path() / "mtpsim_trace_bench";
   fs::create_directories(dir);
 

@@ -95,7 +95,16 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   f.rotation = g.get_choice("rotation", "quaternion", {"quaternion", "euler"}) == "euler"
                    ? F::Rotation::euler
                    : F::Rotation::quaternion;
-  if (f.rotation == F::Rotation::quaternion) {
+  if (f.rotation == F::Rotation::quaternion && g.has("quat_order")) {
+    // Four consecutive fields in a given order: the usual way to describe a headerless file.
+    for (const char* k : {"qw_column", "qx_column", "qy_column", "qz_column"})
+      if (g.has(k)) g.fail(k, "give either quat_order with quat_start_column, or the four q*_column keys");
+    const bool w_first = g.get_choice("quat_order", "wxyz", {"wxyz", "xyzw"}) == "wxyz";
+    const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6));
+    auto col = [&](std::int64_t k) { return "$" + std::to_string(start + k); };
+    f.quat_columns = w_first ? std::array<std::string, 4>{col(0), col(1), col(2), col(3)}
+                             : std::array<std::string, 4>{col(3), col(0), col(1), col(2)};
+  } else if (f.rotation == F::Rotation::quaternion) {
     f.quat_columns = {g.get_string("qw_column", "qw"), g.get_string("qx_column", "qx"),
                       g.get_string("qy_column", "qy"), g.get_string("qz_column", "qz")};
   } else {
@@ -151,6 +160,7 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
       device = rec.device;
       for (const auto& [type, n] : rec.skipped_lines) skipped[type] = n;
       skipped["i (IMU, not ground truth)"] = rec.imu_raw.size();
+      skipped["VELOCITY (not ground truth)"] = rec.velocities.size();
       trace = std::move(rec.poses);
     } else if (format == "euroc") {
       tracking::EurocOptions eo;

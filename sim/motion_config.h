@@ -66,6 +66,8 @@
 //   rotation            string  "quaternion"     quaternion | euler
 //   qw_column, qx_column, qy_column, qz_column   "qw" "qx" "qy" "qz": the quaternion's columns, in any
 //                                                file order (w first or last is just which column is w)
+//   quat_order          string  (none)           wxyz | xyzw: instead of the q*_column keys, four
+//   quat_start_column   int     2                consecutive fields from this one (1-based), in this order
 //   rx_column, ry_column, rz_column   "rx" "ry" "rz": Euler angles about the file's x, y, z axes
 //   euler_order         string  "yxz"            q = R_first·R_second·R_third (intrinsic)
 //   angle_unit          string  "deg"            deg | rad

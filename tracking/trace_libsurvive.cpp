@@ -31,6 +31,7 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
   LibsurviveRecording rec;
   std::vector<PendingPose> poses;
   std::vector<std::pair<LibsurviveImuRaw, std::string>> imus;
+  std::vector<std::pair<LibsurviveVelocity, std::string>> vels;
   std::set<std::string> devices;
   std::vector<std::string_view> f;
   std::string_view line;
@@ -48,7 +49,7 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
       ++rec.skipped_lines[std::string(f[1])];
       continue;
     }
-    if (type != "POSE" && type != "i") {
+    if (type != "POSE" && type != "i" && type != "VELOCITY") {
       ++rec.skipped_lines[std::string(type)];
       continue;
     }
@@ -61,7 +62,21 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
       continue;
     }
     devices.insert(dev);
-    if (type == "POSE") {
+    if (type == "VELOCITY") {
+      if (f.size() != 9)
+        in.fail("VELOCITY line has " + std::to_string(f.size() - 3) +
+                " values, expected 6 (vx vy vz wx wy wz)");
+      LibsurviveVelocity v;
+      v.t = TimePoint::from_ns(*t);
+      static const char* const names[] = {"VELOCITY vx", "VELOCITY vy", "VELOCITY vz",
+                                          "VELOCITY wx", "VELOCITY wy", "VELOCITY wz"};
+      double x[6];
+      for (std::size_t k = 0; k < 6; ++k) x[k] = number(in, f[3 + k], names[k]);
+      v.linear_m_s = opt.world_axes.apply(Vec3(x[0], x[1], x[2]));
+      v.angular_rad_s = opt.world_axes.apply_axial(Vec3(x[3], x[4], x[5]));
+      v.line = in.line_number();
+      vels.emplace_back(v, dev);
+    } else if (type == "POSE") {
       if (f.size() != 10)
         in.fail("POSE line has " + std::to_string(f.size() - 3) + " values, expected 7 (x y z qw qx qy qz)");
       PendingPose p;
@@ -126,6 +141,8 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
     }
   }
 
+  for (const auto& [v, dev] : vels)
+    if (dev == rec.device) rec.velocities.push_back(v);
   std::vector<RawPose> raw_poses;
   for (const auto& p : poses)
     if (p.device == rec.device) raw_poses.push_back(p.raw);

@@ -10,8 +10,10 @@
 //    samples arrive in one USB read), anchored at the first sample's host time. Scaled like libsurvive
 //    for an HMD: gyro raw × full_scale/32768 °/s (500 °/s), accel raw / 8192 g. A gyro axis at ±32767
 //    is counted as saturated.
-// Other line types (W, B, Y light and sync events, VELOCITY, CONFIG, LH_POSE, OPTION, INFO) are counted
-// by type and skipped. Time on POSE lines is the host time, which repeats: the strict policy rejects
+//  - VELOCITY vx vy vz wx wy wz: the fused state's velocity (m/s) and angular velocity (rad/s), world
+//    frame; kept for cross-checks (the poses' own rate matches it, which pins the quaternion order).
+// Other line types (W, B, Y light and sync events, CONFIG, LH_POSE, OPTION, INFO) are counted by type
+// and skipped. Time on POSE lines is the host time, which repeats: the strict policy rejects
 // that, on_time_repeat = "drop" keeps the first of each. Ignores: lighthouse data, the CONFIG JSON.
 #pragma once
 
@@ -45,11 +47,18 @@ struct LibsurviveImuRaw {
   std::int64_t line = 0;
 };
 
+struct LibsurviveVelocity {
+  TimePoint t;
+  Vec3 linear_m_s{0, 0, 0}, angular_rad_s{0, 0, 0};  // world frame, after world_axes
+  std::int64_t line = 0;
+};
+
 struct LibsurviveRecording {
   std::string device;
   PoseTrace poses;                                    // empty samples when the device has no POSE line
   ImuTrace imu;                                       // empty samples when it has no i line
   std::vector<LibsurviveImuRaw> imu_raw;              // as written, in file order
+  std::vector<LibsurviveVelocity> velocities;         // VELOCITY lines, as written, in file order
   std::int64_t gyro_saturated = 0;                    // IMU samples with a gyro axis at ±32767
   std::map<std::string, std::int64_t> skipped_lines;  // by type
 };

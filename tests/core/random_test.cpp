@@ -40,7 +40,7 @@ TEST_CASE("Uniform and normal variates have the moments of their distributions",
   CHECK_THAT(se / n, WithinAbs(2.0, 0.03));
 }
 
-TEST_CASE("below(n) is uniform over [0, n)", "[core]") {
+TEST_CASE("below(n) draws every integer from 0 to n-1 equally often", "[core]") {
   RandomStream r(9);
   std::vector<int> counts(7, 0);
   for (int i = 0; i < 70'000; ++i) {

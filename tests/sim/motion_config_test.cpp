@@ -162,10 +162,29 @@ TEST_CASE("A real Nasrabadi trace drives a run of its full minute", "[sim]") {
 }
 
 TEST_CASE("A libsurvive recording reports the lines it did not use", "[sim]") {
-  auto s = read("[motion]\nkind = \"trace\"\nformat = \"libsurvive\"\npath = \"libsurvive_ok.rec.gz\"\n", 0.0005);
+  auto s =
+      read("[motion]\nkind = \"trace\"\nformat = \"libsurvive\"\npath = \"libsurvive_ok.rec.gz\"\n", 0.0005);
   CHECK(s.report["device"] == "T20");
   CHECK(s.report["samples"] == 2);
   CHECK(s.report["skipped_lines"]["W"] == 1);
   CHECK(s.report["skipped_lines"]["OPTION"] == 1);
   CHECK(s.report["skipped_lines"]["i (IMU, not ground truth)"] == 2);
+}
+
+TEST_CASE("A headerless quaternion file is described by quat_order and its first column", "[sim]") {
+  // nasrabadi_ok.csv as a generic file: t, qx, qy, qz, qw (w last), then the view vector.
+  const std::string cfg =
+      "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"nasrabadi_ok.csv\"\n\n[motion.generic]\n"
+      "header = false\ntime_column = \"$1\"\nquat_start_column = 2\n";
+  auto last = read(cfg + "quat_order = \"xyzw\"\n", 0.07);
+  auto ref = read("[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"nasrabadi_ok.csv\"\n", 0.07);
+  const TimePoint t = TimePoint::from_ns(30'000'000);
+  CHECK(angle_between(last.truth->pose_at(t).pose.orientation, ref.truth->pose_at(t).pose.orientation) ==
+        0.0);
+  // Read w first, the same numbers are another rotation.
+  auto first = read(cfg + "quat_order = \"wxyz\"\n", 0.07);
+  CHECK(angle_between(first.truth->pose_at(t).pose.orientation, ref.truth->pose_at(t).pose.orientation) >
+        0.1);
+  CHECK_THAT(error_of(cfg + "quat_order = \"xyzw\"\nqw_column = \"$5\"\n", 0.07),
+             Contains("key 'motion.generic.qw_column': give either quat_order"));
 }

@@ -81,7 +81,7 @@ TEST_CASE("IMU model into gyro-only fusion reproduces a turn exactly at 10 Hz to
   CHECK(tracker.pose_at(t0 - Duration::s(1)).quality == PoseQuality::extrapolated);
 }
 
-TEST_CASE("Tilt correction pulls a 10 degree tilt error back; yaw is left alone", "[tracking]") {
+TEST_CASE("Tilt correction pulls a 10 degree tilt error back and leaves yaw alone", "[tracking]") {
   const FusionFilterKind kind =
       GENERATE(FusionFilterKind::complementary, FusionFilterKind::mahony, FusionFilterKind::madgwick);
   FusionConfig fc;

@@ -117,7 +117,7 @@ TEST_CASE("Quantization rounds to full_scale/32768 counts and saturates at +3276
   CHECK(sat_up.stats().gyro_saturated == 1);
 }
 
-TEST_CASE("Jitter, latency and drops shape delivery; the same seed gives the same samples", "[tracking]") {
+TEST_CASE("Jitter, latency and drops shape delivery, and the same seed gives the same samples", "[tracking]") {
   ImuModelConfig c = ideal(1000);
   c.jitter = Duration::us(50);
   c.latency = Duration::ms(3);

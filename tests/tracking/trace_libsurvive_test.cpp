@@ -57,7 +57,7 @@ TEST_CASE("The Index recording gives the README's IMU and pose streams", "[track
   CHECK(rec.poses.samples.size() == 6462 - 161);
   CHECK(rec.gyro_saturated == 63);
   CHECK(rec.skipped_lines.at("W") == 14192);
-  CHECK(rec.skipped_lines.at("VELOCITY") == 6348);
+  CHECK(rec.velocities.size() == 6348);
 
   const auto& imu = rec.imu.samples;
   CHECK_THAT((imu.back().t - imu.front().t).seconds(), WithinAbs(7.2, 0.05));
@@ -99,6 +99,39 @@ TEST_CASE("The Index recording gives the README's IMU and pose streams", "[track
   // (2000 deg/s). The README's "213 deg/s" was measured another way (undocumented).
   CHECK_THAT(rec.poses.report.peak_speed_deg_s, WithinAbs(1517, 2));
   CHECK(rec.poses.report.max_norm_error < 1e-5);
+}
+
+TEST_CASE("The Index poses are w first: their rate matches libsurvive's own angular velocity", "[tracking]") {
+  const auto path = test::shared_file("traces/public/libsurvive-extras-data/tests/index-yank-up-down.rec.gz");
+  if (!path) return;
+  ValidationPolicy pol;
+  pol.time_repeat = OnProblem::repair;
+  const LibsurviveRecording rec = read_libsurvive(*path, pol);
+  // The world-frame rate of the poses over 10 samples, rotation_vector(q1 q0⁻¹)/dt, against the VELOCITY
+  // line at the middle sample's time (same world frame). Reading the quaternion x first instead gives a
+  // rate pointing elsewhere. Measured median cosine: 0.977 (w first), -0.21 (x first).
+  const auto& P = rec.poses.samples;
+  auto median_cos = [&](bool x_first) {
+    auto q_of = [&](std::size_t i) {
+      const Quat& q = P[i].pose.orientation;
+      return x_first ? Quat(q.z, q.w, q.x, q.y) : q;  // the file's (qw qx qy qz) read as (x y z w)
+    };
+    std::vector<double> cosines;
+    std::size_t v = 0;
+    for (std::size_t i = 0; i + 10 < P.size(); i += 5) {
+      const Vec3 w =
+          rotation_vector(q_of(i + 10) * glm::conjugate(q_of(i))) / (P[i + 10].t - P[i].t).seconds();
+      while (v < rec.velocities.size() && rec.velocities[v].t < P[i + 5].t) ++v;
+      if (v >= rec.velocities.size() || rec.velocities[v].t != P[i + 5].t) continue;
+      const Vec3 ref = rec.velocities[v].angular_rad_s;
+      if (glm::length(ref) < 0.5 || glm::length(w) < 0.5) continue;  // rad/s: moving
+      cosines.push_back(glm::dot(w, ref) / (glm::length(w) * glm::length(ref)));
+    }
+    REQUIRE(cosines.size() > 300);
+    return percentile(cosines, 0.5);
+  };
+  CHECK(median_cos(false) > 0.95);
+  CHECK(median_cos(true) < 0.5);
 }
 
 TEST_CASE("libsurvive reader rejects each malformed recording with its own located message", "[tracking]") {

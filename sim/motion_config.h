@@ -2,8 +2,9 @@
 //
 // Keys of [motion] (name, type, default, meaning; units in the names). Keys of another kind are
 // unknown keys (an error), so a misplaced key never goes unnoticed.
-//   kind                string  "constant_turn"  constant_turn | sinusoid | min_jerk | random | tremor |
-//   trace axis                string  "yaw"            yaw | pitch | roll: the world axis (constant_turn,
+//   kind                string  "constant_turn"  constant_turn | sinusoid | min_jerk | random | tremor
+//                                                | trace
+//   axis                string  "yaw"            yaw | pitch | roll: the world axis (constant_turn,
 //                                                sinusoid, min_jerk)
 //  kind = "constant_turn"
 //   speed_deg_s         number  100              angular speed, deg/s, in [-1e5, 1e5]

@@ -8,9 +8,6 @@ namespace {
 constexpr std::uint64_t kSequenceBits = 56;
 constexpr std::uint64_t kSequenceMask = (std::uint64_t{1} << kSequenceBits) - 1;
 
-EventId make_id(std::uint32_t slot, std::uint32_t generation) {
-  return EventId{(static_cast<std::uint64_t>(generation) << 32) | (std::uint64_t{slot} + 1)};
-}
 }  // namespace
 
 EventId EventQueue::schedule(TimePoint t, Phase phase, EventFn fn) {
@@ -27,9 +24,9 @@ EventId EventQueue::schedule(TimePoint t, Phase phase, EventFn fn) {
   Slot& s = slots_[slot];
   s.fn = std::move(fn);
   s.live = true;
-  ++s.generation;
-  const std::uint64_t order = (std::uint64_t{phase} << kSequenceBits) | (next_sequence_++ & kSequenceMask);
-  const Entry e{t.ns_since_origin(), order, slot, s.generation};
+  s.sequence = next_sequence_++ & kSequenceMask;
+  const std::uint64_t order = (std::uint64_t{phase} << kSequenceBits) | s.sequence;
+  const Entry e{t.ns_since_origin(), order, slot};
   if (root_vacant_) {
     root_vacant_ = false;
     sift_down_from_root(e);
@@ -37,24 +34,20 @@ EventId EventQueue::schedule(TimePoint t, Phase phase, EventFn fn) {
     push(e);
   }
   ++live_;
-  return make_id(slot, s.generation);
+  return EventId{s.sequence, slot};
 }
 
 bool EventQueue::is_pending(EventId id) const {
-  if (id.value == 0) return false;
-  const auto slot = static_cast<std::uint32_t>((id.value & 0xffffffffu) - 1);
-  const auto generation = static_cast<std::uint32_t>(id.value >> 32);
-  return slot < slots_.size() && slots_[slot].live && slots_[slot].generation == generation;
+  return id.sequence != 0 && id.slot < slots_.size() && slots_[id.slot].live &&
+         slots_[id.slot].sequence == id.sequence;
 }
 
 bool EventQueue::cancel(EventId id) {
   if (!is_pending(id)) return false;
-  const auto slot = static_cast<std::uint32_t>((id.value & 0xffffffffu) - 1);
-  Slot& s = slots_[slot];
+  Slot& s = slots_[id.slot];
   s.fn.reset();
-  s.live = false;
-  ++s.generation;  // the heap entry no longer matches and is dropped when it surfaces
-  free_slots_.push_back(slot);
+  s.live = false;  // the heap entry is dropped when it surfaces
+  free_slots_.push_back(id.slot);
   --live_;
   return true;
 }
@@ -103,7 +96,7 @@ void EventQueue::pop_dead() {
   while (!heap_.empty()) {
     const Entry& top = heap_.front();
     const Slot& s = slots_[top.slot];
-    if (s.live && s.generation == top.generation) return;
+    if (s.live && s.sequence == (top.order & kSequenceMask)) return;
     pop_root();
   }
 }
@@ -113,7 +106,6 @@ void EventQueue::run_top() {
   Slot& s = slots_[top.slot];
   EventFn fn = std::move(s.fn);
   s.live = false;
-  ++s.generation;
   free_slots_.push_back(top.slot);
   --live_;
   now_ = TimePoint::from_ns(top.time_ns);

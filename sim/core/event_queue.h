@@ -95,9 +95,11 @@ class EventFn {
   const Ops* ops_ = nullptr;
 };
 
-// Names one scheduled event; stays valid (and harmless to cancel) after the event ran.
+// Names one scheduled event by its unique sequence number (never reused: 2^56 events) and the slot
+// holding it; stays valid, and harmless to cancel, after the event ran or was cancelled.
 struct EventId {
-  std::uint64_t value = 0;  // 0 never names an event
+  std::uint64_t sequence = 0;  // 0 never names an event
+  std::uint32_t slot = 0;
   friend bool operator==(EventId, EventId) = default;
 };
 
@@ -136,11 +138,10 @@ class EventQueue {
     std::int64_t time_ns;
     std::uint64_t order;  // phase in the top 8 bits, sequence in the low 56
     std::uint32_t slot;
-    std::uint32_t generation;
   };
   struct Slot {
     EventFn fn;
-    std::uint32_t generation = 1;  // odd: free or cancelled; bumped on every change of owner
+    std::uint64_t sequence = 0;  // of the event it holds; a heap entry with another one is stale
     bool live = false;
   };
   static bool before(const Entry& a, const Entry& b) {
@@ -157,7 +158,7 @@ class EventQueue {
   std::vector<Slot> slots_;
   std::vector<std::uint32_t> free_slots_;
   TimePoint now_;
-  std::uint64_t next_sequence_ = 0;
+  std::uint64_t next_sequence_ = 1;
   std::uint64_t executed_ = 0;
   std::size_t live_ = 0;
   bool stop_requested_ = false;

@@ -1,10 +1,19 @@
 #include "sim/core/rational.h"
 
 #include <cmath>
+#include <limits>
 
 #include "sim/core/int128.h"
 
 namespace mtp {
+
+namespace {
+std::int64_t narrow(int128 v, const char* what) {
+  if (v > std::numeric_limits<std::int64_t>::max() || v < std::numeric_limits<std::int64_t>::min())
+    throw std::overflow_error(std::string("mtpsim: ") + what + " overflows 64-bit nanoseconds");
+  return static_cast<std::int64_t>(v);
+}
+}  // namespace
 
 Rational Rational::make(std::int64_t num, std::int64_t den) {
   if (den == 0) throw std::invalid_argument("mtpsim: rational with a zero denominator");
@@ -27,14 +36,14 @@ std::int64_t Rational::times_rounded(std::int64_t n) const {
   const int128 q = static_cast<int128>(den) * 2;
   int128 r = p / q;
   if ((p % q != 0) && ((p < 0) != (q < 0))) --r;  // floor for negatives
-  return static_cast<std::int64_t>(r);
+  return narrow(r, "n * period");
 }
 
 std::int64_t Rational::floor_div(std::int64_t x) const {
   const int128 p = static_cast<int128>(x) * den;
   int128 r = p / num;
   if ((p % num != 0) && ((p < 0) != (num < 0))) --r;
-  return static_cast<std::int64_t>(r);
+  return narrow(r, "x / period");
 }
 
 std::string to_string(const Rational& r) { return std::to_string(r.num) + "/" + std::to_string(r.den); }

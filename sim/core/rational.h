@@ -25,7 +25,8 @@ struct Rational {
 
   double value() const { return static_cast<double>(num) / static_cast<double>(den); }
   double frequency_hz() const { return 1e9 * static_cast<double>(den) / static_cast<double>(num); }
-  // n * this, rounded half up to an integer (exact, through 128-bit arithmetic).
+  // n * this, rounded half up to an integer (exact, through 128-bit arithmetic); throws
+  // std::overflow_error when the result leaves the int64 range (always checked: it costs one compare).
   std::int64_t times_rounded(std::int64_t n) const;
   // floor(x / this) for an integer x, exact.
   std::int64_t floor_div(std::int64_t x) const;

@@ -5,7 +5,8 @@
 // bit-for-bit reproducible and keeps long runs exact; floating point appears only at the edges
 // (seconds() for local math, from_seconds() for config values, rounded once to the nearest ns).
 // Ignores: leap seconds and wall-clock time zones. In checked builds (MTPSIM_CHECKED, on in the debug and
-// asan presets) every addition, subtraction and scaling traps overflow with std::overflow_error.
+// asan presets) every addition, subtraction, scaling and division traps overflow (and division by zero)
+// with std::overflow_error.
 #pragma once
 
 #include <cmath>
@@ -37,6 +38,18 @@ constexpr std::int64_t checked_sub(std::int64_t a, std::int64_t b) {
 #else
   return static_cast<std::int64_t>(static_cast<std::uint64_t>(a) - static_cast<std::uint64_t>(b));
 #endif
+}
+constexpr std::int64_t checked_div(std::int64_t a, std::int64_t b) {
+#if MTPSIM_CHECKED
+  if (b == 0 || (a == std::numeric_limits<std::int64_t>::min() && b == -1)) time_overflow("/");
+#endif
+  return a / b;
+}
+constexpr std::int64_t checked_mod(std::int64_t a, std::int64_t b) {
+#if MTPSIM_CHECKED
+  if (b == 0 || (a == std::numeric_limits<std::int64_t>::min() && b == -1)) time_overflow("%");
+#endif
+  return a % b;
 }
 constexpr std::int64_t checked_mul(std::int64_t a, std::int64_t b) {
 #if MTPSIM_CHECKED
@@ -71,9 +84,9 @@ class Duration {
   constexpr Duration operator+(Duration o) const { return Duration(detail::checked_add(ns_, o.ns_)); }
   constexpr Duration operator-(Duration o) const { return Duration(detail::checked_sub(ns_, o.ns_)); }
   constexpr Duration operator*(std::int64_t k) const { return Duration(detail::checked_mul(ns_, k)); }
-  constexpr Duration operator/(std::int64_t k) const { return Duration(ns_ / k); }  // truncates
-  constexpr std::int64_t operator/(Duration o) const { return ns_ / o.ns_; }        // truncates
-  constexpr Duration operator%(Duration o) const { return Duration(ns_ % o.ns_); }
+  constexpr Duration operator/(std::int64_t k) const { return Duration(detail::checked_div(ns_, k)); }  // truncates
+  constexpr std::int64_t operator/(Duration o) const { return detail::checked_div(ns_, o.ns_); }      // truncates
+  constexpr Duration operator%(Duration o) const { return Duration(detail::checked_mod(ns_, o.ns_)); }
   constexpr Duration& operator+=(Duration o) { return *this = *this + o; }
   constexpr Duration& operator-=(Duration o) { return *this = *this - o; }
   constexpr auto operator<=>(const Duration&) const = default;

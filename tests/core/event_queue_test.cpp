@@ -112,3 +112,22 @@ TEST_CASE("A hold model gives the same event sequence for the same seed", "[core
   CHECK(run(7) == run(7));
   CHECK(run(7) != run(8));
 }
+
+TEST_CASE("An old event id never names the later events that reuse its slot", "[core]") {
+  EventQueue q;
+  int ran = 0;
+  const EventId first = q.schedule_in(1_ns, 0, [&] { ++ran; });
+  q.run();
+  // The same slot is reused by every later event (one pending at a time).
+  EventId last{};
+  for (int i = 0; i < 100'000; ++i) {
+    last = q.schedule_in(1_ns, 0, [&] { ++ran; });
+    CHECK_FALSE(q.cancel(first));
+    if (i + 1 < 100'000) q.run();
+  }
+  CHECK(last.slot == first.slot);
+  CHECK(last.sequence > first.sequence);
+  CHECK(q.is_pending(last));
+  CHECK(q.cancel(last));
+  CHECK(ran == 100'000);
+}

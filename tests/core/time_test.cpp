@@ -77,3 +77,22 @@ TEST_CASE("A periodic clock finds the tick at or around any time", "[core]") {
     CHECK(clock.index_after(t) == n + 1);
   }
 }
+
+TEST_CASE("Dividing a duration by zero traps in checked builds", "[core]") {
+#if MTPSIM_CHECKED
+  CHECK_THROWS_AS(1_ms / 0, std::overflow_error);
+  CHECK_THROWS_AS(1_ms / Duration::zero(), std::overflow_error);
+  CHECK_THROWS_AS(1_ms % Duration::zero(), std::overflow_error);
+#else
+  WARN("unchecked build (release): division checks are compiled out, as documented in time.h");
+#endif
+  CHECK((7_ms / 2).count_ns() == 3'500'000);
+  CHECK(7_ms / 2_ms == 3);
+  CHECK((7_ms % 2_ms) == 1_ms);
+}
+
+TEST_CASE("A clock tick beyond the 64-bit range is refused, not wrapped", "[core]") {
+  const PeriodicClock clock = PeriodicClock::at_hz(1e-6);  // a period of 1e15 ns
+  CHECK_NOTHROW(clock.tick(9'000));
+  CHECK_THROWS_AS(clock.tick(10'000), std::overflow_error);
+}

@@ -10,6 +10,10 @@ int slice_line_begin(int lines, int slices, int k) {
   return static_cast<int>(std::int64_t{k} * lines / slices);
 }
 
+bool refresh_dropped(const Panel& panel, std::int64_t refresh, TimePoint gpu_free) {
+  return gpu_free >= panel.scanout_end(refresh);
+}
+
 std::vector<SliceRun> race_refresh(const Panel& panel, std::int64_t refresh, const BeamRacingConfig& config,
                                    const std::vector<Duration>& slice_times, TimePoint not_before) {
   const int lines = panel.lines();
@@ -18,6 +22,7 @@ std::vector<SliceRun> race_refresh(const Panel& panel, std::int64_t refresh, con
   if (static_cast<int>(slice_times.size()) != config.slices)
     throw std::invalid_argument("mtpsim: beam racing: one render time per slice is needed");
   std::vector<SliceRun> runs;
+  if (refresh_dropped(panel, refresh, not_before)) return runs;
   runs.reserve(slice_times.size());
   TimePoint free_at = not_before;
   for (int k = 0; k < config.slices; ++k) {
@@ -25,14 +30,13 @@ std::vector<SliceRun> race_refresh(const Panel& panel, std::int64_t refresh, con
     r.slice = k;
     r.line_begin = slice_line_begin(lines, config.slices, k);
     r.line_end = slice_line_begin(lines, config.slices, k + 1);
-    r.due = panel.line_scan_time(refresh, r.line_begin);
+    // The beam reads first at equal times: a line shows the slice only if it was done before its scan.
+    r.due = panel.line_scan_time(refresh, r.line_begin) - Duration::ns(1);
     r.start = std::max(r.due - config.lead, free_at);
     r.done = r.start + slice_times[static_cast<std::size_t>(k)];
-    // The beam reads first at equal times, so a slice done exactly at its due time is late.
-    r.late = r.done >= r.due;
+    r.late = r.done > r.due;
     r.first_fresh_line =
-        r.late ? std::min(r.line_end, std::max(r.line_begin, panel.first_line_scanned_after(refresh, r.done)))
-               : r.line_begin;
+        std::clamp(panel.first_line_scanned_after(refresh, r.done), r.line_begin, r.line_end);
     free_at = r.done;
     runs.push_back(r);
   }

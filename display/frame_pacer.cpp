@@ -26,17 +26,20 @@ FrameTiming FramePacer::wait_frame(TimePoint now) {
   const Duration render =
       render_.empty() ? std::max(Duration::zero(), panel_.period(0) - before) : render_estimate();
   auto deadline = [&](std::int64_t n) { return panel_.vblank_start(n) - before; };
-  // The first refresh whose deadline is at or after now + render, then later than the previous target.
-  std::int64_t n = panel_.refresh_at_or_after(now + render + before);
+  // The display latches (and the compositor warps) before the application acts at equal times, so a frame
+  // makes deadline(n) only when it is done strictly before it: the first refresh whose deadline is after
+  // now + render, and later than the previous target.
+  const TimePoint done = now + render;
+  std::int64_t n = panel_.refresh_at_or_after(done + before);
   n = std::max(n, last_target_ + 1);
-  while (deadline(n) < now + render) ++n;
-  while (n - 1 > last_target_ && deadline(n - 1) >= now + render) --n;
+  while (deadline(n) <= done) ++n;
+  while (n - 1 > last_target_ && deadline(n - 1) > done) --n;
   last_target_ = n;
 
   FrameTiming t;
   t.target_refresh = n;
   t.deadline = deadline(n);
-  t.wake = std::max(now, t.deadline - render);
+  t.wake = std::max(now, t.deadline - render - Duration::ns(1));  // done 1 ns before the deadline
   t.display_refresh = n;
   if (config_.compositor) {
     const TimePoint warp_done =

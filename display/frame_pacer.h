@@ -5,8 +5,11 @@
 // first measurement: the whole period less the deadline margins), and the compositor time likewise. It
 // targets the earliest refresh n after the previous target whose deadline (vblank n minus
 // `deadline_before_vblank`, the compositor margin when a compositor warps, minus a safety margin) the frame
-// can still make if started now; it wakes the application at the deadline minus the render estimate (not
-// before now), so the frame is rendered as late as is safe. The predicted display time is the photon time
+// can still make if started now. A frame makes its deadline only when it is done strictly before it: at
+// equal times the display latches and the compositor warps before the application presents (sim/phases.h),
+// so a frame done exactly at a vblank (safety 0, no compositor) or at a warp's start misses it. The pacer
+// wakes the application at the deadline minus the render estimate minus 1 ns (not before now), so the
+// frame is rendered as late as is safe. The predicted display time is the photon time
 // (panel.h) of the panel's middle line on the refresh that will show the frame: n, or, with a compositor, the
 // refresh after the warp's estimated end. Ignores: the runtime's own scheduling noise, any refinement of the
 // prediction after the wait returns, and frames already queued for presentation (it assumes the queue is
@@ -33,8 +36,8 @@ struct FrameTiming {
   std::int64_t target_refresh = 0;   // the refresh whose deadline the frame aims at
   std::int64_t display_refresh = 0;  // the refresh predicted to show it
   TimePoint wake;                    // when the application should start the frame
-  TimePoint deadline;
-  TimePoint predicted_display;  // photon time of the middle line of display_refresh
+  TimePoint deadline;                // the frame must be done before it (strictly)
+  TimePoint predicted_display;       // photon time of the middle line of display_refresh
 };
 
 class FramePacer {

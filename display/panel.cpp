@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sim/core/int128.h"
 #include "sim/core/rational.h"
 
 namespace mtp::display {
@@ -34,11 +35,15 @@ const char* to_string(Eye e) {
   return "?";
 }
 
+Duration shortest_period(double refresh_hz) {
+  const Rational period = Rational::period_of_hz(refresh_hz);
+  return Duration::ns(period.num / period.den);  // floor: the shorter of the two tick differences
+}
+
 void validate(const PanelConfig& c) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("mtpsim: display panel: " + what); };
   if (!(c.refresh_hz >= 1e-6 && c.refresh_hz <= 1e9)) fail("refresh_hz must be in [1e-6, 1e9]");
-  const Rational period = Rational::period_of_hz(c.refresh_hz);
-  const Duration shortest = Duration::ns(period.num / period.den);  // floor: the shortest refresh
+  const Duration shortest = shortest_period(c.refresh_hz);
   if (c.rows <= 0 || c.columns <= 0) fail("rows and columns must be positive");
   if (c.vblank < Duration::zero() || c.active < Duration::zero() || c.pixel_switch < Duration::zero() ||
       c.persistence < Duration::zero())
@@ -75,9 +80,10 @@ Duration Panel::active(std::int64_t refresh) const {
 }
 
 TimePoint Panel::line_scan_time(std::int64_t refresh, int line) const {
-  // Line l is read during [l, l+1)·active/lines; its scan time is the middle of that slot.
-  const std::int64_t num = active(refresh).count_ns() * (2 * std::int64_t{line} + 1);
-  return scanout_start(refresh) + Duration::ns(num / (2 * std::int64_t{lines_}));
+  // Line l is read during [l, l+1)·active/lines; its scan time is the middle of that slot. The product
+  // needs 128 bits (a 1e-6 Hz panel's active scanout is 1e15 ns; lines go up to 2^31).
+  const int128 num = int128{active(refresh).count_ns()} * (2 * int128{line} + 1);
+  return scanout_start(refresh) + Duration::ns(static_cast<std::int64_t>(num / (2 * int128{lines_})));
 }
 
 int Panel::first_line_scanned_after(std::int64_t refresh, TimePoint t) const {

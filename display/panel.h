@@ -24,7 +24,8 @@
 //   hold:            photon = write + (switch + hold) / 2, hold = the time until the line's next write
 //   low persistence: photon = write + switch + persistence / 2
 // All times are integer nanoseconds, computed in closed form from the refresh index (halves truncate
-// toward the earlier nanosecond), so they are exact for any refresh of a 24 h run.
+// toward the earlier nanosecond; products of durations and line numbers in 128 bits), so they are exact
+// for any refresh of a 24 h run and for any rate and line count the config allows.
 // Ignores: overdrive, the colour-dependence of switching, black-frame insertion beyond one window per
 // refresh, the panel's spatial layout beyond line order, and variable refresh rate.
 // Follows model notes §7.4 (scanout, vblank, global scanout, pixel switching).
@@ -59,6 +60,11 @@ struct PanelConfig {
   Duration pixel_switch = Duration::us(100);  // pixel switching (response) time; 0.1 ms OLED-like
   Duration persistence = Duration::zero();    // illumination window per refresh; 0: full-period hold
 };
+
+// The shortest refresh period at refresh_hz (refresh_hz taken exactly to 1 µHz, see rational.h): periods
+// are differences of ticks round(n·period), so they are floor(period) or one nanosecond longer. Every
+// config check against "the refresh period" uses it.
+Duration shortest_period(double refresh_hz);
 
 // Throws std::invalid_argument naming the field when a config is out of range (sizes not positive,
 // vblank + active or switch + persistence longer than the shortest refresh period, ...).

@@ -36,6 +36,7 @@ PresentationStats presentation_stats(const std::vector<ScreenRefresh>& refreshes
   for (std::size_t i = 0; i < shown.size(); ++i)
     if (shown[i] > 0) last_shown = i + 1;
   double sum = 0, sum2 = 0;
+  std::int64_t judged = 0;  // shown frames whose time on screen is complete (all but the last shown)
   int previous = -1;
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const int n = shown[i];
@@ -44,14 +45,16 @@ PresentationStats presentation_stats(const std::vector<ScreenRefresh>& refreshes
       continue;
     }
     ++s.frames_shown;
+    if (i + 1 == last_shown) continue;  // still on screen when the run ended: its count is cut off
+    ++judged;
     sum += n;
     sum2 += static_cast<double>(n) * n;
     s.display_periods_max = std::max(s.display_periods_max, n);
     if (previous >= 0 && n != previous) ++s.cadence_changes;
     previous = n;
   }
-  if (s.frames_shown > 0) {
-    const double k = static_cast<double>(s.frames_shown);
+  if (judged > 0) {
+    const double k = static_cast<double>(judged);
     s.display_periods_mean = sum / k;
     s.display_periods_stddev =
         std::sqrt(std::max(0.0, sum2 / k - s.display_periods_mean * s.display_periods_mean));

@@ -6,8 +6,10 @@
 // shown (frames still queued when the run ends are pending, not dropped). Judder is the
 // irregularity of how long each shown frame stayed on screen, in refresh periods: its standard
 // deviation, its maximum, and how often it changes from one shown frame to the next (a 1.5-period
-// render time shows frames for 1, 2, 1, 2, ... periods: a cadence change per frame). Ignores: perceptual
-// weighting of judder (the counts are what a frame-timing tool reports).
+// render time shows frames for 1, 2, 1, 2, ... periods: a cadence change per frame). The last shown frame
+// is left out of the judder statistics (display_periods_*, cadence_changes): the end of the run cuts its
+// time on screen short, which would add a spurious cadence change; it still counts in frames_shown.
+// Ignores: perceptual weighting of judder (the counts are what a frame-timing tool reports).
 #pragma once
 
 #include <cstdint>
@@ -25,8 +27,9 @@ struct PresentationStats {
   std::int64_t tear_lines = 0;      // tears in all (a refresh can tear more than once)
   std::int64_t frames_presented = 0;
   std::int64_t frames_shown = 0;
-  std::int64_t frames_dropped = 0;    // never shown, though a later frame was
-  std::int64_t frames_pending = 0;    // never shown, presented after the last frame that was (end of run)
+  std::int64_t frames_dropped = 0;  // never shown, though a later frame was
+  std::int64_t frames_pending = 0;  // never shown, presented after the last frame that was (end of run)
+  // Judder, over every shown frame but the last (whose time on screen the end of the run cuts off):
   double display_periods_mean = 0;    // refreshes each shown frame appeared in
   double display_periods_stddev = 0;  // judder
   int display_periods_max = 0;

@@ -3,18 +3,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/core/rational.h"
-
 namespace mtp::sim {
 
 namespace {
 using config::Range;
-
-// The shortest refresh period of the rate (periods are tick differences of a rational period).
-Duration shortest_period(double refresh_hz) {
-  const Rational p = Rational::period_of_hz(refresh_hz);
-  return Duration::ns(p.num / p.den);
-}
 
 std::string ms(Duration d) {
   return to_string(d);
@@ -24,7 +16,7 @@ std::string ms(Duration d) {
 display::PanelConfig read_panel_config(const config::Table& d) {
   display::PanelConfig c;
   c.refresh_hz = d.get_double("refresh_hz", 90.0, Range::closed(1.0, 10000.0));
-  const Duration period = shortest_period(c.refresh_hz);
+  const Duration period = display::shortest_period(c.refresh_hz);
   c.vblank = d.get_ms("vblank_ms", 1.0, Range::non_negative());
   if (c.vblank >= period)
     d.fail("vblank_ms", "the vblank (" + ms(c.vblank) + ") must be shorter than the refresh period (" +
@@ -65,7 +57,7 @@ display::PanelConfig read_panel_config(const config::Table& d) {
 
 void read_presentation_config(const config::Table& root, const display::PanelConfig& panel,
                               LoopConfig& loop) {
-  const Duration period = shortest_period(panel.refresh_hz);
+  const Duration period = display::shortest_period(panel.refresh_hz);
   const double period_ms = period.millis();
   const int lines = panel.order == display::ScanoutOrder::left_to_right ? panel.columns : panel.rows;
 
@@ -113,9 +105,13 @@ nlohmann::json to_json(const PresentationReport& r) {
                         {"display_periods_stddev", s.display_periods_stddev},
                         {"display_periods_max", s.display_periods_max},
                         {"cadence_changes", s.cadence_changes}}}};
-  if (r.arrangement == "compositor") j["compositor"] = {{"warps", r.warps}, {"late_warps", r.late_warps}};
+  if (r.arrangement == "compositor")
+    j["compositor"] = {{"warps", r.warps}, {"late_warps", r.late_warps}, {"lost_warps", r.lost_warps}};
   if (r.arrangement == "beam_racing")
-    j["beam_racing"] = {{"slices", r.slices}, {"late_slices", r.late_slices}, {"stale_lines", r.stale_lines}};
+    j["beam_racing"] = {{"slices", r.slices},
+                        {"late_slices", r.late_slices},
+                        {"dropped_slices", r.dropped_slices},
+                        {"stale_lines", r.stale_lines}};
   if (r.paced_frames_shown > 0)
     j["pacer"] = {{"frames_shown", r.paced_frames_shown},
                   {"prediction_error_ms_mean", r.prediction_error_ms_mean},

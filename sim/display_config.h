@@ -29,7 +29,9 @@
 //   enabled          bool    false
 //   slices           integer 4        horizontal slices per refresh, in [1, lines]; each renders for
 //                                     [app] render_time_ms / slices
-//   lead_ms          number  2.0      a slice starts this long before the beam reaches it, ms, in (0, period)
+//   lead_ms          number  2.0      a slice starts this long before it is due (1 ns before the beam reads
+//                                     its first line), ms, in (0, period); a refresh whose scanout ends
+//                                     while the GPU is still busy is dropped
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "display/front_buffer.h"
 #include "sim/core/event_queue.h"
 #include "sim/phases.h"
 
@@ -150,7 +151,10 @@ struct Composited {
     const TimePoint done = q.now() + cfg.compositor.warp_time;
     q.schedule(done, phase::compositor, [this, id, n] {
       const std::optional<int> image = pres.acquire(q.now());
-      if (!image) return;  // every compositor image is busy: this warp is lost
+      if (!image) {  // every compositor image is queued or on screen: this warp is lost
+        ++out.presentation.lost_warps;
+        return;
+      }
       pres.present(q.now(), *image, id);
       app.pacer.report_compositor(cfg.compositor.warp_time);
       ++out.presentation.warps;
@@ -179,14 +183,15 @@ void run_beam_racing(const Panel& panel, const LoopConfig& cfg, const tracking::
                      LoopResult& out) {
   const int slices = cfg.beam.slices;
   const std::vector<Duration> times(static_cast<std::size_t>(slices), cfg.render_time / slices);
+  display::FrontBuffer buffer(panel, slices);
   TimePoint gpu_free = TimePoint::min();
   for (std::int64_t n = 0; panel.vblank_start(n) < cfg.end; ++n) {
+    // No runs: the GPU was still busy with earlier refreshes when this one's scanout ended (dropped).
     const std::vector<display::SliceRun> runs = display::race_refresh(panel, n, cfg.beam, times, gpu_free);
-    gpu_free = runs.back().done;
     RefreshRecord rr;
     rr.refresh = n;
     rr.vblank = panel.vblank_start(n);
-    const RefreshRecord* prev = out.refreshes.empty() ? nullptr : &out.refreshes.back();
+    rr.dropped = runs.empty();
     for (const display::SliceRun& s : runs) {
       FrameRecord f;
       f.frame_id = static_cast<std::int64_t>(out.frames.size());
@@ -196,31 +201,27 @@ void run_beam_racing(const Panel& panel, const LoopConfig& cfg, const tracking::
       f.target_refresh = n;
       f.slice = s.slice;
       out.frames.push_back(f);
-      // Lines read before a late slice was done still show the previous refresh.
-      if (s.first_fresh_line > s.line_begin) {
-        if (!prev) {
-          rr.bands.push_back({s.line_begin, s.first_fresh_line, -1, Pose{}, TimePoint{}, false, true});
-        } else {
-          for (const ShownBand& b : prev->bands) {
-            const int lo = std::max(b.line_begin, s.line_begin),
-                      hi = std::min(b.line_end, s.first_fresh_line);
-            if (lo >= hi) continue;
-            ShownBand c = b;
-            c.line_begin = lo;
-            c.line_end = hi;
-            c.stale = true;
-            rr.bands.push_back(c);
-          }
-        }
-      }
-      if (s.first_fresh_line < s.line_end)
-        rr.bands.push_back(
-            {s.first_fresh_line, s.line_end, f.frame_id, f.render_pose, s.start, false, false});
-      out.presentation.stale_lines += s.first_fresh_line - s.line_begin;
+      buffer.write(s.slice, f.frame_id, s.done);
+      gpu_free = s.done;
     }
+    // Each line shows the newest slice write done before the beam read it; lines showing anything but
+    // this refresh's own slice (an earlier refresh's, or nothing yet) are stale.
+    for (const display::ScreenBand& b : buffer.scan(n)) {
+      ShownBand band{b.line_begin, b.line_end, b.frame_id, Pose{}, TimePoint{}, false, true};
+      if (b.frame_id >= 0) {
+        const FrameRecord& f = out.frames[static_cast<std::size_t>(b.frame_id)];
+        band.pose = f.render_pose;
+        band.pose_time = f.pose_sample;
+        band.stale = f.target_refresh != n;
+      }
+      if (band.stale) out.presentation.stale_lines += band.line_end - band.line_begin;
+      rr.bands.push_back(band);
+    }
+    buffer.forget_before(panel.scanout_start(n + 1));
     rr.late_slices = display::late_slices(runs);
-    out.presentation.slices += slices;
+    out.presentation.slices += static_cast<std::int64_t>(runs.size());
     out.presentation.late_slices += rr.late_slices;
+    if (rr.dropped) out.presentation.dropped_slices += slices;
     out.refreshes.push_back(std::move(rr));
   }
 }

@@ -12,7 +12,11 @@
 //                then presents to the panel through the presenter (display/compositor_timing.h).
 //   beam racing  front-buffer rendering: every refresh is rendered in slices just ahead of the beam, each
 //                for the pose at its start, for render_time / slices each (display/beam_racing.h); each
-//                slice is one FrameRecord; a late slice leaves its first lines showing the previous refresh.
+//                slice is one FrameRecord. Every line shows the newest write to its slice done before the
+//                beam read it (display/front_buffer.h): a late slice leaves its first lines showing what
+//                the buffer held, the same slice of the newest earlier refresh done by then. A refresh
+//                whose scanout ends while the GPU is still busy is dropped (no slice rendered, every line
+//                stale), which keeps a GPU slower than the panel from falling ever further behind.
 // Output: what each application frame (or slice) did, and for every refresh which frame (and which pose
 // and pose time) each band of lines shows. Metrics (MTP error against ground truth at the photon time
 // of each line) are computed from these records in experiment.cpp.
@@ -73,7 +77,7 @@ struct ShownBand {
   Pose pose;                   // the orientation the shown pixels were rendered (or warped) for
   TimePoint pose_time;         // when that pose was sampled
   bool warped = false;         // the pose is a compositor warp's, not the frame's render pose
-  bool stale = false;          // beam racing: a late slice left these lines showing the previous refresh
+  bool stale = false;          // beam racing: these lines show an earlier refresh's slice (or nothing)
 };
 
 // One refresh of the panel.
@@ -84,6 +88,7 @@ struct RefreshRecord {
   bool repeat = false;           // every line shows the frame the previous refresh ended with
   std::vector<int> tear_lines;   // vsync off: lines where a swap during the scanout started a new band
   int late_slices = 0;           // beam racing
+  bool dropped = false;          // beam racing: the GPU was busy past the scanout's end; no slice rendered
 };
 
 // How the presentation went, over every refresh of the run (warm-up included).
@@ -92,7 +97,10 @@ struct PresentationReport {
   std::string present_mode;
   display::PresentationStats stats;        // repeated/dropped frames, tears, judder (frames: app frames)
   std::int64_t warps = 0, late_warps = 0;  // compositor outputs; those done at or after their vblank
-  std::int64_t slices = 0, late_slices = 0, stale_lines = 0;  // beam racing
+  std::int64_t lost_warps = 0;             // compositor warps done when no swapchain image was free
+  // Beam racing: slices rendered, those late, slices of dropped refreshes (not rendered), and lines that
+  // showed an earlier refresh's slice (or nothing), over all refreshes.
+  std::int64_t slices = 0, late_slices = 0, dropped_slices = 0, stale_lines = 0;
   // Pacer: paced frames whose middle line was shown, and the error of their predicted display time (the
   // photon time of the middle line on the first refresh whose middle line shows the frame, minus it).
   std::int64_t paced_frames_shown = 0;

@@ -2,6 +2,7 @@
 // 24 h into a run; the photon time as the centre of the emitted light; persistence and smear.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 
@@ -211,4 +212,33 @@ TEST_CASE("A panel config out of range is refused with the field named", "[displ
     c.rows = 0;
     CHECK_THROWS_AS(Panel(c), std::invalid_argument);
   }
+}
+
+TEST_CASE("The shortest refresh period is the shorter of the two tick differences", "[display]") {
+  CHECK(shortest_period(100.0) == 10_ms);
+  CHECK(shortest_period(90.0) == 11'111'111_ns);  // 1e9 / 90 = 11 111 111.1 ns
+  CHECK(shortest_period(1e-6) == Duration::ns(1'000'000'000'000'000));
+  PanelConfig c;
+  c.refresh_hz = GENERATE(90.0, 120.0, 72.0, 144.0);
+  const Panel p(c);
+  Duration shortest = p.period(0);
+  for (std::int64_t n = 0; n < 1000; ++n) shortest = std::min(shortest, p.period(n));
+  CHECK(shortest_period(c.refresh_hz) == shortest);
+}
+
+TEST_CASE("Scan times of a very slow panel with very many lines are exact", "[display]") {
+  // 1e-6 Hz: a 1e15 ns period; 1 ms vblank; 1e9 rows. active·(2l+1) reaches 2e24, past 64 bits.
+  PanelConfig c;
+  c.refresh_hz = 1e-6;
+  c.vblank = 1_ms;
+  c.rows = 1'000'000'000;
+  const Panel p(c);
+  const std::int64_t active = 1'000'000'000'000'000 - 1'000'000;
+  REQUIRE(p.active(0).count_ns() == active);
+  // The last line's slot centre: 1 ms + active·(2e9 - 1) / 2e9 = 1e15 - 499 999.9995 ns, truncated.
+  CHECK(p.line_scan_time(0, 999'999'999).ns_since_origin() == 999'999'999'500'000);
+  // Line 5e8: 1 ms + active·(1e9 + 1) / 2e9 = 1 ms + active / 2 + active / 2e9.
+  CHECK(p.line_scan_time(0, 500'000'000).ns_since_origin() == 1'000'000 + active / 2 + 499'999);
+  CHECK(p.first_line_scanned_after(0, p.line_scan_time(0, 999'999'999)) == 1'000'000'000);
+  CHECK(p.first_line_scanned_after(0, p.line_scan_time(0, 123'456'789) - 1_ns) == 123'456'789);
 }

@@ -119,15 +119,17 @@ TEST_CASE("Rendering 1.5 periods: triple buffering renders back to back and judd
     latch.push_back(panel.clock().index_after(TimePoint::origin() + r * static_cast<std::int64_t>(i + 1)));
     if (latch.back() < refreshes) CHECK(p.frames()[i].first_refresh == latch.back());
   }
+  // Frame i is on screen from latch[i] to latch[i+1]; the last one shown, cut off by the end of the run,
+  // is left out of the judder statistics.
   std::int64_t shown = 0, cadence_changes = 0;
   int previous = -1, longest = 0;
   for (std::size_t i = 0; i < latch.size() && latch[i] < refreshes; ++i) {
-    const int periods =
-        static_cast<int>(std::min(i + 1 < latch.size() ? latch[i + 1] : refreshes, refreshes) - latch[i]);
+    ++shown;
+    if (i + 1 >= latch.size() || latch[i + 1] >= refreshes) continue;
+    const int periods = static_cast<int>(latch[i + 1] - latch[i]);
     if (previous >= 0 && periods != previous) ++cadence_changes;
     previous = periods;
     longest = std::max(longest, periods);
-    ++shown;
   }
   const PresentationStats s = presentation_stats(p);
   CHECK(s.frames_shown == shown);
@@ -139,6 +141,26 @@ TEST_CASE("Rendering 1.5 periods: triple buffering renders back to back and judd
   CHECK(cadence_changes > shown / 2);  // 2, 1, 2, 1, ...
   CHECK_THAT(s.display_periods_mean, WithinAbs(1.5, 0.02));
   CHECK_THAT(s.display_periods_stddev, WithinAbs(0.5, 0.02));
+}
+
+TEST_CASE("Judder leaves out the last shown frame, whose time on screen the end of the run cuts off",
+          "[display]") {
+  // Every frame is shown for exactly 2 periods; the run ends one refresh into the last frame's two.
+  std::vector<ScreenRefresh> refreshes;
+  const std::int64_t frames = GENERATE(1, 2, 5);
+  for (std::int64_t n = 0; n < 2 * frames - 1; ++n)
+    refreshes.push_back({n, {{0, 100, n / 2}}, {}, n % 2 == 0});
+  std::vector<std::int64_t> presented;
+  for (std::int64_t k = 0; k < frames + 1; ++k) presented.push_back(k);  // the last one never shown: pending
+  const PresentationStats s = presentation_stats(refreshes, presented);
+  CHECK(s.frames_shown == frames);
+  CHECK(s.frames_pending == 1);
+  CHECK(s.frames_dropped == 0);
+  CHECK(s.repeated_refreshes == frames - 1);
+  CHECK(s.cadence_changes == 0);  // 2, 2, ..., 2 (not ..., 2, 1)
+  CHECK(s.display_periods_max == (frames > 1 ? 2 : 0));
+  CHECK(s.display_periods_mean == (frames > 1 ? 2.0 : 0.0));
+  CHECK(s.display_periods_stddev == 0.0);
 }
 
 TEST_CASE("Acquire blocks under double buffering until a vblank releases the image on screen", "[display]") {

@@ -110,5 +110,23 @@ TEST_CASE("The presentation report is written as JSON with its arrangement's cou
   const nlohmann::json j = to_json(r);
   CHECK(j.at("frames_dropped") == 3);
   CHECK(j.at("beam_racing").at("late_slices") == 7);
+  CHECK(j.at("beam_racing").at("dropped_slices") == 0);
   CHECK_FALSE(j.contains("compositor"));
+  PresentationReport c;
+  c.arrangement = "compositor";
+  c.warps = 90;
+  c.lost_warps = 2;
+  const nlohmann::json k = to_json(c);
+  CHECK(k.at("compositor").at("warps") == 90);
+  CHECK(k.at("compositor").at("lost_warps") == 2);
+  CHECK_FALSE(k.contains("beam_racing"));
+}
+
+TEST_CASE("Display checks against the refresh period use the panel's shortest period", "[sim]") {
+  // 90 Hz: periods of 11 111 111 and 11 111 112 ns; a vblank of the shorter is refused, 1 ns less is not.
+  REQUIRE(display::shortest_period(90.0) == 11'111'111_ns);
+  CHECK_THAT(error_of("[display]\nvblank_ms = 11.111111\n"), Contains("display.vblank_ms"));
+  CHECK(error_of("[display]\nvblank_ms = 11.11111\npixel_switch_ms = 0\n") == "no error");
+  CHECK_THAT(error_of("[display]\n[pacer]\nsafety_ms = 11.111111\n"), Contains("pacer.safety_ms"));
+  CHECK(error_of("[display]\n[pacer]\nsafety_ms = 11.11111\n") == "no error");
 }

@@ -1,9 +1,11 @@
 // The frame loop's arrangements against closed forms: vsync-off tearing bands, the late warp's pose
-// time, beam racing's late slices and fresh poses, and the pacer's predicted display time.
+// time, beam racing's late slices, fresh poses, stale lines and dropped refreshes, and the pacer's
+// predicted display time (with and without a safety margin).
 #include <catch2/catch.hpp>
 
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #include "sim/vwg_loop.h"
 #include "tracking/synthetic_motion.h"
@@ -96,6 +98,15 @@ TEST_CASE("A late warp shows each refresh with the pose sampled its margin befor
       CHECK(r.frames[static_cast<std::size_t>(b.frame_id + 1)].render_done >= b.pose_time);
   }
   CHECK(r.presentation.late_warps == (late ? r.presentation.warps : 0));
+  // Every warp that found a finished frame (the first is done at 8 ms; a warp at that instant runs first)
+  // and was done by the end was presented or counted lost; with one present per refresh none is lost.
+  std::int64_t expected_warps = 0;
+  for (std::int64_t n = 0; panel.vblank_start(n) - cfg.compositor.margin < cfg.end; ++n) {
+    const TimePoint start = panel.vblank_start(n) - cfg.compositor.margin;
+    if (start > TimePoint::origin() + 8_ms && start + cfg.compositor.warp_time <= cfg.end) ++expected_warps;
+  }
+  CHECK(r.presentation.warps + r.presentation.lost_warps == expected_warps);
+  CHECK(r.presentation.lost_warps == 0);
 }
 
 TEST_CASE("Beam racing slices slower than the beam are late from the closed-form slice on", "[sim]") {
@@ -109,8 +120,15 @@ TEST_CASE("Beam racing slices slower than the beam are late from the closed-form
   const LoopResult r = run_vwg_loop(panel, cfg, turn);
   check_bands_cover(r, 800);
   REQUIRE(r.refreshes.size() == 20);
-  CHECK(r.refreshes[0].late_slices == 5);
-  CHECK(r.presentation.slices == 160);
+  // Slice k of refresh 0 is done at due_0 - 3 ms + 1.5 ms (k + 1), due at due_0 + k ms: late for k > 3.
+  CHECK(r.refreshes[0].late_slices == 4);
+  // 12 ms of slices per 10 ms refresh: refresh 1 starts 2 ms behind (at vblank + 1.005 ms), each further
+  // one 2 ms more, until refresh 5 is done 1.005 ms after vblank 7, past refresh 6's scanout end: refresh 6
+  // is dropped, and the cycle repeats every 6 refreshes. Every slice after refresh 0 is late.
+  for (const RefreshRecord& rr : r.refreshes) CHECK(rr.dropped == (rr.refresh > 0 && rr.refresh % 6 == 0));
+  CHECK(r.presentation.dropped_slices == 3 * 8);
+  CHECK(r.presentation.slices == 160 - 3 * 8);
+  CHECK(r.presentation.late_slices == 4 + 8 * (19 - 3));
   // Fresh lines show their slice, rendered for the pose at the slice's start.
   for (const RefreshRecord& rr : r.refreshes) {
     for (const ShownBand& b : rr.bands) {
@@ -122,7 +140,6 @@ TEST_CASE("Beam racing slices slower than the beam are late from the closed-form
       CHECK(b.line_end == 100 * (f.slice + 1));
     }
   }
-  CHECK(r.presentation.late_slices >= 5 * 20 - 5);  // back-to-back slices may push later refreshes further
   CHECK(r.presentation.stale_lines > 0);
 }
 
@@ -136,20 +153,135 @@ TEST_CASE("Beam racing with a fast GPU renders every slice for a pose taken lead
   cfg.end = TimePoint::origin() + 100_ms;
   const LoopResult r = run_vwg_loop(panel, cfg, turn);
   CHECK(r.presentation.late_slices == 0);
+  CHECK(r.presentation.stale_lines == 0);
   for (const RefreshRecord& rr : r.refreshes) {
     REQUIRE(rr.bands.size() == 8);
+    // Due 1 ns before the beam reads the slice's first line; started the lead before that.
     for (int k = 0; k < 8; ++k)
-      CHECK(rr.bands[k].pose_time == panel.line_scan_time(rr.refresh, 100 * k) - 1_ms);
+      CHECK(rr.bands[k].pose_time == panel.line_scan_time(rr.refresh, 100 * k) - 1_ms - 1_ns);
   }
 }
 
+TEST_CASE("Beam racing with the default slices, lead and render time shows each refresh's own slices",
+          "[sim]") {
+  // 4 slices of 2 ms with a 2 ms lead: each is done exactly when due, 1 ns before the beam reads its first
+  // line (line 600 is slice 2's), so every line of every refresh, from the first, shows its own slice.
+  const display::Panel panel{display::PanelConfig{}};
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 1200);
+  REQUIRE(r.refreshes.size() == 90);
+  CHECK(r.presentation.late_slices == 0);
+  CHECK(r.presentation.stale_lines == 0);
+  CHECK(r.presentation.dropped_slices == 0);
+  for (const RefreshRecord& rr : r.refreshes) {
+    REQUIRE(rr.bands.size() == 4);
+    const ShownBand& mid = rr.bands[2];
+    CHECK(mid.line_begin == 600);
+    REQUIRE(mid.frame_id >= 0);
+    CHECK_FALSE(mid.stale);
+    const FrameRecord& f = r.frames[static_cast<std::size_t>(mid.frame_id)];
+    CHECK(f.target_refresh == rr.refresh);
+    CHECK(f.slice == 2);
+    CHECK(f.render_done == panel.line_scan_time(rr.refresh, 600) - 1_ns);
+  }
+}
+
+TEST_CASE("Every beam-raced line shows the newest write to its slice done before the beam read it", "[sim]") {
+  // The truth from the frame records alone: the slice frame (of this or an earlier refresh) with the
+  // latest done time strictly before the line's scan time; a stale line shows an earlier refresh's.
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.beam = {8, 3_ms};
+  cfg.render_time = GENERATE(8_ms, 12_ms, 16_ms, 25_ms);
+  cfg.end = TimePoint::origin() + 300_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 800);
+  std::vector<std::vector<const FrameRecord*>> by_slice(8);
+  for (const FrameRecord& f : r.frames) by_slice[static_cast<std::size_t>(f.slice)].push_back(&f);
+  std::int64_t mismatches = 0, stale = 0, stale_flags_wrong = 0, stale_from_older = 0;
+  for (const RefreshRecord& rr : r.refreshes) {
+    for (const ShownBand& b : rr.bands) {
+      for (int l = b.line_begin; l < b.line_end; ++l) {
+        const TimePoint read = panel.line_scan_time(rr.refresh, l);
+        const FrameRecord* truth = nullptr;
+        for (const FrameRecord* f : by_slice[static_cast<std::size_t>(l / 100)])
+          if (f->target_refresh <= rr.refresh && f->render_done < read) truth = f;
+        const std::int64_t id = truth ? truth->frame_id : -1;
+        const bool is_stale = !truth || truth->target_refresh != rr.refresh;
+        if (b.frame_id != id) ++mismatches;
+        if (b.stale != is_stale) ++stale_flags_wrong;
+        if (is_stale) ++stale;
+        if (truth && is_stale && truth->target_refresh < rr.refresh - 1) ++stale_from_older;
+      }
+      if (b.frame_id >= 0) {
+        CHECK(b.pose_time == r.frames[static_cast<std::size_t>(b.frame_id)].start);
+        CHECK(b.pose.orientation == turn.pose_at(b.pose_time).pose.orientation);
+      }
+    }
+  }
+  CAPTURE(cfg.render_time);
+  CHECK(mismatches == 0);
+  CHECK(stale_flags_wrong == 0);
+  CHECK(r.presentation.stale_lines == stale);
+  if (cfg.render_time == 8_ms) CHECK(stale == 0);
+  if (cfg.render_time > 8_ms) CHECK(stale > 0);
+  if (cfg.render_time == 25_ms) CHECK(stale_from_older > 0);  // dropped refreshes show older slices
+}
+
+TEST_CASE("Beam racing on a GPU slower than the panel drops refreshes instead of falling behind", "[sim]") {
+  // 25 ms of slices per 10 ms refresh: the GPU renders back to back from slice 0 of refresh 0 (at vblank
+  // 0 - 0.995 ms - 1 ns), each refresh's 8 slices in 25 ms; a refresh whose scanout is over before the GPU
+  // is free is dropped. Of the 25 ms stretches, the 41 starting before the last scanout's end (1 s) race
+  // the first refresh whose scanout is still on.
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.beam = {8, 3_ms};
+  cfg.render_time = 25_ms;
+  cfg.end = TimePoint::origin() + 1_s;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  REQUIRE(r.refreshes.size() == 100);
+  REQUIRE(r.frames.size() == 41 * 8);
+  const TimePoint t0 = panel.line_scan_time(0, 0) - 1_ns - 3_ms;
+  std::vector<int> slices_of(100, 0);
+  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+    const FrameRecord& f = r.frames[i];
+    CHECK(f.start == t0 + 3125_us * static_cast<std::int64_t>(i));  // never idle
+    // The lag is bounded: a refresh is raced only if the GPU is free before its scanout ends.
+    CHECK(f.render_done < panel.scanout_end(f.target_refresh) + cfg.render_time);
+    if (f.slice == 0) CHECK(f.start < panel.scanout_end(f.target_refresh));
+    ++slices_of[static_cast<std::size_t>(f.target_refresh)];
+  }
+  std::int64_t dropped = 0;
+  for (const RefreshRecord& rr : r.refreshes) {
+    const int k = slices_of[static_cast<std::size_t>(rr.refresh)];
+    CHECK(k == (rr.dropped ? 0 : 8));
+    if (rr.dropped) ++dropped;
+    // The stretch starting at t0 + 25 ms j races the first refresh after the previous whose vblank
+    // n + 1 is after it; the refresh before is dropped whenever the GPU was still busy at its end.
+  }
+  CHECK(dropped == 100 - 41);
+  CHECK(r.presentation.dropped_slices == 8 * dropped);
+  CHECK(r.presentation.slices == 8 * 41);
+  CHECK(r.presentation.slices + r.presentation.dropped_slices == 8 * 100);
+}
+
 TEST_CASE("The pacer starts frames just in time and predicts their display time exactly", "[sim]") {
+  // Without a safety margin too: a frame done exactly at the vblank would miss it (the display latches
+  // first), so the pacer has it done 1 ns before.
   const display::Panel panel(panel_90hz());
   const tracking::ConstantTurn turn(100.0);
   LoopConfig cfg;
   cfg.render_time = 4_ms;
   cfg.pacer.enabled = true;
-  cfg.pacer.safety = 500_us;
+  cfg.pacer.safety = GENERATE(500_us, Duration::zero());
   cfg.end = TimePoint::origin() + 1_s;
   const LoopResult r = run_vwg_loop(panel, cfg, turn);
   REQUIRE(r.frames.size() > 80);
@@ -157,9 +289,11 @@ TEST_CASE("The pacer starts frames just in time and predicts their display time 
     const FrameRecord& f = r.frames[i];
     REQUIRE(f.first_refresh >= 0);
     CHECK(f.first_refresh == f.target_refresh);
-    CHECK(f.start == panel.vblank_start(f.first_refresh) - 4500_us);  // deadline minus the render estimate
+    // The deadline minus the render estimate, minus 1 ns.
+    CHECK(f.start == panel.vblank_start(f.first_refresh) - cfg.pacer.safety - 4_ms - 1_ns);
     CHECK(f.predicted_display == panel.photon_time(f.first_refresh, 600));
   }
+  CHECK(r.presentation.paced_frames_shown > 80);
   CHECK(r.presentation.prediction_error_ms_max_abs < 1e-12);
   CHECK(r.presentation.stats.repeated_refreshes <= 2);
 }
@@ -194,6 +328,7 @@ TEST_CASE("A paced app behind a compositor is shown when the pacer predicted", "
   cfg.compositor.margin = 2_ms;
   cfg.compositor.warp_time = 1_ms;
   cfg.pacer.enabled = true;
+  cfg.pacer.safety = GENERATE(500_us, Duration::zero());  // at 0 a frame done at the warp's start misses it
   cfg.end = TimePoint::origin() + 1_s;
   const LoopResult r = run_vwg_loop(panel, cfg, turn);
   std::size_t checked = 0;
@@ -201,12 +336,15 @@ TEST_CASE("A paced app behind a compositor is shown when the pacer predicted", "
     const FrameRecord& f = r.frames[i];
     REQUIRE(f.first_refresh >= 0);
     CHECK(f.first_refresh == f.target_refresh);
-    CHECK(f.render_done == panel.vblank_start(f.target_refresh) - 2_ms - 500_us);  // margin and safety
+    // Done 1 ns before the margin and the safety before the vblank.
+    CHECK(f.render_done == panel.vblank_start(f.target_refresh) - 2_ms - cfg.pacer.safety - 1_ns);
     CHECK(f.predicted_display == panel.photon_time(f.first_refresh, 600));
     ++checked;
   }
   CHECK(checked > 80);
   CHECK(r.presentation.late_warps == 0);
+  CHECK(r.presentation.lost_warps == 0);
+  CHECK(r.presentation.paced_frames_shown > 80);
   CHECK(r.presentation.prediction_error_ms_max_abs < 1e-12);
 }
 

@@ -72,6 +72,17 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   F f;
   f.layout = g.get_choice("layout", "delimited", {"delimited", "json"}) == "json" ? F::Layout::json
                                                                                   : F::Layout::delimited;
+  // A column name (header name, JSON key or "$N"), checked where the key names it.
+  auto column = [&](const char* key, std::string_view def, bool optional = false) {
+    std::string c = g.get_string(key, def);
+    if (optional && c.empty()) return c;
+    try {
+      tracking::check_column(c, f.layout);
+    } catch (const std::invalid_argument& e) {
+      g.fail(key, e.what());
+    }
+    return c;
+  };
   const std::string d = g.get_string("delimiter", ",");
   if (d == "whitespace") {
     f.delimiter = ' ';
@@ -86,7 +97,7 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   f.header = g.get_bool("header", true);
   f.comment = g.get_string("comment", "#");
   f.records_key = g.get_string("records_key", "");
-  f.time_column = g.get_string("time_column", "t");
+  f.time_column = column("time_column", "t");
   const std::string unit = g.get_choice("time_unit", "s", {"s", "ms", "us", "ns"});
   f.time_unit_ns = unit == "s" ? 1'000'000'000 : unit == "ms" ? 1'000'000 : unit == "us" ? 1'000 : 1;
   f.time_origin = g.get_choice("time_origin", "as_written", {"as_written", "first_sample"}) == "first_sample"
@@ -100,24 +111,23 @@ tracking::GenericFormat read_generic_format(const Table& m) {
     for (const char* k : {"qw_column", "qx_column", "qy_column", "qz_column"})
       if (g.has(k)) g.fail(k, "give either quat_order with quat_start_column, or the four q*_column keys");
     const bool w_first = g.get_choice("quat_order", "wxyz", {"wxyz", "xyzw"}) == "wxyz";
-    const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6));
+    const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6 - 3));  // to $1000000
     auto col = [&](std::int64_t k) { return "$" + std::to_string(start + k); };
     f.quat_columns = w_first ? std::array<std::string, 4>{col(0), col(1), col(2), col(3)}
                              : std::array<std::string, 4>{col(3), col(0), col(1), col(2)};
   } else if (f.rotation == F::Rotation::quaternion) {
-    f.quat_columns = {g.get_string("qw_column", "qw"), g.get_string("qx_column", "qx"),
-                      g.get_string("qy_column", "qy"), g.get_string("qz_column", "qz")};
+    f.quat_columns = {column("qw_column", "qw"), column("qx_column", "qx"), column("qy_column", "qy"),
+                      column("qz_column", "qz")};
   } else {
-    f.euler_columns = {g.get_string("rx_column", "rx"), g.get_string("ry_column", "ry"),
-                       g.get_string("rz_column", "rz")};
+    f.euler_columns = {column("rx_column", "rx"), column("ry_column", "ry"), column("rz_column", "rz")};
     f.euler_order = g.get_string("euler_order", "yxz");
     f.degrees = g.get_choice("angle_unit", "deg", {"deg", "rad"}) == "deg";
     f.wrapped = g.get_bool("wrapped", true);
     const auto s = g.get_doubles("euler_signs", {1, 1, 1}, 3, Range::closed(-1, 1));
     f.euler_signs = {s[0], s[1], s[2]};
   }
-  f.position_columns = {g.get_string("px_column", ""), g.get_string("py_column", ""),
-                        g.get_string("pz_column", "")};
+  f.position_columns = {column("px_column", "", true), column("py_column", "", true),
+                        column("pz_column", "", true)};
   f.position_scale = g.get_double("position_scale", 1.0, Range::positive());
   f.axes = read_axes(m);
   try {

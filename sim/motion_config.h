@@ -61,14 +61,15 @@
 //   header              bool    true             the first line names the columns
 //   comment             string  "#"              prefix of lines to skip; "" for none
 //   records_key         string  ""               json: key (dotted) of the array of records
-//   time_column         string  "t"              a header name, "$N" (1-based field), or a JSON key
+//   time_column         string  "t"              a header name, "$N" (1-based field, N <= 1e6), or a JSON key
 //   time_unit           string  "s"              s | ms | us | ns
-//   time_origin         string  "as_written"     as_written | first_sample (first sample at 0)
+//   time_origin         string  "as_written"     as_written | first_sample (first kept sample at 0)
 //   rotation            string  "quaternion"     quaternion | euler
 //   qw_column, qx_column, qy_column, qz_column   "qw" "qx" "qy" "qz": the quaternion's columns, in any
 //                                                file order (w first or last is just which column is w)
 //   quat_order          string  (none)           wxyz | xyzw: instead of the q*_column keys, four
-//   quat_start_column   int     2                consecutive fields from this one (1-based), in this order
+//   quat_start_column   int     2                consecutive fields from this one (1-based, <= 999997), in
+//                                                this order
 //   rx_column, ry_column, rz_column   "rx" "ry" "rz": Euler angles about the file's x, y, z axes
 //   euler_order         string  "yxz"            q = R_first·R_second·R_third (intrinsic)
 //   angle_unit          string  "deg"            deg | rad

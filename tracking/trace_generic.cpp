@@ -1,6 +1,7 @@
 #include "tracking/trace_generic.h"
 
 #include <cmath>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -25,7 +26,14 @@ std::vector<std::string> wanted_columns(const Format& f) {
 }
 
 bool is_index(const std::string& c) {
-  return c.size() >= 2 && c[0] == '$';
+  return !c.empty() && c[0] == '$';
+}
+
+constexpr std::int64_t kMaxColumn = 1'000'000;
+
+// The 0-based field of a "$N" column; check_column has accepted it.
+std::size_t field_of(const std::string& c) {
+  return static_cast<std::size_t>(*parse_int(std::string_view(c).substr(1)) - 1);
 }
 
 Quat axis_rotation(char axis, double a) {
@@ -95,11 +103,7 @@ std::vector<RawPose> read_delimited(const std::filesystem::path& file, const For
     return !f.comment.empty() && trim(l).rfind(f.comment, 0) == 0;
   };
   for (std::size_t i = 0; i < names.size(); ++i)
-    if (is_index(names[i])) {
-      const auto n = parse_int(std::string_view(names[i]).substr(1));
-      if (!n || *n < 1) throw std::invalid_argument("column '" + names[i] + "': $N needs N >= 1");
-      idx[i] = static_cast<int>(*n - 1);
-    }
+    if (is_index(names[i])) idx[i] = static_cast<int>(field_of(names[i]));  // <= kMaxColumn - 1
   if (f.header) {
     bool found = false;
     while (in.next(line)) {
@@ -167,13 +171,146 @@ std::int64_t line_of_byte(const std::string& text, std::size_t byte) {
   return line;
 }
 
+// A char iterator that notes how far the parser has read (nlohmann's lexer reads one char at a time).
+class CountingIterator {
+ public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+  CountingIterator(const char* p, const char** read) : p_(p), read_(read) {}
+  reference operator*() const { return *p_; }
+  CountingIterator& operator++() {
+    *read_ = ++p_;
+    return *this;
+  }
+  CountingIterator operator++(int) {
+    CountingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const CountingIterator& o) const { return p_ == o.p_; }
+  bool operator!=(const CountingIterator& o) const { return p_ != o.p_; }
+
+ private:
+  const char* p_;
+  const char** read_;
+};
+
+// Where each record starts. The DOM keeps no source positions, so this SAX pass over the same text
+// follows the records' path (`records_key` split at dots, "" for the top level) and notes, for each
+// element of the array there, the last character read when the parser reports it: the '{' of an
+// object, the end of a scalar (plus one character of look-ahead after a number, skipped back over as
+// blank). As in the DOM, a repeated key's last value counts.
+class RecordStarts : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  RecordStarts(std::vector<std::string> path, const char* begin, const char* const* read)
+      : path_(std::move(path)), begin_(begin), read_(read) {}
+  std::vector<std::size_t> starts;  // byte offsets from `begin`
+
+  bool null() override { return scalar(); }
+  bool boolean(bool) override { return scalar(); }
+  bool number_integer(number_integer_t) override { return scalar(); }
+  bool number_unsigned(number_unsigned_t) override { return scalar(); }
+  bool number_float(number_float_t, const string_t&) override { return scalar(); }
+  bool string(string_t&) override { return scalar(); }
+  bool binary(binary_t&) override { return scalar(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override {
+    if (stack_.size() == path_.size() && on_path()) starts.clear();
+    return open(true);
+  }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::string key;         // object: the current key
+    std::int64_t index = 0;  // array: the current element
+  };
+  bool on_path() const {
+    for (std::size_t i = 0; i < path_.size(); ++i) {
+      const Frame& fr = stack_[i];
+      if (fr.array ? parse_int(path_[i]) != fr.index : fr.key != path_[i]) return false;
+    }
+    return true;
+  }
+  void begin() {
+    if (stack_.size() != path_.size() + 1 || !stack_.back().array || !on_path()) return;
+    std::size_t at = static_cast<std::size_t>(*read_ - begin_);
+    at = at > 0 ? at - 1 : 0;
+    while (at > 0 && (begin_[at] == ' ' || begin_[at] == '\t' || begin_[at] == '\r' || begin_[at] == '\n'))
+      --at;
+    starts.push_back(at);
+  }
+  bool end() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  bool scalar() {
+    begin();
+    return end();
+  }
+  bool open(bool array) {
+    begin();
+    stack_.push_back({array, {}, 0});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return end();
+  }
+
+  std::vector<std::string> path_;
+  const char* begin_;
+  const char* const* read_;
+  std::vector<Frame> stack_;
+};
+
+std::vector<std::string> split_key(const std::string& dotted) {
+  std::vector<std::string> parts;
+  if (dotted.empty()) return parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = dotted.find('.', start);
+    parts.push_back(dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+// The line of each record of a document that has parsed, or {} if they cannot be found.
+std::vector<std::int64_t> record_lines(const std::string& text, std::size_t first, const Format& f) {
+  const char* const begin = text.data() + first;
+  const char* read = begin;
+  RecordStarts sax(split_key(f.records_key), begin, &read);
+  if (!nlohmann::json::sax_parse(CountingIterator(begin, &read),
+                                 CountingIterator(text.data() + text.size(), &read), &sax))
+    return {};
+  std::vector<std::int64_t> lines;
+  lines.reserve(sax.starts.size());
+  std::int64_t line = 1;
+  std::size_t pos = 0;
+  for (std::size_t s : sax.starts) {  // increasing offsets
+    for (; pos < first + s; ++pos) line += text[pos] == '\n';
+    lines.push_back(line);
+  }
+  return lines;
+}
+
 std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& f) {
   TextInput in(file);
   const std::string& text = in.contents();
   const auto names = wanted_columns(f);
-  for (const auto& n : names)
-    if (is_index(n))
-      throw std::invalid_argument("column '" + n + "': JSON columns are keys, not $N positions");
   std::vector<RawPose> rows;
   std::vector<std::string> values(names.size());
   std::vector<std::string_view> v(names.size());
@@ -212,10 +349,12 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
       if (!arr) fail_at(file, 0, "no key '" + f.records_key + "' (records_key) in the JSON document");
     }
     if (!arr->is_array()) fail_at(file, 0, "the JSON records are not an array");
-    std::int64_t k = 0;
+    const std::vector<std::int64_t> lines = record_lines(text, first, f);
+    std::size_t k = 0;
     for (const auto& rec : *arr) {
+      const std::int64_t line = lines.size() == arr->size() ? lines[k] : 0;
       ++k;
-      add(rec, 0, "record " + std::to_string(k) + ": ");
+      add(rec, line, "record " + std::to_string(k) + ": ");
     }
     return rows;
   }
@@ -235,6 +374,17 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
 
 }  // namespace
 
+void check_column(const std::string& name, GenericFormat::Layout layout) {
+  if (name.empty()) throw std::invalid_argument("a column name is empty");
+  if (!is_index(name)) return;
+  if (layout == Format::Layout::json)
+    throw std::invalid_argument("column '" + name + "': JSON columns are keys, not $N positions");
+  const auto n = parse_int(std::string_view(name).substr(1));
+  if (!n || *n < 1 || *n > kMaxColumn)
+    throw std::invalid_argument("column '" + name + "': $N needs a whole number N in [1, " +
+                                std::to_string(kMaxColumn) + "]");
+}
+
 void check_format(const GenericFormat& f) {
   if (f.rotation == Format::Rotation::euler) {
     if (f.euler_order.size() != 3) throw std::invalid_argument("euler_order must name 3 axes, like \"yxz\"");
@@ -246,9 +396,7 @@ void check_format(const GenericFormat& f) {
     for (double s : f.euler_signs)
       if (s != 1 && s != -1) throw std::invalid_argument("euler_signs are 1 or -1");
   }
-  const auto names = wanted_columns(f);
-  for (const auto& n : names)
-    if (n.empty()) throw std::invalid_argument("a column name is empty");
+  for (const auto& n : wanted_columns(f)) check_column(n, f.layout);
   const bool any_pos =
       !f.position_columns[0].empty() || !f.position_columns[1].empty() || !f.position_columns[2].empty();
   if (any_pos &&
@@ -266,14 +414,22 @@ PoseTrace read_generic(const std::filesystem::path& file, const GenericFormat& f
   if (f.rotation == Format::Rotation::euler) {
     // A quaternion built from angles has no sign of its own (yaw 179.5 and -176 deg give nearly opposite
     // ones): continue the previous row's hemisphere. This is not a repair of the data.
-    for (std::size_t i = 1; i < rows.size(); ++i)
-      if (glm::dot(rows[i - 1].q, rows[i].q) < 0) rows[i].q = -rows[i].q;
+    // Against the last finite one: a NaN row between (dropped by validation, or an error) sets none.
+    const Quat* prev = nullptr;
+    for (RawPose& r : rows) {
+      if (!std::isfinite(glm::dot(r.q, r.q))) continue;
+      if (prev && glm::dot(*prev, r.q) < 0) r.q = -r.q;
+      prev = &r.q;
+    }
   }
+  PoseTrace out = validate_poses(rows, policy, file, "generic");
   if (f.time_origin == Format::TimeOrigin::first_sample) {
-    const TimePoint t0 = rows.front().t;
-    for (RawPose& r : rows) r.t = TimePoint::origin() + (r.t - t0);
+    // The origin is the first sample validation kept: a dropped first row (a NaN time, say) has no
+    // time to take. Validation saw the times as written, so its notes match the file.
+    const TimePoint t0 = out.samples.front().t;
+    for (TracePose& s : out.samples) s.t = TimePoint::origin() + (s.t - t0);
   }
-  return validate_poses(rows, policy, file, "generic");
+  return out;
 }
 
 }  // namespace mtp::tracking

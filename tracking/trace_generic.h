@@ -4,15 +4,15 @@
 // Models: rows with a time column and either a quaternion (w first or last, four named columns) or
 // three Euler angles (about the source's x, y and z axes, composed in a given intrinsic order, degrees
 // or radians, each with a sign), and optionally a position. Columns are named by their header name or
-// by position as "$N" (1-based, as awk counts). Text: any single-character delimiter or runs of blanks,
-// lines to skip before the header, comment lines, CRLF, BOM, gzip. JSON: an array of objects, an object
-// holding such an array under `records_key`, or JSON Lines (one object per line); columns name keys, with
-// dots for nested objects ("pose.q.w"). Time: a unit (s, ms, us, ns) read exactly from decimal text, and
-// an origin (as written, or the first sample at 0). Axes: the dataset's axes mapped onto ours by a
-// signed permutation (trace_axes.h), which also converts left-handed data. Quaternions built from Euler
-// angles are put on one hemisphere (they carry no sign of their own). Everything then goes through
-// the same validation as the other readers. Ignores: date-time strings as timestamps, rotation
-// matrices, and per-row frame changes.
+// by position as "$N" (1-based, as awk counts, N <= 1e6). Text: any single-character delimiter or runs of
+// blanks, lines to skip before the header, comment lines, CRLF, BOM, gzip. JSON: an array of objects, an
+// object holding such an array under `records_key`, or JSON Lines (one object per line); columns name keys,
+// with dots for nested objects ("pose.q.w"); a record's messages name the line it starts on. Time: a unit (s,
+// ms, us, ns) read exactly from decimal text, and an origin (as written, or the first sample validation keeps
+// at 0). Axes: the dataset's axes mapped onto ours by a signed permutation (trace_axes.h), which also
+// converts left-handed data. Quaternions built from Euler angles are put on one hemisphere (they carry no
+// sign of their own). Everything then goes through the same validation as the other readers. Ignores:
+// date-time strings as timestamps, rotation matrices, and per-row frame changes.
 #pragma once
 
 #include <array>
@@ -55,6 +55,9 @@ struct GenericFormat {
   AxisMap axes;
 };
 
+// Throws std::invalid_argument for a column name the layout cannot use: empty, or "$N" with N not a
+// whole number in [1, 1e6] (delimited), or any "$N" (JSON, whose columns are keys).
+void check_column(const std::string& name, GenericFormat::Layout layout);
 // Throws std::invalid_argument for an inconsistent format (e.g. euler_order "xxz"), TraceError for the file.
 void check_format(const GenericFormat& f);
 PoseTrace read_generic(const std::filesystem::path& file, const GenericFormat& format,

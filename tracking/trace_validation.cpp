@@ -94,18 +94,33 @@ bool check_time(const Row& row, bool values_finite, const Row* prev, const Valid
   return true;
 }
 
+// What both validations start with: the trace's file and format, the rows read, room for the rows.
+template <class Trace>
+Trace start_trace(const std::filesystem::path& file, std::string format, std::size_t rows) {
+  Trace out;
+  out.file = file;
+  out.format = std::move(format);
+  out.report.rows_read = static_cast<std::int64_t>(rows);
+  out.samples.reserve(rows);
+  out.lines.reserve(rows);
+  return out;
+}
+
+// And end with: the count notes, the rows kept, and an error when none are.
+template <class Trace>
+void finish_trace(Trace& out, Notes& notes, const std::filesystem::path& file, const char* kind) {
+  notes.finish();
+  out.report.rows_kept = static_cast<std::int64_t>(out.samples.size());
+  if (out.samples.empty()) fail_at(file, 0, std::string("no ") + kind + " rows left: the trace is empty");
+}
+
 }  // namespace
 
 PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolicy& pol,
                          const std::filesystem::path& file, std::string format) {
-  PoseTrace out;
-  out.file = file;
-  out.format = std::move(format);
+  PoseTrace out = start_trace<PoseTrace>(file, std::move(format), rows.size());
   ValidationReport& rep = out.report;
   Notes notes(rep, pol.notes_per_kind);
-  rep.rows_read = static_cast<std::int64_t>(rows.size());
-  out.samples.reserve(rows.size());
-  out.lines.reserve(rows.size());
   out.break_before.reserve(rows.size());
 
   const RawPose* prev = nullptr;
@@ -176,9 +191,7 @@ PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolic
     prev = &row;
     prev_q = q;
   }
-  notes.finish();
-  rep.rows_kept = static_cast<std::int64_t>(out.samples.size());
-  if (out.samples.empty()) fail_at(file, 0, "no pose rows left: the trace is empty");
+  finish_trace(out, notes, file, "pose");
 
   // Peak speed, each sample against the first later one at least 5 ms away, within unbroken runs.
   std::size_t j = 0;
@@ -201,13 +214,9 @@ PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolic
 
 ImuTrace validate_imu(const std::vector<RawImu>& rows, const ValidationPolicy& pol,
                       const std::filesystem::path& file, std::string format) {
-  ImuTrace out;
-  out.file = file;
-  out.format = std::move(format);
+  ImuTrace out = start_trace<ImuTrace>(file, std::move(format), rows.size());
   ValidationReport& rep = out.report;
   Notes notes(rep, pol.notes_per_kind);
-  rep.rows_read = static_cast<std::int64_t>(rows.size());
-  out.samples.reserve(rows.size());
   const RawImu* prev = nullptr;
   for (const RawImu& row : rows) {
     if (!check_time(row, finite(row.s.accel_m_s2) && finite(row.s.gyro_rad_s), prev, pol, file, rep, notes))
@@ -227,9 +236,7 @@ ImuTrace validate_imu(const std::vector<RawImu>& rows, const ValidationPolicy& p
     out.lines.push_back(row.line);
     prev = &row;
   }
-  notes.finish();
-  rep.rows_kept = static_cast<std::int64_t>(out.samples.size());
-  if (out.samples.empty()) fail_at(file, 0, "no IMU rows left: the trace is empty");
+  finish_trace(out, notes, file, "IMU");
   return out;
 }
 

@@ -188,3 +188,22 @@ TEST_CASE("A headerless quaternion file is described by quat_order and its first
   CHECK_THAT(error_of(cfg + "quat_order = \"xyzw\"\nqw_column = \"$5\"\n", 0.07),
              Contains("key 'motion.generic.qw_column': give either quat_order"));
 }
+
+TEST_CASE("A generic $N column out of [1, 1e6] is an error at its key, not a wrapped-around column",
+          "[sim]") {
+  const std::string head =
+      "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"nasrabadi_ok.csv\"\n\n[motion.generic]\n"
+      "header = false\n";
+  // 2^32 + 1 would narrow to $1 in a 32-bit int and silently read the time column.
+  CHECK_THAT(error_of(head + "time_column = \"$1\"\nqx_column = \"$4294967297\"\n"),
+             Contains("key 'motion.generic.qx_column': column '$4294967297': $N needs a whole number N in "
+                      "[1, 1000000]"));
+  CHECK_THAT(error_of(head + "time_column = \"$0\"\n"),
+             Contains("key 'motion.generic.time_column': column '$0': $N needs"));
+  // quat_start_column starts four fields, so it may be at most 1e6 - 3.
+  CHECK_THAT(error_of(head + "time_column = \"$1\"\nquat_order = \"xyzw\"\nquat_start_column = 999998\n"),
+             Contains("key 'motion.generic.quat_start_column'"));
+  CHECK_THAT(error_of(head + "time_column = \"$1\"\npx_column = \"$2\"\npy_column = \"$3\"\n"
+                             "pz_column = \"$1000001\"\n"),
+             Contains("key 'motion.generic.pz_column': column '$1000001'"));
+}

@@ -7,31 +7,14 @@
 #include "tracking/fusion_tracker.h"
 #include "tracking/imu_model.h"
 #include "tracking/synthetic_motion.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
-
-namespace {
-class Still final : public MotionSource {
- public:
-  explicit Still(Quat q) : q_(q) {}
-  PoseSample pose_at(TimePoint) const override { return {Pose{q_, {}}, {0, 0, 0}, PoseQuality::exact}; }
-  std::string describe() const override { return "still"; }
-
- private:
-  Quat q_;
-};
-ImuModelConfig ideal(double rate_hz) {
-  ImuModelConfig c;
-  c.rate_hz = rate_hz;
-  c.gyro_noise_deg_s_rt_hz = 0;
-  c.accel_noise_m_s2_rt_hz = 0;
-  c.quantize = false;
-  return c;
-}
-}  // namespace
+using mtp::tracking::test_support::ideal;
+using mtp::tracking::test_support::Still;
 
 TEST_CASE(
     "Integrating a constant body rate matches the closed form from 1e-6 to 6000 deg/s at 10 Hz to 10 kHz",

@@ -5,32 +5,14 @@
 
 #include "tracking/imu_model.h"
 #include "tracking/synthetic_motion.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
-
-namespace {
-ImuModelConfig ideal(double rate_hz = 1000) {
-  ImuModelConfig c;
-  c.rate_hz = rate_hz;
-  c.gyro_noise_deg_s_rt_hz = 0;
-  c.accel_noise_m_s2_rt_hz = 0;
-  c.quantize = false;
-  return c;
-}
-// A motion holding one fixed orientation.
-class Still final : public MotionSource {
- public:
-  explicit Still(Quat q) : q_(q) {}
-  PoseSample pose_at(TimePoint) const override { return {Pose{q_, {}}, {0, 0, 0}, PoseQuality::exact}; }
-  std::string describe() const override { return "still"; }
-
- private:
-  Quat q_;
-};
-}  // namespace
+using mtp::tracking::test_support::ideal;
+using mtp::tracking::test_support::Still;
 
 TEST_CASE("A resting head's accelerometer reads the reaction to gravity, +9.81 m/s^2 up in the head frame",
           "[tracking]") {
@@ -117,7 +99,8 @@ TEST_CASE("Quantization rounds to full_scale/32768 counts and saturates at +3276
   CHECK(sat_up.stats().gyro_saturated == 1);
 }
 
-TEST_CASE("Jitter, latency and drops shape delivery, and the same seed gives the same samples", "[tracking]") {
+TEST_CASE("Jitter, latency and drops shape delivery, and the same seed gives the same samples",
+          "[tracking]") {
   ImuModelConfig c = ideal(1000);
   c.jitter = Duration::us(50);
   c.latency = Duration::ms(3);

@@ -157,13 +157,15 @@ TEST_CASE("PoseHistory keeps a long run exact: a million samples at 1 kHz from t
   }
 }
 
-TEST_CASE("Slerp and squad differ by at most a measured bound on the real Nasrabadi traces", "[tracking]") {
-  // Reasoned bound, per interval: in one dimension squad is the cubic Hermite curve with end rates m0, m1
-  // and slerp the chord with rate s = Δ/dt; their difference is dt·h(1−h)·((1−h)(m0−s) − h(m1−s)), at
-  // most dt/4 · max(|m0−s|, |m1−s|). The rates are the three-point differences of the samples (the
-  // header's definition), computed here from the trace. For the small per-interval angles of these traces
-  // (< 6 deg) the one-dimensional bound holds in 3D up to a few percent.
-  // Measured (this test's WARN): max 0.051 to 0.107 deg, p99 0.026 to 0.043 deg, median 0.003 to 0.006 deg.
+TEST_CASE("Slerp and squad differ by at most a reasoned per-interval bound on the real Nasrabadi traces",
+          "[tracking]") {
+  // The primary check is a reasoned bound, per interval. In one dimension squad is the cubic Hermite
+  // curve with end rates m0, m1 and slerp the chord with rate s = Δ/dt; their difference is
+  // dt·h(1−h)·((1−h)(m0−s) − h(m1−s)), at most dt/4 · max(|m0−s|, |m1−s|). The rates are the
+  // three-point differences of the samples (the header's definition), computed here from the trace.
+  // For the small per-interval angles of these traces (< 6 deg) the one-dimensional bound holds in 3D
+  // up to a few percent. Measured over the six traces when this test was written: max 0.051 to
+  // 0.107 deg, p99 0.026 to 0.043 deg, median 0.003 to 0.006 deg.
   const char* file = GENERATE("0EUCC2/0EUCC2_4.csv", "0EUCC2/0EUCC2_19.csv", "322SAJ/322SAJ_4.csv",
                               "322SAJ/322SAJ_19.csv", "FPE9VT/FPE9VT_4.csv", "FPE9VT/FPE9VT_19.csv");
   const auto path = test::shared_file(std::string("traces/public/nasrabadi2019/Traces/") + file);
@@ -184,6 +186,7 @@ TEST_CASE("Slerp and squad differ by at most a measured bound on the real Nasrab
   };
   std::vector<double> d;
   std::size_t over_bound = 0;
+  double worst_ratio = 0;  // the largest difference / bound, for the failure message
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double dt = (S[i + 1].t - S[i].t).seconds();
     const Vec3 s = secant(i);
@@ -197,12 +200,16 @@ TEST_CASE("Slerp and squad differ by at most a measured bound on the real Nasrab
       d.push_back(rad_to_deg(a));
     }
     over_bound += worst > 1.05 * bound + 1e-9;
+    if (bound > 0) worst_ratio = std::max(worst_ratio, worst / bound);
   }
   std::sort(d.begin(), d.end());
   const double max = d.back(), p99 = d[d.size() * 99 / 100], median = d[d.size() / 2];
-  CAPTURE(file, max, p99, median);
-  CHECK(over_bound == 0);
-  CHECK(max < 0.15);     // measured 0.107 deg at most
-  CHECK(p99 < 0.06);     // measured 0.043 deg at most
-  CHECK(median > 1e-4);  // they do differ: the comparison can fail
+  CAPTURE(file, max, p99, median, worst_ratio);
+  // Primary, independent of the interpolation code: every interval stays within the reasoned bound.
+  REQUIRE(over_bound == 0);
+  CHECK(median > 1e-4);  // slerp and squad do differ, so the bound check can fail
+  // Regression bounds only: measured from this code, not derived. They flag a change that moves the
+  // difference well past what it was, which may still be correct; the bound above is the truth.
+  CHECK(max < 0.15);  // measured 0.107 deg at most
+  CHECK(p99 < 0.06);  // measured 0.043 deg at most
 }

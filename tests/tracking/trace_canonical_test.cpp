@@ -8,16 +8,14 @@
 #include "test_support.h"
 #include "tracking/canonical_trace.h"
 #include "tracking/trace_error.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::Contains;
+using mtp::tracking::test_support::corpus;
 
 namespace {
-
-std::filesystem::path corpus(const std::string& name) {
-  return test::source_dir() / "tests/data/traces" / name;
-}
 
 void write_text(const std::filesystem::path& p, const std::string& s) {
   std::ofstream(p, std::ios::binary) << s;

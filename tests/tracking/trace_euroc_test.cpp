@@ -11,17 +11,16 @@
 #include "tracking/pose_history.h"
 #include "tracking/trace_error.h"
 #include "tracking/trace_euroc.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using mtp::tracking::test_support::corpus;
 
 namespace {
-std::filesystem::path corpus(const std::string& name) {
-  return test::source_dir() / "tests/data/traces" / name;
-}
 constexpr std::int64_t kStart = 1403636579758555392;  // the first timestamp of EuRoC MH_01
 }  // namespace
 
@@ -45,7 +44,7 @@ TEST_CASE("EuRoC ground truth and IMU read exactly from a mav0 folder", "[tracki
   CHECK_THAT(rad_to_deg(rotation_angle(mid.pose.orientation)), WithinAbs(30.0 * 0.1025, 1e-5));
 }
 
-TEST_CASE("EuRoC's z-up world maps to our y-up frame with world_axes = [x, z, -y]", "[tracking]") {
+TEST_CASE("EuRoC's z-up world maps to our y-up frame with world_axes x, z, -y", "[tracking]") {
   EurocOptions opt;
   opt.world_axes = AxisMap::parse({"x", "z", "-y"});
   opt.body_axes = opt.world_axes;

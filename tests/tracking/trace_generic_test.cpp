@@ -5,26 +5,36 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
 
 #include "test_support.h"
 #include "tracking/trace_error.h"
 #include "tracking/trace_generic.h"
 #include "tracking/trace_nasrabadi.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
+using mtp::tracking::test_support::corpus;
 
 namespace {
-std::filesystem::path corpus(const std::string& name) {
-  return test::source_dir() / "tests/data/traces" / name;
-}
-
 std::string error_of(const std::filesystem::path& p, const GenericFormat& f) {
   try {
     read_generic(p, f);
   } catch (const TraceError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string format_error(const GenericFormat& f) {
+  try {
+    check_format(f);
+  } catch (const std::invalid_argument& e) {
     return e.what();
   }
   return "(no error)";
@@ -138,6 +148,7 @@ TEST_CASE("Generic JSON: nested keys in an array of records, and gzip JSON Lines
   REQUIRE(t.samples.size() == 4);
   CHECK(t.samples[1].t == TimePoint::from_ns(1'020'000'000));
   CHECK_THAT(rad_to_deg(rotation_vector(t.samples[3].pose.orientation).y), WithinAbs(15.0, 1e-9));
+  CHECK(t.lines == std::vector<std::int64_t>{6, 22, 38, 54});  // the lines of each record's '{'
 
   GenericFormat l;
   l.layout = GenericFormat::Layout::json;
@@ -153,7 +164,7 @@ TEST_CASE("Generic JSON: nested keys in an array of records, and gzip JSON Lines
   GenericFormat m = f;
   m.records_key = "";
   CHECK_THAT(error_of(corpus("generic_missing_key.json"), m),
-             Contains("generic_missing_key.json: record 2: no key 'pose.q.w'"));
+             Contains("generic_missing_key.json:3: record 2: no key 'pose.q.w'"));
   CHECK_THAT(error_of(corpus("generic_bad_json.json"), m), Contains("generic_bad_json.json:3: invalid JSON"));
   m.records_key = "nope";
   CHECK_THAT(error_of(corpus("generic_nested.json"), m), Contains("no key 'nope' (records_key)"));
@@ -186,4 +197,113 @@ TEST_CASE("The generic reader configured for Nasrabadi's layout agrees with the 
     CHECK(g.samples[i].t == n.samples[i].t);
     CHECK(angle_between(g.samples[i].pose.orientation, n.samples[i].pose.orientation) == 0.0);
   }
+}
+
+TEST_CASE("Generic first_sample origin is the first row validation keeps, not a dropped first row",
+          "[tracking]") {
+  // Row 1 has a NaN time, row 2 a NaN quaternion (time 9.990 s); the first kept row is at 10.000 s.
+  GenericFormat f;
+  f.time_origin = GenericFormat::TimeOrigin::first_sample;
+  ValidationPolicy drop;
+  drop.non_finite = OnProblem::repair;
+  const PoseTrace t = read_generic(corpus("generic_first_nan.csv"), f, drop);
+  REQUIRE(t.samples.size() == 3);
+  CHECK(t.report.dropped_non_finite == 2);
+  CHECK(t.lines[0] == 4);
+  CHECK(t.samples[0].t == TimePoint::origin());
+  CHECK(t.samples[1].t == TimePoint::from_ns(10'000'000));
+  CHECK(t.samples[2].t == TimePoint::from_ns(20'000'000));
+  // Without the repair the first row is the error, named by its line.
+  CHECK_THAT(error_of(corpus("generic_first_nan.csv"), f),
+             Contains("generic_first_nan.csv:2: non-finite value (NaN or infinity) in the time field"));
+  // As written, the same rows keep their times.
+  f.time_origin = GenericFormat::TimeOrigin::as_written;
+  CHECK(read_generic(corpus("generic_first_nan.csv"), f, drop).samples[0].t ==
+        TimePoint::from_ns(10'000'000'000));
+}
+
+TEST_CASE("Generic Euler: a dropped NaN row does not break the hemisphere continuation across it",
+          "[tracking]") {
+  // Yaw 179.5 deg, a NaN row, then -176 deg: a 4.5 deg turn whose quaternions, built from the angles,
+  // are nearly opposite. The row before the NaN one sets the hemisphere.
+  ValidationPolicy drop;
+  drop.non_finite = OnProblem::repair;
+  const PoseTrace t = read_generic(corpus("generic_euler_nan.txt"), euler_format(), drop);
+  REQUIRE(t.samples.size() == 4);
+  CHECK(t.report.dropped_non_finite == 1);
+  CHECK(t.report.sign_flips_fixed == 0);
+  CHECK(glm::dot(t.samples[2].pose.orientation, t.samples[3].pose.orientation) > 0);
+  CHECK_THAT(rad_to_deg(angle_between(t.samples[2].pose.orientation, t.samples[3].pose.orientation)),
+             WithinAbs(4.5, 1e-9));
+}
+
+TEST_CASE("Generic $N columns must be whole numbers in [1, 1e6], so huge ones do not wrap around",
+          "[tracking]") {
+  GenericFormat f = euler_format();
+  // 4294967297 = 2^32 + 1 would narrow to column 1 (the time) in a 32-bit int.
+  f.euler_columns[0] = "$4294967297";
+  CHECK_THAT(format_error(f), Contains("column '$4294967297': $N needs a whole number N in [1, 1000000]"));
+  CHECK_THROWS_AS(read_generic(corpus("generic_euler_wrap.txt"), f), std::invalid_argument);
+  for (const char* bad : {"$0", "$-1", "$1000001", "$", "$1.5", "$x"}) {
+    f.euler_columns[0] = bad;
+    CAPTURE(bad);
+    CHECK_THAT(format_error(f), Contains("$N needs a whole number N in [1, 1000000]"));
+  }
+  f.euler_columns[0] = "$1000000";  // the largest allowed: the file is then too narrow
+  CHECK(format_error(f) == "(no error)");
+  CHECK_THAT(error_of(corpus("generic_euler_wrap.txt"), f),
+             Contains("generic_euler_wrap.txt:1: expected at least 1000000 fields, found 4"));
+  GenericFormat j;
+  j.layout = GenericFormat::Layout::json;
+  j.time_column = "$1";
+  CHECK_THAT(format_error(j), Contains("column '$1': JSON columns are keys, not $N positions"));
+}
+
+TEST_CASE("Generic JSON records are located by the line they start on, for reading and validation errors",
+          "[tracking]") {
+  GenericFormat f;
+  f.layout = GenericFormat::Layout::json;
+  // A record that is not an object: the number 5 on line 4, with a blank line before it.
+  f.quat_columns = {"pose.q.w", "pose.q.x", "pose.q.y", "pose.q.z"};
+  CHECK_THAT(error_of(corpus("generic_not_object.json"), f),
+             Contains("generic_not_object.json:4: record 3: a record is not a JSON object"));
+  // records_key "data.samples", next to a decoy "meta.samples"; record 3 (line 8) goes back in time.
+  GenericFormat r;
+  r.layout = GenericFormat::Layout::json;
+  r.records_key = "data.samples";
+  CHECK_THAT(
+      error_of(corpus("generic_records_backwards.json"), r),
+      Contains("generic_records_backwards.json:8: timestamp 1.000000000 s goes backwards (line 6 is at"));
+  ValidationPolicy drop;
+  drop.time_backwards = OnProblem::repair;
+  const PoseTrace t = read_generic(corpus("generic_records_backwards.json"), r, drop);
+  CHECK(t.lines == std::vector<std::int64_t>{5, 6, 10});
+  REQUIRE(t.report.notes.size() == 1);
+  CHECK_THAT(t.report.notes[0], Contains("generic_records_backwards.json:8: dropped"));
+
+  // A path through an array index, and a repeated key (its last value counts, as in the document).
+  test::ScratchDir dir("generic_json_lines");
+  const auto file = dir.path() / "runs.json";
+  {
+    std::FILE* fp = std::fopen(file.c_str(), "w");
+    std::fputs(
+        "{\"runs\": [\n"
+        "  [{\"t\": 5, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}],\n"
+        "  [{\"t\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0},\n"
+        "   {\"t\": 0.01, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}]],\n"
+        " \"last\": [{\"t\": 7, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}],\n"
+        " \"last\": [\n"
+        "  {\"t\": 1, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0},\n\n"
+        "  {\"t\": 1.01, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}]}\n",
+        fp);
+    std::fclose(fp);
+  }
+  r.records_key = "runs.1";
+  const PoseTrace runs = read_generic(file, r);
+  CHECK(runs.lines == std::vector<std::int64_t>{3, 4});
+  r.records_key = "last";
+  const PoseTrace last = read_generic(file, r);
+  REQUIRE(last.samples.size() == 2);
+  CHECK(last.samples[0].t == TimePoint::from_ns(1'000'000'000));
+  CHECK(last.lines == std::vector<std::int64_t>{7, 9});
 }

@@ -8,18 +8,16 @@
 #include "test_support.h"
 #include "tracking/trace_error.h"
 #include "tracking/trace_libsurvive.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using mtp::tracking::test_support::corpus;
 
 namespace {
-
-std::filesystem::path corpus(const std::string& name) {
-  return test::source_dir() / "tests/data/traces" / name;
-}
 
 std::string error_of(const std::filesystem::path& p, const LibsurviveOptions& opt = {}) {
   try {

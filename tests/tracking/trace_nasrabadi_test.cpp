@@ -8,12 +8,14 @@
 #include "test_support.h"
 #include "tracking/trace_error.h"
 #include "tracking/trace_nasrabadi.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using mtp::tracking::test_support::corpus;
 
 namespace {
 
@@ -31,10 +33,6 @@ const ReadmeRow kReadme[] = {
 
 std::string nasrabadi(const std::string& f) {
   return "traces/public/nasrabadi2019/Traces/" + f;
-}
-
-std::filesystem::path corpus(const std::string& name) {
-  return test::source_dir() / "tests/data/traces" / name;
 }
 
 std::string error_of(const std::filesystem::path& p, const ValidationPolicy& pol = {}) {

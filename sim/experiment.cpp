@@ -42,8 +42,10 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
   s.panel = read_panel_config(root.table("display"));
 
   const config::Table app = root.table("app");
-  s.loop.render_time = app.get_ms("render_time_ms", 8.0, Range{0.0, 1e6, true, false});
-  s.loop.image_count = static_cast<int>(app.get_int("image_count", 2, Range::closed(2, 3)));
+  // At least 1 µs: a render time that rounds to 0 ns would let a non-blocking app present forever at
+  // one instant.
+  s.loop.render_time = app.get_ms("render_time_ms", 8.0, Range::closed(1e-3, 1e6));
+  s.loop.image_count = static_cast<int>(app.get_int("image_count", 2, Range::closed(2, 16)));
   s.loop.end = TimePoint::origin() + s.duration;
   read_presentation_config(root, s.panel, s.loop);
 
@@ -51,6 +53,7 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
   s.pixels_per_degree = m.get_double("pixels_per_degree", 15.0, Range{0.0, 1e4, true, false});
   s.metric_lines = static_cast<int>(m.get_int("lines", 32, Range::closed(0, 1e6)));
   s.rows_csv = m.get_bool("rows_csv", true);
+  s.bands_csv = m.get_bool("bands_csv", true);
 
   const TimePoint end = TimePoint::origin() + s.duration;
   s.motion = read_motion(root, s.seed, end);
@@ -101,6 +104,9 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     if (spec.progress && k % progress_step == 0)
       spec.progress("measuring", static_cast<double>(k) / static_cast<double>(loop.refreshes.size()));
     if (rr.vblank < measure_from) continue;
+    if (spec.bands_csv)
+      for (const ShownBand& b : rr.bands)
+        r.bands.push_back({rr.refresh, b.line_begin, b.line_end, b.frame_id, b.pose_time, b.warped, b.stale});
     const ShownBand& ref = band_of(rr, ref_line);
     if (ref.frame_id < 0) continue;
     DisplayedFrame d;
@@ -212,11 +218,24 @@ std::string rows_csv(const ExperimentResult& r) {
   return out;
 }
 
+std::string bands_csv(const ExperimentResult& r) {
+  std::string out = "refresh,line_begin,line_end,frame_id,pose_time_ns,warped,stale\n";
+  char buf[160];
+  for (const BandRow& b : r.bands) {
+    std::snprintf(buf, sizeof buf, "%" PRId64 ",%d,%d,%" PRId64 ",%s,%d,%d\n", b.refresh, b.line_begin, b.line_end,
+                  b.frame_id, b.frame_id >= 0 ? std::to_string(b.pose_time.ns_since_origin()).c_str() : "",
+                  b.warped ? 1 : 0, b.stale ? 1 : 0);
+    out += buf;
+  }
+  return out;
+}
+
 void write_results(const ExperimentSpec& spec, const ExperimentResult& r, const std::filesystem::path& dir) {
   ResultsDir out(dir);
   out.write("summary.json", summary_json(spec, r).dump(2) + "\n");
   out.write("frames.csv", frames_csv(r));
   if (spec.rows_csv) out.write("rows.csv", rows_csv(r));
+  if (spec.bands_csv) out.write("bands.csv", bands_csv(r));
   out.commit();
 }
 

@@ -44,6 +44,7 @@ struct ExperimentSpec {
   double pixels_per_degree = 15.0;
   int metric_lines = 32;
   bool rows_csv = true;
+  bool bands_csv = true;
   display::PanelConfig panel;
   LoopConfig loop;
   MotionSetup motion;
@@ -75,6 +76,15 @@ struct DisplayedFrame {
   double error_px = 0;
 };
 
+// One band of lines of one refresh showing one frame (vsync off: the tear lines are band boundaries).
+struct BandRow {
+  std::int64_t refresh = 0;
+  int line_begin = 0, line_end = 0;  // [begin, end), in scanout order
+  std::int64_t frame_id = -1;        // -1: nothing presented yet
+  TimePoint pose_time;
+  bool warped = false, stale = false;
+};
+
 struct LineStats {
   int line = 0;      // in scanout order
   int physical = 0;  // its row (column for a sideways panel)
@@ -86,6 +96,7 @@ struct LineStats {
 struct ExperimentResult {
   std::vector<DisplayedFrame> frames;
   std::vector<LineStats> lines;
+  std::vector<BandRow> bands;  // every band of every refresh after the warm-up (when bands_csv)
   Distribution error_px, latency_ms;
   Distribution app_ms, wait_ms, display_ms;
   PresentationReport presentation;  // repeated/dropped frames, tears, judder, warps, slices, pacer
@@ -100,6 +111,7 @@ void write_results(const ExperimentSpec& spec, const ExperimentResult& result, c
 nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& result);
 std::string frames_csv(const ExperimentResult& result);
 std::string rows_csv(const ExperimentResult& result);
+std::string bands_csv(const ExperimentResult& result);
 // A short human-readable table of the result.
 std::string result_table(const ExperimentSpec& spec, const ExperimentResult& result);
 

@@ -47,7 +47,11 @@ void ResultsDir::commit() {
     if (ec) throw std::runtime_error(final_.string() + ": cannot replace the existing results: " + ec.message());
   }
   fs::rename(staging_, final_, ec);
-  if (ec) throw std::runtime_error(final_.string() + ": cannot move the results into place: " + ec.message());
+  if (ec) {
+    std::error_code restore_ec;
+    if (!old.empty()) fs::rename(old, final_, restore_ec);  // put the earlier results back
+    throw std::runtime_error(final_.string() + ": cannot move the results into place: " + ec.message());
+  }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);
 }

@@ -1,6 +1,10 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+
+#include <array>
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <system_error>
 
@@ -31,6 +35,20 @@ std::optional<fs::path> shared_file(const std::string& rel) {
 }
 
 fs::path source_dir() { return MTPSIM_SOURCE_DIR; }
+
+CliRun run_mtpsim(const std::string& args) {
+  const std::string cmd = std::string(MTPSIM_BINARY_DIR) + "/sim/mtpsim " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 ScratchDir::ScratchDir(const std::string& name) {
   path_ = fs::path(MTPSIM_BINARY_DIR) / "test-scratch" / name;

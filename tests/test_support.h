@@ -14,6 +14,14 @@ std::optional<std::filesystem::path> shared_dir();
 std::optional<std::filesystem::path> shared_file(const std::string& rel);
 
 std::filesystem::path source_dir();
+
+// Runs the built mtpsim executable with `args` (a shell fragment; quote paths with quoted()).
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+CliRun run_mtpsim(const std::string& args);
+std::string quoted(const std::filesystem::path& p);  // 'p' for the shell
 // A fresh empty directory under the build tree, removed at exit of the scope.
 class ScratchDir {
  public:

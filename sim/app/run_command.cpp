@@ -47,7 +47,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       if (!opt->quiet) {
         std::cout << sim::result_table(spec, result);
         std::cout << "  results: " << dir.string() << "/ (summary.json, frames.csv"
-                  << (spec.rows_csv ? ", rows.csv" : "") << ")\n"
+                  << (spec.rows_csv ? ", rows.csv" : "") << (spec.bands_csv ? ", bands.csv" : "") << ")\n"
                   << std::flush;
       }
       std::fprintf(stderr, "mtpsim: %s: %.3f s simulated in %.3f s wall, %llu events\n", spec.name.c_str(),

@@ -149,3 +149,34 @@ TEST_CASE("For a sinusoid the MTP error is the angle travelled between pose samp
   CHECK(r.error_px.max <= 10.0 * peak_speed * r.latency_ms.max * 1e-3 * (1 + 1e-9));
   CHECK(r.error_px.max >= 0.98 * 10.0 * peak_speed * r.latency_ms.min * 1e-3 * std::cos(2 * kPi * f / 90.0));
 }
+
+TEST_CASE("Double-buffered FIFO with a render time under one period has the closed-form latency", "[sim]") {
+  test::ScratchDir dir("fifo_closed_form");
+  const double render_ms = GENERATE(1.0, 8.0, 11.0);
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", render_ms));
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  // The frame starts at vblank n when the latch frees its image, presents before vblank n+1 and is
+  // latched there. Line 600 of 1200 is read at (2·600+1)/2400 of the active scanout after the vblank,
+  // and its photon time is the centre of its hold-type emission: + (switch + period) / 2.
+  const double period = 1e3 / 90.0, vblank = 1.0, active = period - vblank, sw = 0.1;
+  const double expect = period + vblank + active * 1201.0 / 2400.0 + (sw + period) / 2.0;
+  REQUIRE(r.frames.size() > 150);
+  for (const DisplayedFrame& f : r.frames) REQUIRE_THAT(f.latency_ms, WithinAbs(expect, 3e-6));
+  CHECK(r.presentation.stats.frames_dropped == 0);
+  CHECK(r.presentation.stats.repeated_refreshes == 0);
+}
+
+TEST_CASE("bands.csv lists every band of every measured refresh", "[sim]") {
+  test::ScratchDir dir("bands");
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", 8.0));
+  const ExperimentSpec spec = load_experiment(file);
+  const ExperimentResult r = run_experiment(spec);
+  REQUIRE_FALSE(r.bands.empty());
+  // One band per refresh here (vsync), covering all 1200 lines.
+  for (const BandRow& b : r.bands) {
+    REQUIRE(b.line_begin == 0);
+    REQUIRE(b.line_end == 1200);
+  }
+  const std::string csv = bands_csv(r);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == static_cast<long>(r.bands.size()) + 1);
+}

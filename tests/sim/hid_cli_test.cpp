@@ -1,10 +1,6 @@
 // End-to-end tests of `mtpsim hid list` and `mtpsim hid record` through replay (no device needed).
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <memory>
 
@@ -17,24 +13,9 @@ using Catch::Matchers::Contains;
 using namespace mtp;
 
 namespace {
-struct Run {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-Run mtpsim(const std::string& args) {
-  const std::string cmd = std::string(MTPSIM_BINARY_DIR) + "/sim/mtpsim " + args + " 2>&1";
-  Run r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-std::string q(const std::filesystem::path& p) {
-  return "'" + p.string() + "'";
-}
+using Run = test::CliRun;
+Run mtpsim(const std::string& args) { return test::run_mtpsim(args); }
+std::string q(const std::filesystem::path& p) { return test::quoted(p); }
 const char* kVive = "traces/public/libsurvive-extras-data/tests/vive_cal.pcap.gz";
 }  // namespace
 

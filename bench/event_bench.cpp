@@ -4,7 +4,8 @@
 // delay (exponential, mean 1 ms). The kernel (EventQueue: (time, phase, sequence) order, cancellable
 // ids, type-erased callbacks) is measured beside a bare std::priority_queue of (time, sequence) pairs
 // doing the same hold loop with the same random numbers, in the same run. Prints both and the ratio.
-// Usage: event_bench [events=20000000] [pending=10000] [repeats=3]
+// Usage: event_bench [events=10000000] [pending] [repeats=3]; without `pending`, a sweep over
+// 16, 1 000, 10 000 and 100 000 pending events (the simulator itself keeps tens pending).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -75,19 +76,21 @@ double run_bare(std::uint64_t events, std::size_t pending, const std::vector<std
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::uint64_t events = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 20'000'000;
-  const std::size_t pending = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 10'000;
+  const std::uint64_t events = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 10'000'000;
+  std::vector<std::size_t> sizes{16, 1'000, 10'000, 100'000};
+  if (argc > 2) sizes = {static_cast<std::size_t>(std::strtoull(argv[2], nullptr, 10))};
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 3;
   const auto delays = draw_delays(1 << 20);
-  std::printf("hold model: %llu events, %zu pending, best of %d\n", static_cast<unsigned long long>(events), pending,
-              repeats);
-  double best_kernel = 0, best_bare = 0;
-  for (int i = 0; i < repeats; ++i) {  // interleaved, so both see the same machine noise
-    best_bare = std::max(best_bare, run_bare(events, pending, delays));
-    best_kernel = std::max(best_kernel, run_kernel(events, pending, delays));
+  std::printf("hold model: %llu events per run, best of %d runs each (interleaved)\n",
+              static_cast<unsigned long long>(events), repeats);
+  std::printf("%10s %22s %22s %8s\n", "pending", "bare heap [M ev/s]", "EventQueue [M ev/s]", "ratio");
+  for (const std::size_t pending : sizes) {
+    double best_kernel = 0, best_bare = 0;
+    for (int i = 0; i < repeats; ++i) {  // interleaved, so both see the same machine noise
+      best_bare = std::max(best_bare, run_bare(events, pending, delays));
+      best_kernel = std::max(best_kernel, run_kernel(events, pending, delays));
+    }
+    std::printf("%10zu %22.2f %22.2f %8.3f\n", pending, best_bare / 1e6, best_kernel / 1e6, best_kernel / best_bare);
   }
-  std::printf("bare std::priority_queue<(time, seq)>: %8.2f M events/s\n", best_bare / 1e6);
-  std::printf("mtp::EventQueue (phase, cancel, fn):  %8.2f M events/s\n", best_kernel / 1e6);
-  std::printf("ratio kernel / bare: %.3f\n", best_kernel / best_bare);
   return 0;
 }

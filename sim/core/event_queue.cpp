@@ -1,5 +1,6 @@
 #include "sim/core/event_queue.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace mtp {
@@ -10,20 +11,24 @@ constexpr std::uint64_t kSequenceMask = (std::uint64_t{1} << kSequenceBits) - 1;
 
 }  // namespace
 
-EventId EventQueue::schedule(TimePoint t, Phase phase, EventFn fn) {
+std::uint32_t EventQueue::take_slot(TimePoint t) {
   if (t < now_) throw std::logic_error("mtpsim: event scheduled at " + to_string(t) + ", before now " + to_string(now_));
-  if (!fn) throw std::invalid_argument("mtpsim: event scheduled without a callback");
-  std::uint32_t slot;
   if (!free_slots_.empty()) {
-    slot = free_slots_.back();
+    const std::uint32_t slot = free_slots_.back();
     free_slots_.pop_back();
-  } else {
-    slot = static_cast<std::uint32_t>(slots_.size());
-    slots_.emplace_back();
+    return slot;
   }
-  Slot& s = slots_[slot];
-  s.fn = std::move(fn);
-  s.live = true;
+  if ((slot_count_ & kChunkMask) == 0) chunks_.push_back(std::make_unique<Slot[]>(std::size_t{1} << kChunkBits));
+  return slot_count_++;
+}
+
+EventId EventQueue::release_empty(std::uint32_t slot) {
+  free_slots_.push_back(slot);
+  throw std::invalid_argument("mtpsim: event scheduled without a callback");
+}
+
+EventId EventQueue::enqueue(std::uint32_t slot, TimePoint t, Phase phase) {
+  Slot& s = slot_at(slot);
   s.sequence = next_sequence_++ & kSequenceMask;
   const std::uint64_t order = (std::uint64_t{phase} << kSequenceBits) | s.sequence;
   const Entry e{t.ns_since_origin(), order, slot};
@@ -38,15 +43,14 @@ EventId EventQueue::schedule(TimePoint t, Phase phase, EventFn fn) {
 }
 
 bool EventQueue::is_pending(EventId id) const {
-  return id.sequence != 0 && id.slot < slots_.size() && slots_[id.slot].live &&
-         slots_[id.slot].sequence == id.sequence;
+  return id.sequence != 0 && id.slot < slot_count_ && slot_at(id.slot).sequence == id.sequence;
 }
 
 bool EventQueue::cancel(EventId id) {
   if (!is_pending(id)) return false;
-  Slot& s = slots_[id.slot];
+  Slot& s = slot_at(id.slot);
   s.fn.reset();
-  s.live = false;  // the heap entry is dropped when it surfaces
+  s.sequence = 0;  // the heap entry is dropped when it surfaces
   free_slots_.push_back(id.slot);
   --live_;
   return true;
@@ -95,24 +99,35 @@ void EventQueue::pop_dead() {
   settle_root();
   while (!heap_.empty()) {
     const Entry& top = heap_.front();
-    const Slot& s = slots_[top.slot];
-    if (s.live && s.sequence == (top.order & kSequenceMask)) return;
+    const Slot& s = slot_at(top.slot);
+    if (s.sequence == (top.order & kSequenceMask)) return;
     pop_root();
   }
 }
 
 void EventQueue::run_top() {
   const Entry top = heap_.front();
-  Slot& s = slots_[top.slot];
-  EventFn fn = std::move(s.fn);
-  s.live = false;
-  free_slots_.push_back(top.slot);
+  Slot& s = slot_at(top.slot);
+  s.sequence = 0;  // running: no longer pending, its slot not yet free
   --live_;
   now_ = TimePoint::from_ns(top.time_ns);
   ++executed_;
   root_vacant_ = true;
-  fn();
-  settle_root();
+  struct Release {  // frees the slot after the callback, also when it throws
+    EventQueue& q;
+    Slot& s;
+    std::uint32_t slot;
+    ~Release() {
+      s.fn.reset();
+      q.free_slots_.push_back(slot);
+      q.settle_root();
+    }
+  } release{*this, s, top.slot};
+  // The next events to run are most likely near this root: start loading the callbacks of its children
+  // and grandchildren now, so that large queues do not wait on memory for every event.
+  for (std::size_t i = 1, n = std::min<std::size_t>(heap_.size(), 7); i < n; ++i)
+    __builtin_prefetch(&slot_at(heap_[i].slot));
+  s.fn();
 }
 
 TimePoint EventQueue::next_time() {

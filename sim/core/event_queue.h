@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <type_traits>
 #include <utility>
@@ -26,13 +27,19 @@ namespace mtp {
 // no destructor call; others go through a small table of operations.
 class EventFn {
  public:
-  static constexpr std::size_t kInlineBytes = 48;
+  static constexpr std::size_t kInlineBytes = 40;  // with its two pointers: one 56-byte object
 
   EventFn() = default;
   template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, EventFn>>>
   EventFn(F&& f) {  // NOLINT(google-explicit-constructor): callables convert implicitly
+    emplace(std::forward<F>(f));
+  }
+  // Replaces the callable with f, constructed in place.
+  template <class F>
+  void emplace(F&& f) {
     using T = std::decay_t<F>;
     static_assert(std::is_invocable_r_v<void, T&>, "an event callback takes no arguments");
+    reset();
     if constexpr (sizeof(T) <= kInlineBytes && alignof(T) <= alignof(std::max_align_t) &&
                   std::is_nothrow_move_constructible_v<T>) {
       ::new (static_cast<void*>(buf_)) T(std::forward<F>(f));
@@ -111,9 +118,24 @@ class EventQueue {
   EventQueue(const EventQueue&) = delete;
   EventQueue& operator=(const EventQueue&) = delete;
 
-  // Schedules fn at time t (>= now(), else std::logic_error) in the given phase.
-  EventId schedule(TimePoint t, Phase phase, EventFn fn);
-  EventId schedule_in(Duration d, Phase phase, EventFn fn) { return schedule(now_ + d, phase, std::move(fn)); }
+  // Schedules fn (any callable void(), or an EventFn) at time t (>= now(), else std::logic_error) in the
+  // given phase. The callable is constructed in place in the queue's storage.
+  template <class F>
+  EventId schedule(TimePoint t, Phase phase, F&& fn) {
+    const std::uint32_t slot = take_slot(t);
+    Slot& s = slot_at(slot);
+    if constexpr (std::is_same_v<std::decay_t<F>, EventFn>) {
+      if (!fn) return release_empty(slot);
+      s.fn = std::move(fn);
+    } else {
+      s.fn.emplace(std::forward<F>(fn));
+    }
+    return enqueue(slot, t, phase);
+  }
+  template <class F>
+  EventId schedule_in(Duration d, Phase phase, F&& fn) {
+    return schedule(now_ + d, phase, std::forward<F>(fn));
+  }
   // Cancels a pending event; returns false if it already ran, was cancelled, or never existed.
   bool cancel(EventId id);
   bool is_pending(EventId id) const;
@@ -139,14 +161,23 @@ class EventQueue {
     std::uint64_t order;  // phase in the top 8 bits, sequence in the low 56
     std::uint32_t slot;
   };
-  struct Slot {
+  // One cache line: the callable and the sequence of the pending event it belongs to (0: none, the
+  // event ran or was cancelled); a heap entry with another sequence is stale.
+  struct alignas(64) Slot {
     EventFn fn;
-    std::uint64_t sequence = 0;  // of the event it holds; a heap entry with another one is stale
-    bool live = false;
+    std::uint64_t sequence = 0;
   };
   static bool before(const Entry& a, const Entry& b) {
     return a.time_ns != b.time_ns ? a.time_ns < b.time_ns : a.order < b.order;
   }
+  // Slots live in fixed chunks, so a callback runs in place while it schedules more events.
+  static constexpr unsigned kChunkBits = 8;
+  static constexpr std::uint32_t kChunkMask = (1u << kChunkBits) - 1;
+  Slot& slot_at(std::uint32_t i) { return chunks_[i >> kChunkBits][i & kChunkMask]; }
+  const Slot& slot_at(std::uint32_t i) const { return chunks_[i >> kChunkBits][i & kChunkMask]; }
+  std::uint32_t take_slot(TimePoint t);  // checks t, returns a free slot
+  EventId enqueue(std::uint32_t slot, TimePoint t, Phase phase);
+  [[noreturn]] EventId release_empty(std::uint32_t slot);
   void push(const Entry& e);
   void sift_down_from_root(Entry e);  // places e, starting at the root's hole
   void pop_root();
@@ -155,7 +186,8 @@ class EventQueue {
   void run_top();
 
   std::vector<Entry> heap_;
-  std::vector<Slot> slots_;
+  std::vector<std::unique_ptr<Slot[]>> chunks_;
+  std::uint32_t slot_count_ = 0;
   std::vector<std::uint32_t> free_slots_;
   TimePoint now_;
   std::uint64_t next_sequence_ = 1;

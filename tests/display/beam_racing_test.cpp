@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "display/display_test_support.h"
 #include "display/beam_racing.h"
 #include "display/compositor_timing.h"
 #include "display/frame_pacer.h"
@@ -13,16 +14,9 @@
 using namespace mtp;
 using namespace mtp::display;
 
-namespace {
+using mtp::display::test_support::panel_100hz;  // 8 slices of 100 lines are due 1 ms apart
 
-// 100 Hz, 2 ms vblank, 8 ms of 800 lines (10 µs slots); 8 slices of 100 lines are due 1 ms apart.
-PanelConfig panel_100hz() {
-  PanelConfig c;
-  c.refresh_hz = 100.0;
-  c.vblank = 2_ms;
-  c.rows = 800;
-  return c;
-}
+namespace {
 
 }  // namespace
 

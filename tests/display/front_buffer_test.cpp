@@ -8,22 +8,16 @@
 #include <stdexcept>
 #include <vector>
 
+#include "display/display_test_support.h"
 #include "display/front_buffer.h"
 #include "sim/core/random.h"
 
 using namespace mtp;
 using namespace mtp::display;
 
-namespace {
+using mtp::display::test_support::panel_100hz;
 
-// 100 Hz, 2 ms vblank, 8 ms of 800 lines: line l of refresh n is read at n·10 ms + 2 ms + l·10 µs + 5 µs.
-PanelConfig panel_100hz() {
-  PanelConfig c;
-  c.refresh_hz = 100.0;
-  c.vblank = 2_ms;
-  c.rows = 800;
-  return c;
-}
+namespace {
 
 TimePoint read_at(std::int64_t n, int line) {
   return TimePoint::origin() + Duration::ns(n * 10'000'000 + 2'000'000 + line * 10'000 + 5'000);

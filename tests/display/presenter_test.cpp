@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "display/display_test_support.h"
 #include "display/presentation_stats.h"
 #include "display/presenter.h"
 #include "sim/core/random.h"
@@ -15,6 +16,8 @@ using namespace mtp;
 using namespace mtp::display;
 using Catch::Matchers::WithinAbs;
 
+using mtp::display::test_support::panel_100hz;
+
 namespace {
 
 PanelConfig panel_90hz() {
@@ -22,14 +25,6 @@ PanelConfig panel_90hz() {
   c.refresh_hz = 90.0;
   c.vblank = 1_ms;
   c.rows = 1200;
-  return c;
-}
-
-PanelConfig panel_100hz() {
-  PanelConfig c;
-  c.refresh_hz = 100.0;
-  c.vblank = 2_ms;
-  c.rows = 800;  // 10 µs line slots
   return c;
 }
 

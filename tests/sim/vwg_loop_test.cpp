@@ -7,21 +7,16 @@
 #include <cstdlib>
 #include <vector>
 
+#include "display/display_test_support.h"
 #include "sim/vwg_loop.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;
 using namespace mtp::sim;
 
-namespace {
+using mtp::display::test_support::panel_100hz;
 
-display::PanelConfig panel_100hz() {  // 2 ms vblank, 8 ms of 800 lines: 10 µs line slots
-  display::PanelConfig c;
-  c.refresh_hz = 100.0;
-  c.vblank = 2_ms;
-  c.rows = 800;
-  return c;
-}
+namespace {
 
 display::PanelConfig panel_90hz() {
   display::PanelConfig c;

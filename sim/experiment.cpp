@@ -22,6 +22,32 @@ std::string fmt(const char* f, double v) {
 }
 }  // namespace
 
+std::optional<std::uint64_t> parse_seed(const std::string& text) {
+  if (text.empty() || text.size() > 19) return std::nullopt;
+  std::uint64_t v = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    v = v * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  if (v > static_cast<std::uint64_t>(INT64_MAX)) return std::nullopt;
+  return v;
+}
+
+std::string seed_range_text() {
+  return "a seed is a decimal integer in [0, " + std::to_string(INT64_MAX) + "]";
+}
+
+std::string why_not_a_name(const std::string& name) {
+  if (name.empty()) return "is empty";
+  if (name == "." || name == "..") return "is a folder reference";
+  if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos) return "holds a path separator";
+  if (name.front() == '.') return "starts with '.'";
+  for (unsigned char c : name)
+    if (c < 0x20 || c == 0x7f) return "holds a control character";
+  if (name.size() > 200) return "is longer than 200 characters";
+  return {};
+}
+
 ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override) {
   auto doc = config::Document::load(file);
   const config::Table root = doc->root();
@@ -30,7 +56,9 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
 
   const config::Table e = root.table("experiment");
   s.name = e.get_string("name", file.stem().string());
-  if (s.name.empty()) e.fail("name", "must not be empty");
+  if (const std::string why = why_not_a_name(s.name); !why.empty())
+    e.fail("name", "\"" + s.name + "\" " + why +
+                       "; it names results/<name>, so it must be a plain name (use -o to choose another folder)");
   const double duration_s = e.get_double("duration_s", 10.0, Range{0.0, 1e7, true, false});
   s.duration = Duration::from_seconds(duration_s);
   const double warmup_s = e.get_double("warmup_s", 0.2, Range::non_negative());
@@ -57,9 +85,14 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
 
   const TimePoint end = TimePoint::origin() + s.duration;
   s.motion = read_motion(root, s.seed, end);
-  s.tracker = read_tracker(root, *s.motion.truth, s.seed, end);
+  const TrackerSettings tracker = read_tracker_settings(root);
 
+  // Every key is checked before any trace is read: a misspelt key fails at once, not after a long load.
   doc->check_all_used();
+  load_motion(s.motion);
+  s.tracker = make_tracker(tracker, root, *s.motion.truth, s.seed, end);
+  s.inputs.push_back(file);
+  for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
   return s;
@@ -230,13 +263,22 @@ std::string bands_csv(const ExperimentResult& r) {
   return out;
 }
 
-void write_results(const ExperimentSpec& spec, const ExperimentResult& r, const std::filesystem::path& dir) {
-  ResultsDir out(dir);
-  out.write("summary.json", summary_json(spec, r).dump(2) + "\n");
+void write_results(const ExperimentSpec& spec, const ExperimentResult& r, ResultsDir& out) {
   out.write("frames.csv", frames_csv(r));
   if (spec.rows_csv) out.write("rows.csv", rows_csv(r));
   if (spec.bands_csv) out.write("bands.csv", bands_csv(r));
+  // Last, listing every file: summary.json is the marker that lets a later run replace this folder.
+  nlohmann::json summary = summary_json(spec, r);
+  std::vector<std::string> files = out.written();
+  files.push_back("summary.json");
+  summary["files"] = files;
+  out.write("summary.json", summary.dump(2) + "\n");
   out.commit();
+}
+
+void write_results(const ExperimentSpec& spec, const ExperimentResult& r, const std::filesystem::path& dir) {
+  ResultsDir out(dir, spec.inputs);
+  write_results(spec, r, out);
 }
 
 std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) {

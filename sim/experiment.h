@@ -50,9 +50,19 @@ struct ExperimentSpec {
   MotionSetup motion;
   std::unique_ptr<tracking::MotionSource> tracker;  // null: the app reads ground truth
   nlohmann::json config_as_read;
+  std::vector<std::filesystem::path> inputs;  // the config and every file it reads (outputs may not hold them)
   // Progress of a run: (stage, fraction done), stage "simulating" then "measuring". Optional.
   std::function<void(const char* stage, double done)> progress;
 };
+
+// A seed as the CLI takes it: decimal digits only, in [0, 2^63 - 1] (the range the TOML's
+// experiment.seed takes); nullopt otherwise.
+std::optional<std::uint64_t> parse_seed(const std::string& text);
+std::string seed_range_text();  // "a seed is a decimal integer in [0, 9223372036854775807]"
+
+// Why `name` cannot name an experiment (its results folder results/<name>), or "" when it can: a plain
+// name, not a path (no separator, not "." or "..", no leading '.', no control characters).
+std::string why_not_a_name(const std::string& name);
 
 // Parses and validates the file completely (unknown keys included) before any work; throws
 // config::ConfigError naming file, line and key.
@@ -106,7 +116,11 @@ struct ExperimentResult {
 
 ExperimentResult run_experiment(const ExperimentSpec& spec);
 
-// summary.json, frames.csv and (if enabled) rows.csv, written atomically into `dir`.
+class ResultsDir;
+// frames.csv, rows.csv and bands.csv (if enabled), then summary.json listing them, committed atomically.
+// Make `out` before the run (ResultsDir checks the location before any work).
+void write_results(const ExperimentSpec& spec, const ExperimentResult& result, ResultsDir& out);
+// The same into a ResultsDir made here for `dir`.
 void write_results(const ExperimentSpec& spec, const ExperimentResult& result, const std::filesystem::path& dir);
 nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& result);
 std::string frames_csv(const ExperimentResult& result);

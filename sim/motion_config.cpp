@@ -1,5 +1,6 @@
 #include "sim/motion_config.h"
 
+#include <optional>
 #include <stdexcept>
 
 #include "tracking/canonical_trace.h"
@@ -138,6 +139,7 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   return f;
 }
 
+// Reads every key of a trace's [motion] table; the file itself is read by the returned setup's load().
 MotionSetup read_trace(const Table& m, TimePoint end) {
   const std::string format =
       m.require_choice("format", {"nasrabadi", "libsurvive", "euroc", "generic", "mtpsim"});
@@ -153,68 +155,80 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
   const double start_s = m.get_double("start_s", 0.0, Range::non_negative());
   const bool hold_short = m.get_choice("on_too_short", "error", {"error", "hold"}) == "hold";
   const tracking::ValidationPolicy policy = read_policy(m);
-
-  tracking::PoseTrace trace;
-  std::string device;
-  nlohmann::json skipped;  // libsurvive: lines of other types, and the IMU stream, not used as ground truth
-  try {
-    if (format == "nasrabadi") {
-      trace = tracking::read_nasrabadi(path, policy);
-    } else if (format == "libsurvive") {
-      tracking::LibsurviveOptions lo;
-      lo.device = m.get_string("device", "");
-      lo.world_axes = read_axes(m);
-      auto rec = tracking::read_libsurvive(path, policy, policy, lo);
-      if (rec.poses.samples.empty())
-        m.fail("path", path.string() + ": device " + rec.device + " has no POSE lines (IMU only)");
-      device = rec.device;
-      for (const auto& [type, n] : rec.skipped_lines) skipped[type] = n;
-      skipped["i (IMU, not ground truth)"] = rec.imu_raw.size();
-      skipped["VELOCITY (not ground truth)"] = rec.velocities.size();
-      trace = std::move(rec.poses);
-    } else if (format == "euroc") {
-      tracking::EurocOptions eo;
-      eo.world_axes = read_axes(m);
-      trace = tracking::read_euroc_groundtruth(path, policy, eo);
-    } else if (format == "generic") {
-      trace = tracking::read_generic(path, read_generic_format(m), policy);
-    } else {
-      trace = tracking::read_canonical_poses(path, policy);
-    }
-  } catch (const tracking::TraceError& e) {
-    m.fail("path", e.what());
+  tracking::LibsurviveOptions lo;
+  tracking::EurocOptions eo;
+  std::optional<tracking::GenericFormat> generic;
+  if (format == "libsurvive") {
+    lo.device = m.get_string("device", "");
+    lo.world_axes = read_axes(m);
+  } else if (format == "euroc") {
+    eo.world_axes = read_axes(m);
+  } else if (format == "generic") {
+    generic = read_generic_format(m);
   }
-
-  // Run time 0 is trace time first + start_s.
-  const TimePoint first = trace.samples.front().t, last = trace.samples.back().t;
-  const Duration start = Duration::from_seconds(start_s);
-  if (first + start >= last)
-    m.fail("start_s", "starts at or after the trace's end (" + to_string(last - first) + " long)");
-  const Duration shift = TimePoint::origin() - (first + start);
-  tracking::shift_time(trace, shift);
-  const Duration covered = trace.samples.back().t - TimePoint::origin();
-  const Duration wanted = end - TimePoint::origin();
-  if (covered < wanted && !hold_short)
-    m.fail("path", path.string() + ": the trace covers " + to_string(covered) +
-                       " from start_s, the run lasts " + to_string(wanted) +
-                       " (shorten the run, or on_too_short = \"hold\")");
+  // The path as the config wrote it (relative to the config's folder), so that results do not depend
+  // on where the run was started from.
+  const std::string path_as_written = m.get_string("path", "");
 
   MotionSetup setup;
-  auto history = std::make_unique<tracking::PoseHistory>(trace, opt);
-  setup.report["source"] = history->describe();
-  setup.report["kind"] = "trace";
-  setup.report["format"] = format;
-  setup.report["file"] = path.string();
-  if (!device.empty()) setup.report["device"] = device;
-  if (!skipped.is_null()) setup.report["skipped_lines"] = skipped;
-  setup.report["samples"] = trace.samples.size();
-  setup.report["interpolation"] = tracking::to_string(opt.interpolation);
-  setup.report["trace_span_s"] = (last - first).seconds();
-  setup.report["start_s"] = start_s;
-  setup.report["time_shift_ns"] = shift.count_ns();
-  setup.report["held_after_end_s"] = covered < wanted ? (wanted - covered).seconds() : 0.0;
-  setup.report["validation"] = to_json(trace.report);
-  setup.truth = std::move(history);
+  setup.inputs.push_back(path);
+  setup.load = [=](MotionSetup& out) {
+    tracking::PoseTrace trace;
+    std::string device;
+    nlohmann::json skipped;  // libsurvive: lines of other types, and the IMU stream, not used as ground truth
+    try {
+      if (format == "nasrabadi") {
+        trace = tracking::read_nasrabadi(path, policy);
+      } else if (format == "libsurvive") {
+        auto rec = tracking::read_libsurvive(path, policy, policy, lo);
+        if (rec.poses.samples.empty())
+          m.fail("path", path.string() + ": device " + rec.device + " has no POSE lines (IMU only)");
+        device = rec.device;
+        for (const auto& [type, n] : rec.skipped_lines) skipped[type] = n;
+        skipped["i (IMU, not ground truth)"] = rec.imu_raw.size();
+        skipped["VELOCITY (not ground truth)"] = rec.velocities.size();
+        trace = std::move(rec.poses);
+      } else if (format == "euroc") {
+        trace = tracking::read_euroc_groundtruth(path, policy, eo);
+      } else if (format == "generic") {
+        trace = tracking::read_generic(path, *generic, policy);
+      } else {
+        trace = tracking::read_canonical_poses(path, policy);
+      }
+    } catch (const tracking::TraceError& e) {
+      m.fail("path", e.what());
+    }
+
+    // Run time 0 is trace time first + start_s.
+    const TimePoint first = trace.samples.front().t, last = trace.samples.back().t;
+    const Duration start = Duration::from_seconds(start_s);
+    if (first + start >= last)
+      m.fail("start_s", "starts at or after the trace's end (" + to_string(last - first) + " long)");
+    const Duration shift = TimePoint::origin() - (first + start);
+    tracking::shift_time(trace, shift);
+    const Duration covered = trace.samples.back().t - TimePoint::origin();
+    const Duration wanted = end - TimePoint::origin();
+    if (covered < wanted && !hold_short)
+      m.fail("path", path.string() + ": the trace covers " + to_string(covered) +
+                         " from start_s, the run lasts " + to_string(wanted) +
+                         " (shorten the run, or on_too_short = \"hold\")");
+
+    auto history = std::make_unique<tracking::PoseHistory>(trace, opt);
+    out.report["source"] = history->describe();
+    out.report["kind"] = "trace";
+    out.report["format"] = format;
+    out.report["file"] = path_as_written;
+    if (!device.empty()) out.report["device"] = device;
+    if (!skipped.is_null()) out.report["skipped_lines"] = skipped;
+    out.report["samples"] = trace.samples.size();
+    out.report["interpolation"] = tracking::to_string(opt.interpolation);
+    out.report["trace_span_s"] = (last - first).seconds();
+    out.report["start_s"] = start_s;
+    out.report["time_shift_ns"] = shift.count_ns();
+    out.report["held_after_end_s"] = covered < wanted ? (wanted - covered).seconds() : 0.0;
+    out.report["validation"] = to_json(trace.report);
+    out.truth = std::move(history);
+  };
   return setup;
 }
 
@@ -290,6 +304,13 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
   setup.report["kind"] = kind;
   setup.report["source"] = setup.truth->describe();
   return setup;
+}
+
+void load_motion(MotionSetup& setup) {
+  if (!setup.load) return;
+  const auto load = std::move(setup.load);
+  setup.load = nullptr;
+  load(setup);
 }
 
 }  // namespace mtp::sim

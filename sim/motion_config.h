@@ -80,6 +80,9 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <vector>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -91,13 +94,20 @@
 namespace mtp::sim {
 
 struct MotionSetup {
-  std::unique_ptr<tracking::MotionSource> truth;     // ground truth head motion
+  std::unique_ptr<tracking::MotionSource> truth;     // ground truth head motion (after load_motion)
   nlohmann::json report = nlohmann::json::object();  // what was loaded or repaired, for summary.json
+  std::vector<std::filesystem::path> inputs;         // files it reads (a trace)
+  // The file reading still to do (a trace), run by load_motion once every key of the config is known
+  // to be valid, so that a misspelt key is reported before a long load.
+  std::function<void(MotionSetup&)> load;
 };
 
-// Reads root's [motion] table. `end` is the end of the simulated span (traces are checked to cover it).
-// Trace problems surface as ConfigError at the `path` key, carrying the trace's own "file:line: ...".
+// Reads root's [motion] table (every key, no file yet). `end` is the end of the simulated span (traces
+// are checked to cover it). Problems surface as ConfigError at their key.
 MotionSetup read_motion(const config::Table& root, std::uint64_t seed, TimePoint end);
+// Reads the trace, if any, and sets `truth`. Trace problems surface as ConfigError at the `path` key,
+// carrying the trace's own "file:line: ...". The config's Document must still be alive.
+void load_motion(MotionSetup& setup);
 
 // The validation report as JSON (counts of each check and repair, notes), for summary.json.
 nlohmann::json to_json(const tracking::ValidationReport& r);

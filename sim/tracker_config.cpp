@@ -52,7 +52,12 @@ TrackerSettings read_tracker_settings(const config::Table& root) {
 std::unique_ptr<tracking::MotionSource> read_tracker(const config::Table& root,
                                                      const tracking::MotionSource& truth, std::uint64_t seed,
                                                      TimePoint end) {
-  const TrackerSettings s = read_tracker_settings(root);
+  return make_tracker(read_tracker_settings(root), root, truth, seed, end);
+}
+
+std::unique_ptr<tracking::MotionSource> make_tracker(const TrackerSettings& s, const config::Table& root,
+                                                     const tracking::MotionSource& truth, std::uint64_t seed,
+                                                     TimePoint end) {
   if (s.ideal) return nullptr;
   const TimePoint begin = truth.begin() == TimePoint::min() ? TimePoint::origin() : truth.begin();
   const auto tracker = root.optional_table("tracker");

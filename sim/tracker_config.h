@@ -56,5 +56,9 @@ TrackerSettings read_tracker_settings(const config::Table& root);
 std::unique_ptr<tracking::MotionSource> read_tracker(const config::Table& root,
                                                      const tracking::MotionSource& truth, std::uint64_t seed,
                                                      TimePoint end);
+// The same from settings already read (errors are located in root's [tracker] table).
+std::unique_ptr<tracking::MotionSource> make_tracker(const TrackerSettings& settings, const config::Table& root,
+                                                     const tracking::MotionSource& truth, std::uint64_t seed,
+                                                     TimePoint end);
 
 }  // namespace mtp::sim

@@ -2,7 +2,11 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <fstream>
+#include <iterator>
+#include <vector>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -36,8 +40,8 @@ std::optional<fs::path> shared_file(const std::string& rel) {
 
 fs::path source_dir() { return MTPSIM_SOURCE_DIR; }
 
-CliRun run_mtpsim(const std::string& args) {
-  const std::string cmd = std::string(MTPSIM_BINARY_DIR) + "/sim/mtpsim " + args + " 2>&1";
+namespace {
+CliRun run_command(const std::string& cmd) {
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
@@ -46,6 +50,38 @@ CliRun run_mtpsim(const std::string& args) {
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+}  // namespace
+
+CliRun run_mtpsim(const std::string& args) {
+  return run_command(std::string(MTPSIM_BINARY_DIR) + "/sim/mtpsim " + args + " 2>&1 </dev/null");
+}
+
+CliRun run_mtpsim_in(const fs::path& dir, const std::string& args) {
+  return run_command("cd " + quoted(dir) + " && " + std::string(MTPSIM_BINARY_DIR) + "/sim/mtpsim " + args +
+                     " 2>&1 </dev/null");
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+std::string snapshot(const fs::path& dir) {
+  std::vector<std::string> entries;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (e.is_regular_file()) entries.push_back(rel + " = " + read_text(e.path()));
+    else entries.push_back(rel + (e.is_directory() ? "/" : " (other)"));
+  }
+  std::sort(entries.begin(), entries.end());
+  std::string out;
+  for (const auto& s : entries) out += s + "\n";
+  return out;
 }
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }

@@ -21,7 +21,13 @@ struct CliRun {
   std::string output;  // stdout and stderr together
 };
 CliRun run_mtpsim(const std::string& args);
+// The same with `dir` as the working directory.
+CliRun run_mtpsim_in(const std::filesystem::path& dir, const std::string& args);
 std::string quoted(const std::filesystem::path& p);  // 'p' for the shell
+// Every regular file under `dir` with its content, for asserting a user's folder was left intact.
+std::string snapshot(const std::filesystem::path& dir);
+std::string read_text(const std::filesystem::path& file);
+void write_text(const std::filesystem::path& file, const std::string& text);
 // A fresh empty directory under the build tree, removed at exit of the scope.
 class ScratchDir {
  public:

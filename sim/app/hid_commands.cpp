@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "sim/app/commands.h"
+#include "sim/output_paths.h"
 #include "tracking/canonical_trace.h"
 #include "tracking/hid_transport.h"
 #include "tracking/usbmon_capture.h"
@@ -90,6 +91,8 @@ struct RecordOptions {
 
 int record(const RecordOptions& o) {
   using namespace tracking;
+  // Before anything is opened: the recording is a new file, never an input or an existing file.
+  sim::check_new_output_file(o.output, {o.replay});
   const DeviceSelector sel = DeviceSelector::parse(o.device);
   std::unique_ptr<HidTransport> t;
   std::string source;

@@ -1,4 +1,8 @@
 // run_command.cpp: `mtpsim run CONFIG [-o DIR] [--seed N]`.
+//
+// The results folder is checked (sim/output_paths.h) and its staging folder made before the simulation
+// starts, so a run never works for minutes only to find it may not write, and never replaces a folder
+// mtpsim did not write.
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -7,6 +11,7 @@
 
 #include "sim/app/commands.h"
 #include "sim/experiment.h"
+#include "sim/results_dir.h"
 
 namespace mtp::app {
 
@@ -14,19 +19,32 @@ void add_run_command(CLI::App& app, int& exit_code) {
   struct Options {
     std::string config;
     std::string out_dir;
-    std::optional<std::uint64_t> seed;
+    std::optional<std::string> seed;
     bool quiet = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
   run->add_option("config", opt->config, "Experiment file (TOML)")->required();
   run->add_option("-o,--output", opt->out_dir, "Results directory (default: results/<experiment name>)");
-  run->add_option("--seed", opt->seed, "Override the experiment's seed");
+  run->add_option("--seed", opt->seed, "Override the experiment's seed (decimal, 0 to 2^63-1)");
   run->add_flag("-q,--quiet", opt->quiet, "Print nothing on success");
   run->callback([opt, &exit_code] {
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      sim::ExperimentSpec spec = sim::load_experiment(opt->config, opt->seed);
+      std::optional<std::uint64_t> seed;
+      if (opt->seed) {
+        const auto parsed = sim::parse_seed(*opt->seed);
+        if (!parsed) {
+          std::cerr << "mtpsim: error: --seed '" << *opt->seed << "': " << sim::seed_range_text() << "\n";
+          exit_code = 2;
+          return;
+        }
+        seed = *parsed;
+      }
+      sim::ExperimentSpec spec = sim::load_experiment(opt->config, seed);
+      const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
+                                                             : std::filesystem::path(opt->out_dir);
+      sim::ResultsDir out(dir, spec.inputs);
       // Progress on stderr once a run has taken more than a second, at most twice a second.
       auto last = t0;
       bool shown = false;
@@ -40,9 +58,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       };
       const sim::ExperimentResult result = sim::run_experiment(spec);
       if (shown) std::fprintf(stderr, "mtpsim: %s: writing results\n", spec.name.c_str());
-      const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
-                                                             : std::filesystem::path(opt->out_dir);
-      sim::write_results(spec, result, dir);
+      sim::write_results(spec, result, out);
       const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!opt->quiet) {
         std::cout << sim::result_table(spec, result);
@@ -50,8 +66,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
                   << (spec.rows_csv ? ", rows.csv" : "") << (spec.bands_csv ? ", bands.csv" : "") << ")\n"
                   << std::flush;
       }
-      std::fprintf(stderr, "mtpsim: %s: %.3f s simulated in %.3f s wall, %llu events\n", spec.name.c_str(),
-                   spec.duration.seconds(), wall_s, static_cast<unsigned long long>(result.events));
+      if (!opt->quiet)
+        std::fprintf(stderr, "mtpsim: %s: %.3f s simulated in %.3f s wall, %llu events\n", spec.name.c_str(),
+                     spec.duration.seconds(), wall_s, static_cast<unsigned long long>(result.events));
       exit_code = 0;
     } catch (const std::exception& e) {
       std::cerr << "mtpsim: error: " << e.what() << "\n";

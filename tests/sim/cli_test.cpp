@@ -80,3 +80,109 @@ TEST_CASE("Every example in experiments/ runs through the CLI and writes its sum
     CHECK(s["error_px"]["count"].get<int>() > 0);
   }
 }
+
+// Never delete or overwrite what mtpsim did not write (issue 7 §1). Each case asserts the user's files
+// are intact, byte for byte, and that nothing was written.
+namespace {
+namespace fs = std::filesystem;
+const char* kShortRun = "[experiment]\nduration_s = 0.5\nwarmup_s = 0.1\n";
+}  // namespace
+
+TEST_CASE("mtpsim run refuses an output folder that holds the user's files and leaves them intact", "[cli]") {
+  mtp::test::ScratchDir dir("cli_userdata");
+  mtp::test::write_text(dir.path() / "x.toml", kShortRun);
+  fs::create_directories(dir.path() / "mydata");
+  mtp::test::write_text(dir.path() / "mydata" / "results.xlsx", "precious");
+  const std::string before = mtp::test::snapshot(dir.path());
+  const Run r = run_mtpsim("run " + quoted(dir.path() / "x.toml") + " -o " + quoted(dir.path() / "mydata"));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("mydata' is a folder that mtpsim did not write") && Contains("results.xlsx"));
+  CHECK_THAT(r.output, !Contains("simulated in"));  // refused before any work
+  CHECK(mtp::test::snapshot(dir.path()) == before);
+}
+
+TEST_CASE("mtpsim run refuses an existing file, the working folder and the config's folder as output", "[cli]") {
+  mtp::test::ScratchDir dir("cli_refuse");
+  mtp::test::write_text(dir.path() / "x.toml", kShortRun);
+  mtp::test::write_text(dir.path() / "thesis.txt", "chapter 1");
+  const std::string before = mtp::test::snapshot(dir.path());
+  const std::string cfg = quoted(dir.path() / "x.toml");
+  for (const std::string& out : std::vector<std::string>{"thesis.txt", "\"$PWD\"", ".", "./", quoted(dir.path())}) {
+    const Run r = mtp::test::run_mtpsim_in(dir.path(), "run " + cfg + " -o " + out);
+    INFO(out << ": " << r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Contains("mtpsim replaces only its own results") || Contains("input of this run"));
+    CHECK(mtp::test::snapshot(dir.path()) == before);
+  }
+}
+
+TEST_CASE("An experiment name is a name, not a path", "[cli]") {
+  mtp::test::ScratchDir dir("cli_name");
+  fs::create_directories(dir.path() / "work" / "results");
+  fs::create_directories(dir.path() / "victim");
+  mtp::test::write_text(dir.path() / "victim" / "data.bin", "keep");
+  const std::string before = mtp::test::snapshot(dir.path());
+  const std::string name = GENERATE(as<std::string>{}, "../victim", "../../victim", "/abs/dir", "a/b", "..", ".hidden",
+                                    "back\\\\slash");
+  mtp::test::write_text(dir.path() / "work" / "x.toml", std::string(kShortRun) + "name = \"" + name + "\"\n");
+  const std::string snap = mtp::test::snapshot(dir.path());
+  const Run r = mtp::test::run_mtpsim_in(dir.path() / "work", "run x.toml");
+  INFO(name << ": " << r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("x.toml:4:8: key 'experiment.name'") && Contains("must be a plain name"));
+  CHECK(mtp::test::snapshot(dir.path()) == snap);
+  CHECK(mtp::test::read_text(dir.path() / "victim" / "data.bin") == "keep");
+  CHECK_THAT(before, Contains("data.bin = keep"));
+}
+
+TEST_CASE("mtpsim run replaces its own earlier results but not a folder a user added to", "[cli]") {
+  mtp::test::ScratchDir dir("cli_rerun");
+  mtp::test::write_text(dir.path() / "x.toml", kShortRun);
+  const std::string cmd = "run -q " + quoted(dir.path() / "x.toml") + " -o " + quoted(dir.path() / "out");
+  REQUIRE(run_mtpsim(cmd).exit_code == 0);
+  const Run again = run_mtpsim(cmd);
+  INFO(again.output);
+  CHECK(again.exit_code == 0);
+  CHECK(again.output.empty());  // -q: nothing on success
+  nlohmann::json s;
+  std::ifstream(dir.path() / "out" / "summary.json") >> s;
+  CHECK(s["files"] == nlohmann::json::array({"frames.csv", "rows.csv", "bands.csv", "summary.json"}));
+  mtp::test::write_text(dir.path() / "out" / "plot.png", "mine");
+  const std::string before = mtp::test::snapshot(dir.path());
+  const Run refused = run_mtpsim(cmd);
+  CHECK(refused.exit_code == 1);
+  CHECK_THAT(refused.output, Contains("also holds files mtpsim did not write: plot.png"));
+  CHECK(mtp::test::snapshot(dir.path()) == before);
+}
+
+TEST_CASE("An unwritable output location is refused before the simulation starts", "[cli]") {
+  mtp::test::ScratchDir dir("cli_unwritable");
+  // An hour of simulation: the refusal must come first, not after it.
+  mtp::test::write_text(dir.path() / "x.toml", "[experiment]\nduration_s = 3600\n");
+  const Run r = run_mtpsim("run " + quoted(dir.path() / "x.toml") + " -o /proc/mtpsim-x");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("'/proc/mtpsim-x': cannot write results there") && !Contains("partial") &&
+                           !Contains("simulated in"));
+}
+
+TEST_CASE("--seed takes one decimal range, the TOML's, and nothing else", "[cli]") {
+  mtp::test::ScratchDir dir("cli_seed");
+  mtp::test::write_text(dir.path() / "x.toml", kShortRun);
+  const std::string cfg = quoted(dir.path() / "x.toml");
+  for (const char* bad : {"-1", "18446744073709551615", "9223372036854775808", "0x10", "1e3", "abc", "+5", "''"}) {
+    const Run r = run_mtpsim("run " + cfg + " -o " + quoted(dir.path() / "o") + " --seed " + bad);
+    INFO(bad << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains("a seed is a decimal integer in [0, 9223372036854775807]"));
+    CHECK_FALSE(fs::exists(dir.path() / "o"));
+  }
+  const Run ok = run_mtpsim("run -q " + cfg + " -o " + quoted(dir.path() / "o") + " --seed 010");
+  REQUIRE(ok.exit_code == 0);
+  nlohmann::json s;
+  std::ifstream(dir.path() / "o" / "summary.json") >> s;
+  CHECK(s["seed"] == 10);  // decimal, not octal
+  const Run max = run_mtpsim("run -q " + cfg + " -o " + quoted(dir.path() / "o") + " --seed 9223372036854775807");
+  CHECK(max.exit_code == 0);
+}

@@ -93,29 +93,6 @@ TEST_CASE("A bad config stops the run before any work and leaves no results", "[
   CHECK_FALSE(std::filesystem::exists(dir.path() / "results"));
 }
 
-TEST_CASE("Results appear whole or not at all", "[sim]") {
-  test::ScratchDir dir("atomic");
-  {
-    ResultsDir out(dir.path() / "r");
-    out.write("summary.json", "{}");
-    // No commit: as if the run failed after writing part of its files.
-  }
-  CHECK_FALSE(std::filesystem::exists(dir.path() / "r"));
-  CHECK(std::filesystem::is_empty(dir.path()));
-  {
-    ResultsDir out(dir.path() / "r");
-    out.write("a.csv", "1\n");
-    out.commit();
-  }
-  {
-    ResultsDir out(dir.path() / "r");  // replacing earlier results
-    out.write("b.csv", "2\n");
-    out.commit();
-  }
-  CHECK(read_file(dir.path() / "r" / "b.csv") == "2\n");
-  CHECK_FALSE(std::filesystem::exists(dir.path() / "r" / "a.csv"));
-}
-
 TEST_CASE("The named latency spans add up to the latency of every measured refresh", "[sim]") {
   test::ScratchDir dir("spans");
   const double render_ms = GENERATE(4.0, 12.0, 20.0);

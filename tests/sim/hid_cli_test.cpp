@@ -101,3 +101,22 @@ TEST_CASE("hid commands reject bad selectors, captures and formats with clear me
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.output, Contains("28de:2000") && Contains("capture:3:7"));
 }
+
+TEST_CASE("hid record never overwrites its input capture or an existing file", "[cli]") {
+  test::ScratchDir dir("hid_cli_overwrite");
+  const auto src = test::source_dir() / "tests/data/hid/short_record.pcap";
+  std::filesystem::copy_file(src, dir.path() / "cap.pcap");
+  test::write_text(dir.path() / "taken.csv", "mine\n");
+  const std::string before = test::snapshot(dir.path());
+  const Run same = mtpsim("hid record --replay " + q(dir.path() / "cap.pcap") + " -o " + q(dir.path() / "cap.pcap"));
+  INFO(same.output);
+  CHECK(same.exit_code == 1);
+  CHECK_THAT(same.output, Contains("is an input of this run"));
+  const Run same_rel = test::run_mtpsim_in(dir.path(), "hid record --replay cap.pcap -o ./cap.pcap");
+  CHECK(same_rel.exit_code == 1);
+  const Run taken = mtpsim("hid record --replay " + q(dir.path() / "cap.pcap") + " --format pcap -o " +
+                           q(dir.path() / "taken.csv"));
+  CHECK(taken.exit_code == 1);
+  CHECK_THAT(taken.output, Contains("a file is already there; mtpsim does not overwrite it"));
+  CHECK(test::snapshot(dir.path()) == before);
+}

@@ -9,6 +9,8 @@
 
 #include <toml++/toml.h>
 
+#include "sim/core/input_file.h"
+
 namespace mtp::config {
 
 namespace {
@@ -38,6 +40,101 @@ std::string where(const std::filesystem::path& file, const toml::source_region& 
   std::string s = file.string();
   if (src.begin.line > 0) s += ":" + std::to_string(src.begin.line) + ":" + std::to_string(src.begin.column);
   return s;
+}
+
+// Bounds checked before text reaches toml++, whose parser recurses once per dotted-key part and per
+// nesting level (a line of 40 000 dotted parts overflows the stack).
+constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 16;
+constexpr int kMaxKeyParts = 64;
+constexpr int kMaxNesting = 64;
+
+// A lexical pass over TOML that tracks strings, comments, keys and brackets just well enough to bound
+// key depth and nesting; toml++ does the real parsing (and reports syntax errors) afterwards.
+void check_bounds(std::string_view text, const std::filesystem::path& file) {
+  auto fail = [&](std::int64_t line, const std::string& problem) {
+    throw ConfigError(file.string() + ":" + std::to_string(line) + ": " + problem);
+  };
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(file.string() + ": the experiment file is " + std::to_string(text.size()) +
+                      " bytes, more than the " + std::to_string(kMaxConfigBytes) +
+                      " an experiment file may have (data belongs in trace or CSV files it names)");
+  std::int64_t line = 1;
+  std::size_t line_start = 0;
+  std::string stack;  // '[' or '{' per open array or inline table
+  bool in_key = true, header = false;
+  int parts = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      if (i - line_start > kMaxLineBytes)
+        fail(line, "the line is longer than " + std::to_string(kMaxLineBytes) + " characters");
+      ++line;
+      line_start = i + 1;
+      if (stack.empty()) {
+        in_key = true;
+        header = false;
+        parts = 1;
+      }
+      continue;
+    }
+    if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool multi = text.substr(i, 3) == std::string(3, c);
+      const std::string_view close = multi ? std::string_view(c == '"' ? "\"\"\"" : "\'\'\'") : text.substr(i, 1);
+      std::size_t j = i + (multi ? 3 : 1);
+      for (; j < text.size(); ++j) {
+        if (c == '"' && text[j] == '\\') {
+          ++j;
+          continue;
+        }
+        if (text[j] == '\n') {
+          if (!multi) break;  // unterminated: toml++ reports it
+          if (j - line_start > kMaxLineBytes)
+            fail(line, "the line is longer than " + std::to_string(kMaxLineBytes) + " characters");
+          ++line;
+          line_start = j + 1;
+        }
+        if (text.substr(j, close.size()) == close) break;
+      }
+      i = j + (multi ? 2 : 0);
+      if (i >= text.size()) break;
+      continue;
+    }
+    if (in_key) {
+      if (c == '.' && ++parts > kMaxKeyParts)
+        fail(line, "a key of more than " + std::to_string(kMaxKeyParts) + " dotted parts");
+      if (c == '[' && !header && i == text.find_first_not_of(" \t", line_start)) {
+        header = true;
+        continue;
+      }
+      if (c == '=') {
+        in_key = false;
+        parts = 1;
+      }
+      if (c == '}' && !stack.empty()) stack.pop_back();  // an empty inline table
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      stack.push_back(c);
+      if (static_cast<int>(stack.size()) > kMaxNesting)
+        fail(line, "arrays or inline tables nested more than " + std::to_string(kMaxNesting) + " deep");
+      if (c == '{') {
+        in_key = true;
+        parts = 1;
+      }
+    } else if ((c == ']' || c == '}') && !stack.empty()) {
+      stack.pop_back();
+    } else if (c == ',' && !stack.empty() && stack.back() == '{') {
+      in_key = true;
+      parts = 1;
+    }
+  }
+  if (text.size() - line_start > kMaxLineBytes)
+    fail(line, "the line is longer than " + std::to_string(kMaxLineBytes) + " characters");
 }
 
 }  // namespace
@@ -71,6 +168,7 @@ Document::~Document() = default;
 std::unique_ptr<Document> Document::parse(std::string_view text, const std::filesystem::path& file_name) {
   std::unique_ptr<Document> doc(new Document());
   doc->file_ = file_name;
+  check_bounds(text, file_name);
   try {
     doc->impl_->root = toml::parse(text, file_name.string());
   } catch (const toml::parse_error& e) {
@@ -80,12 +178,17 @@ std::unique_ptr<Document> Document::parse(std::string_view text, const std::file
 }
 
 std::unique_ptr<Document> Document::load(const std::filesystem::path& file) {
+  if (const std::string problem = regular_file_problem(file); !problem.empty()) {
+    if (std::filesystem::exists(file))
+      throw ConfigError(file.string() + ": the experiment file " + problem);
+    throw ConfigError(file.string() + ": cannot open the experiment file (" + problem + ")");
+  }
   std::FILE* f = std::fopen(file.c_str(), "rb");
   if (!f) throw ConfigError(file.string() + ": cannot open the experiment file");
   std::string text;
   char buf[65536];
   std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && text.size() <= kMaxConfigBytes) text.append(buf, n);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw ConfigError(file.string() + ": read error");

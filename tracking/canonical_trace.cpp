@@ -161,7 +161,7 @@ CanonicalKind canonical_kind(const std::filesystem::path& file) {
 PoseTrace read_canonical_poses(const std::filesystem::path& file, const ValidationPolicy& policy) {
   TextInput in(file);
   read_preamble(in, CanonicalKind::pose);
-  std::vector<RawPose> rows;
+  PoseValidator validator(policy, file, "mtpsim");
   std::vector<std::string_view> f;
   std::string_view line;
   double v[7];
@@ -175,15 +175,15 @@ PoseTrace read_canonical_poses(const std::filesystem::path& file, const Validati
     r.q = Quat(v[0], v[1], v[2], v[3]);
     r.p = Vec3(v[4], v[5], v[6]);
     r.line = in.line_number();
-    rows.push_back(r);
+    validator.add(r);
   }
-  return validate_poses(rows, policy, file, "mtpsim");
+  return validator.finish();
 }
 
 ImuTrace read_canonical_imu(const std::filesystem::path& file, const ValidationPolicy& policy) {
   TextInput in(file);
   read_preamble(in, CanonicalKind::imu);
-  std::vector<RawImu> rows;
+  ImuValidator validator(policy, file, "mtpsim");
   std::vector<std::string_view> f;
   std::string_view line;
   double v[6];
@@ -197,9 +197,9 @@ ImuTrace read_canonical_imu(const std::filesystem::path& file, const ValidationP
     r.s.accel_m_s2 = Vec3(v[0], v[1], v[2]);
     r.s.gyro_rad_s = Vec3(v[3], v[4], v[5]);
     r.line = in.line_number();
-    rows.push_back(r);
+    validator.add(r);
   }
-  return validate_imu(rows, policy, file, "mtpsim");
+  return validator.finish();
 }
 
 }  // namespace mtp::tracking

@@ -5,9 +5,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <cstdio>
 #include <limits>
 
+#include "sim/core/input_file.h"
 #include "sim/core/int128.h"
 #include "tracking/trace_error.h"
 
@@ -25,89 +26,191 @@ void fail_at(const std::filesystem::path& file, std::int64_t line, std::string_v
   throw TraceError(located(file, line, problem));
 }
 
-namespace {
-
-std::string read_raw(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) fail_at(file, 0, "is a directory, not a trace file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail_at(file, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail_at(file, 0, "read error");
-  return data;
-}
-
-// Inflates every gzip member of `data`; a stream that ends early or fails its CRC is an error.
-std::string gunzip(const std::string& data, const std::filesystem::path& file) {
-  std::string out;
-  out.reserve(data.size() * 4);
+// The bytes of a file, inflated as they are read when they are gzip.
+struct TextInput::Stream {
+  std::FILE* f = nullptr;
+  bool gzip = false, member_done = false, raw_eof = false;
   z_stream zs{};
-  if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) fail_at(file, 0, "zlib initialisation failed");
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  zs.avail_in = static_cast<uInt>(data.size());
-  char buf[1 << 16];
-  for (;;) {
-    zs.next_out = reinterpret_cast<Bytef*>(buf);
-    zs.avail_out = sizeof buf;
-    const int rc = inflate(&zs, Z_NO_FLUSH);
-    out.append(buf, sizeof buf - zs.avail_out);
-    if (rc == Z_STREAM_END) {
-      // Another member may follow (concatenated gzip); trailing zero padding is tolerated.
-      if (zs.avail_in == 0) break;
-      if (zs.avail_in >= 2 && zs.next_in[0] == 0x1f && zs.next_in[1] == 0x8b) {
-        inflateReset(&zs);
-        continue;
+  std::vector<unsigned char> in;
+  std::filesystem::path file;
+
+  ~Stream() {
+    if (gzip) inflateEnd(&zs);
+    if (f) std::fclose(f);
+  }
+  std::size_t read_raw(unsigned char* dst, std::size_t n) {
+    const std::size_t got = std::fread(dst, 1, n, f);
+    if (got < n) {
+      if (std::ferror(f)) fail_at(file, 0, std::string("read error: ") + std::strerror(errno));
+      raw_eof = true;
+    }
+    return got;
+  }
+  // Up to n bytes of text; 0 at the end.
+  std::size_t read(char* dst, std::size_t n) {
+    if (!gzip) return raw_eof ? 0 : read_raw(reinterpret_cast<unsigned char*>(dst), n);
+    zs.next_out = reinterpret_cast<Bytef*>(dst);
+    zs.avail_out = static_cast<uInt>(n);
+    while (zs.avail_out == n) {
+      if (zs.avail_in == 0 && !raw_eof) {
+        zs.avail_in = static_cast<uInt>(read_raw(in.data(), in.size()));
+        zs.next_in = in.data();
       }
-      bool zeros = true;
-      for (uInt i = 0; i < zs.avail_in; ++i) zeros = zeros && zs.next_in[i] == 0;
-      if (!zeros) {
-        inflateEnd(&zs);
+      if (member_done) {
+        // After a member: another may follow (concatenated gzip); trailing zero padding is tolerated.
+        if (zs.avail_in == 0 && raw_eof) return 0;
+        if (zs.avail_in == 0) continue;
+        if (zs.next_in[0] == 0) {
+          while (zs.avail_in > 0 && zs.next_in[0] == 0) ++zs.next_in, --zs.avail_in;
+          continue;
+        }
+        if (zs.avail_in < 2 && !raw_eof) {  // the magic may straddle the chunk boundary
+          in[0] = zs.next_in[0];
+          zs.avail_in = 1 + static_cast<uInt>(read_raw(in.data() + 1, in.size() - 1));
+          zs.next_in = in.data();
+          continue;
+        }
+        if (zs.avail_in >= 2 && zs.next_in[0] == 0x1f && zs.next_in[1] == 0x8b) {
+          inflateReset(&zs);
+          member_done = false;
+          continue;
+        }
         fail_at(file, 0, "gzip: unexpected data after the end of the compressed stream");
       }
-      break;
+      const int rc = inflate(&zs, Z_NO_FLUSH);
+      if (rc == Z_STREAM_END) {
+        member_done = true;
+      } else if (rc == Z_BUF_ERROR) {  // no progress: more input is needed
+        if (zs.avail_in == 0 && raw_eof) fail_at(file, 0, "gzip: truncated (the compressed stream ends early)");
+      } else if (rc != Z_OK) {
+        const std::string msg = zs.msg ? zs.msg : "zlib error " + std::to_string(rc);
+        fail_at(file, 0, "gzip: corrupt data (" + msg + ")");
+      }
     }
-    if (rc == Z_OK) continue;
-    const std::string msg = zs.msg ? zs.msg : "";
-    inflateEnd(&zs);
-    if (rc == Z_BUF_ERROR) fail_at(file, 0, "gzip: truncated (the compressed stream ends early)");
-    fail_at(file, 0, "gzip: corrupt data (" + (msg.empty() ? "zlib error " + std::to_string(rc) : msg) + ")");
+    return n - zs.avail_out;
   }
-  inflateEnd(&zs);
-  return out;
-}
+};
 
-}  // namespace
+TextInput::TextInput() = default;
+TextInput::TextInput(TextInput&&) noexcept = default;
+TextInput& TextInput::operator=(TextInput&&) noexcept = default;
+TextInput::~TextInput() = default;
 
 TextInput::TextInput(const std::filesystem::path& file) : file_(file) {
-  text_ = read_raw(file);
-  if (text_.size() >= 2 && static_cast<unsigned char>(text_[0]) == 0x1f &&
-      static_cast<unsigned char>(text_[1]) == 0x8b) {
-    gzip_ = true;
-    text_ = gunzip(text_, file);
+  if (const std::string problem = regular_file_problem(file); !problem.empty()) {
+    if (std::filesystem::is_directory(file)) fail_at(file, 0, "is a directory, not a trace file");
+    fail_at(file, 0, problem);
   }
-  if (text_.size() >= 3 && text_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;
+  stream_ = std::make_unique<Stream>();
+  stream_->file = file;
+  stream_->f = std::fopen(file.c_str(), "rb");
+  if (!stream_->f) fail_at(file, 0, std::string("cannot open: ") + std::strerror(errno));
+  unsigned char magic[2] = {0, 0};
+  const std::size_t got = stream_->read_raw(magic, 2);
+  stream_->in.resize(kChunkBytes);
+  if (got == 2 && magic[0] == 0x1f && magic[1] == 0x8b) {
+    gzip_ = stream_->gzip = true;
+    if (inflateInit2(&stream_->zs, 16 + MAX_WBITS) != Z_OK) {
+      stream_->gzip = false;
+      fail_at(file, 0, "zlib initialisation failed");
+    }
+    stream_->in[0] = magic[0];
+    stream_->in[1] = magic[1];
+    stream_->zs.next_in = stream_->in.data();
+    stream_->zs.avail_in = 2;
+  } else {
+    buf_.assign(reinterpret_cast<const char*>(magic), got);
+  }
 }
 
 TextInput TextInput::from_string(std::string text, std::filesystem::path name) {
   TextInput t;
   t.file_ = std::move(name);
-  t.text_ = std::move(text);
-  if (t.text_.size() >= 3 && t.text_.compare(0, 3, "\xEF\xBB\xBF") == 0) t.pos_ = 3;
+  t.buf_ = std::move(text);
   return t;
 }
 
+bool TextInput::fill() {
+  if (!stream_) return false;
+  if (pos_ > 0) {  // keep only the unread part
+    buf_.erase(0, pos_);
+    pos_ = 0;
+  }
+  const std::size_t old = buf_.size();
+  buf_.resize(old + kChunkBytes);
+  const std::size_t got = stream_->read(buf_.data() + old, kChunkBytes);
+  buf_.resize(old + got);
+  if (got == 0) {
+    stream_.reset();
+    return false;
+  }
+  return true;
+}
+
+void TextInput::start() {
+  if (started_) return;
+  started_ = true;
+  while (buf_.size() < 3 && fill()) {
+  }
+  if (buf_.size() >= 3 && buf_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;
+}
+
+char TextInput::peek_nonblank() {
+  start();
+  std::size_t i = pos_;
+  for (;;) {
+    while (i < buf_.size() && (buf_[i] == ' ' || buf_[i] == '\t' || buf_[i] == '\r' || buf_[i] == '\n')) ++i;
+    if (i < buf_.size()) return buf_[i];
+    if (i - pos_ > kMaxLineBytes) return '\0';
+    const std::size_t skipped = i - pos_;
+    if (!fill()) return '\0';
+    i = pos_ + skipped;
+  }
+}
+
 bool TextInput::next(std::string_view& line) {
-  if (pos_ >= text_.size()) return false;
-  const std::size_t nl = text_.find('\n', pos_);
-  const std::size_t end = nl == std::string::npos ? text_.size() : nl;
-  std::string_view l(text_.data() + pos_, end - pos_);
-  pos_ = nl == std::string::npos ? text_.size() : nl + 1;
+  start();
+  std::size_t scanned = pos_;
+  std::size_t nl;
+  for (;;) {
+    nl = buf_.find('\n', scanned);
+    if (nl != std::string::npos) break;
+    if (buf_.size() - pos_ > kMaxLineBytes) {
+      ++line_no_;
+      fail("the line is longer than " + std::to_string(kMaxLineBytes >> 20) +
+           " MiB: not a trace row (binary data, or a file of one enormous line?)");
+    }
+    const std::size_t done = buf_.size() - pos_;
+    if (!fill()) break;
+    scanned = pos_ + done;
+  }
+  if (pos_ >= buf_.size()) return false;
+  const std::size_t end = nl == std::string::npos ? buf_.size() : nl;
+  if (end - pos_ > kMaxLineBytes) {
+    ++line_no_;
+    fail("the line is longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB: not a trace row");
+  }
+  std::string_view l(buf_.data() + pos_, end - pos_);
+  pos_ = nl == std::string::npos ? buf_.size() : nl + 1;
   ++line_no_;
   had_cr_ = !l.empty() && l.back() == '\r';
   if (had_cr_) l.remove_suffix(1);
   if (l.find('\0') != std::string_view::npos) fail("NUL byte in the line: binary data, not a text trace");
   line = l;
   return true;
+}
+
+std::string TextInput::read_rest(std::size_t max_bytes) {
+  start();
+  while (buf_.size() - pos_ <= max_bytes && fill()) {
+  }
+  if (buf_.size() - pos_ > max_bytes)
+    fail_at(file_, 0, "larger than " + std::to_string(max_bytes >> 20) + " MiB" + (gzip_ ? " (inflated)" : "") +
+                          ": too large to read as one document");
+  std::string out = buf_.substr(pos_);
+  buf_.clear();
+  pos_ = 0;
+  return out;
 }
 
 void TextInput::fail(std::string_view problem) const {

@@ -1,16 +1,20 @@
 // text_input.h: the lines of a text file, plain or gzip-compressed, as a trace reader sees them.
 //
-// Models: a whole file read into memory and handed out line by line with its 1-based line number. Gzip
-// is recognised by its magic bytes (1f 8b), not by the name, and inflated with zlib (concatenated
-// members too); a truncated or corrupt stream is an error, never a short file. A UTF-8 byte-order mark
-// on the first line is skipped; LF and CRLF endings both work, and mixing them (libsurvive: LF headers,
-// CRLF data) is fine. NUL bytes are rejected as binary data. Also the small field helpers every reader
-// shares: splitting on a delimiter, and strict number parsing (the whole field must be a number).
-// Ignores: encodings other than UTF-8/ASCII, and files too large for memory (traces are megabytes).
+// Models: a file streamed in chunks and handed out line by line with its 1-based line number, so a
+// reader can reject a bad row at once and memory stays bounded by the longest line, whatever the file's
+// size. Gzip is recognised by its magic bytes (1f 8b), not by the name, and inflated with zlib as it is
+// read (concatenated members too); a truncated or corrupt stream is an error, never a short file. Only
+// regular files are read (sim/core/input_file.h: a device, FIFO or socket is refused). A UTF-8
+// byte-order mark on the first line is skipped; LF and CRLF endings both work, and mixing them
+// (libsurvive: LF headers, CRLF data) is fine. NUL bytes are rejected as binary data, and a line longer
+// than kMaxLineBytes is an error. Also the small field helpers every reader shares: splitting on a
+// delimiter, and strict number parsing (the whole field must be a number). Ignores: encodings other than
+// UTF-8/ASCII.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,28 +24,45 @@ namespace mtp::tracking {
 
 class TextInput {
  public:
-  // Reads the whole file; throws TraceError "file: problem" when it cannot be opened or inflated.
+  static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;  // 1 MiB: no trace row is longer
+  static constexpr std::size_t kChunkBytes = std::size_t{1} << 18;
+
+  // Opens the file (nothing is read yet beyond the gzip magic); throws TraceError "file: problem" when
+  // it is not a regular file or cannot be opened.
   explicit TextInput(const std::filesystem::path& file);
   // For tests and in-memory data: `name` is used in messages.
   static TextInput from_string(std::string text, std::filesystem::path name);
+  TextInput(TextInput&&) noexcept;
+  TextInput& operator=(TextInput&&) noexcept;
+  ~TextInput();
 
-  // The next line without its end-of-line (LF or CRLF); false at the end of the file.
+  // The next line without its end-of-line (LF or CRLF); false at the end of the file. The view is
+  // valid until the next call.
   bool next(std::string_view& line);
+  // Everything not yet returned by next(), at most `max_bytes` (more is a TraceError naming the limit):
+  // for formats parsed as one document (JSON).
+  std::string read_rest(std::size_t max_bytes);
+  // The first character that is not blank (space, tab, CR, LF) after the lines read so far, without
+  // consuming anything; '\0' at the end of the file. Reads ahead at most kMaxLineBytes.
+  char peek_nonblank();
   std::int64_t line_number() const { return line_no_; }  // of the line last returned
   bool line_had_cr() const { return had_cr_; }
   bool was_gzip() const { return gzip_; }
   const std::filesystem::path& file() const { return file_; }
-  const std::string& contents() const { return text_; }
   // Throws TraceError "file:line: problem" at the line last returned.
   [[noreturn]] void fail(std::string_view problem) const;
 
  private:
-  TextInput() = default;
+  struct Stream;
+  TextInput();
+  bool fill();   // appends a chunk to buf_; false at the end of the input
+  void start();  // skips a byte-order mark, once
   std::filesystem::path file_;
-  std::string text_;
+  std::unique_ptr<Stream> stream_;  // null once the input is exhausted (or from_string)
+  std::string buf_;
   std::size_t pos_ = 0;
   std::int64_t line_no_ = 0;
-  bool had_cr_ = false, gzip_ = false;
+  bool had_cr_ = false, gzip_ = false, started_ = false;
 };
 
 // Splits on `delim`; ' ' means runs of blanks (spaces or tabs) with leading/trailing ones ignored.

@@ -29,10 +29,10 @@ std::string column_name(std::string_view f) {
 
 // Reads the rows of an ASL CSV: the indices of `wanted` columns (by header name, or the standard order
 // when there is no header), then every row's values for them. time is column 0, in ns.
-template <std::size_t N>
+template <std::size_t N, class Emit>
 void read_asl(TextInput& in, const std::array<const char*, N>& wanted, const std::array<int, N>& standard,
-              const char* what, std::vector<std::pair<std::int64_t, std::array<double, N>>>& rows,
-              std::vector<std::int64_t>& lines) {
+              const char* what, Emit&& emit) {
+  bool any = false;
   std::array<int, N> idx = standard;
   std::vector<std::string_view> f;
   std::string_view line;
@@ -73,10 +73,10 @@ void read_asl(TextInput& in, const std::array<const char*, N>& wanted, const std
                 std::string(trim(f[static_cast<std::size_t>(idx[k])])) + "' is not a number");
       v[k] = *d;
     }
-    rows.emplace_back(*t, v);
-    lines.push_back(in.line_number());
+    any = true;
+    emit(*t, v, in.line_number());
   }
-  if (rows.empty()) fail_at(in.file(), 0, std::string("no data rows (") + what + ")");
+  if (!any) fail_at(in.file(), 0, std::string("no data rows (") + what + ")");
 }
 
 }  // namespace
@@ -87,21 +87,17 @@ PoseTrace read_euroc_groundtruth(const std::filesystem::path& path, const Valida
   TextInput in(file);
   static constexpr std::array<const char*, 7> names = {"p_RS_R_x", "p_RS_R_y", "p_RS_R_z", "q_RS_w",
                                                        "q_RS_x",   "q_RS_y",   "q_RS_z"};
-  std::vector<std::pair<std::int64_t, std::array<double, 7>>> rows;
-  std::vector<std::int64_t> lines;
-  read_asl(in, names, {1, 2, 3, 4, 5, 6, 7}, "EuRoC ground truth", rows, lines);
-  std::vector<RawPose> raw;
-  raw.reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& v = rows[i].second;
-    RawPose r;
-    r.t = TimePoint::from_ns(rows[i].first);
-    r.p = opt.world_axes.apply(Vec3(v[0], v[1], v[2]));
-    r.q = opt.world_axes.apply(Quat(v[3], v[4], v[5], v[6]));
-    r.line = lines[i];
-    raw.push_back(r);
-  }
-  return validate_poses(raw, policy, file, "euroc");
+  PoseValidator validator(policy, file, "euroc");
+  read_asl(in, names, {1, 2, 3, 4, 5, 6, 7}, "EuRoC ground truth",
+           [&](std::int64_t t, const std::array<double, 7>& v, std::int64_t line) {
+             RawPose r;
+             r.t = TimePoint::from_ns(t);
+             r.p = opt.world_axes.apply(Vec3(v[0], v[1], v[2]));
+             r.q = opt.world_axes.apply(Quat(v[3], v[4], v[5], v[6]));
+             r.line = line;
+             validator.add(r);
+           });
+  return validator.finish();
 }
 
 ImuTrace read_euroc_imu(const std::filesystem::path& path, const ValidationPolicy& policy,
@@ -110,21 +106,17 @@ ImuTrace read_euroc_imu(const std::filesystem::path& path, const ValidationPolic
   TextInput in(file);
   static constexpr std::array<const char*, 6> names = {"w_RS_S_x", "w_RS_S_y", "w_RS_S_z",
                                                        "a_RS_S_x", "a_RS_S_y", "a_RS_S_z"};
-  std::vector<std::pair<std::int64_t, std::array<double, 6>>> rows;
-  std::vector<std::int64_t> lines;
-  read_asl(in, names, {1, 2, 3, 4, 5, 6}, "EuRoC IMU", rows, lines);
-  std::vector<RawImu> raw;
-  raw.reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& v = rows[i].second;
-    RawImu r;
-    r.s.t = TimePoint::from_ns(rows[i].first);
-    r.s.gyro_rad_s = opt.body_axes.apply_axial(Vec3(v[0], v[1], v[2]));
-    r.s.accel_m_s2 = opt.body_axes.apply(Vec3(v[3], v[4], v[5]));
-    r.line = lines[i];
-    raw.push_back(r);
-  }
-  return validate_imu(raw, policy, file, "euroc");
+  ImuValidator validator(policy, file, "euroc");
+  read_asl(in, names, {1, 2, 3, 4, 5, 6}, "EuRoC IMU",
+           [&](std::int64_t t, const std::array<double, 6>& v, std::int64_t line) {
+             RawImu r;
+             r.s.t = TimePoint::from_ns(t);
+             r.s.gyro_rad_s = opt.body_axes.apply_axial(Vec3(v[0], v[1], v[2]));
+             r.s.accel_m_s2 = opt.body_axes.apply(Vec3(v[3], v[4], v[5]));
+             r.line = line;
+             validator.add(r);
+           });
+  return validator.finish();
 }
 
 }  // namespace mtp::tracking

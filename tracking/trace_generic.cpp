@@ -1,6 +1,8 @@
 #include "tracking/trace_generic.h"
 
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -89,7 +91,9 @@ RawPose make_row(const Format& f, const std::vector<std::string>& names,
   return r;
 }
 
-std::vector<RawPose> read_delimited(const std::filesystem::path& file, const Format& f) {
+using EmitRow = std::function<void(RawPose)>;
+
+void read_delimited(const std::filesystem::path& file, const Format& f, const EmitRow& emit) {
   TextInput in(file);
   std::string_view line;
   for (int i = 0; i < f.skip_lines; ++i)
@@ -130,7 +134,6 @@ std::vector<RawPose> read_delimited(const std::filesystem::path& file, const For
   }
   std::size_t need = 0;
   for (int i : idx) need = std::max(need, static_cast<std::size_t>(i) + 1);
-  std::vector<RawPose> rows;
   std::vector<std::string_view> v(names.size());
   while (in.next(line)) {
     if (trim(line).empty() || is_comment(line)) continue;
@@ -139,9 +142,8 @@ std::vector<RawPose> read_delimited(const std::filesystem::path& file, const For
       in.fail("expected at least " + std::to_string(need) + " fields, found " +
               std::to_string(fields.size()));
     for (std::size_t i = 0; i < names.size(); ++i) v[i] = fields[static_cast<std::size_t>(idx[i])];
-    rows.push_back(make_row(f, names, v, in.line_number(), [&](const std::string& m) { in.fail(m); }));
+    emit(make_row(f, names, v, in.line_number(), [&](const std::string& m) { in.fail(m); }));
   }
-  return rows;
 }
 
 const nlohmann::json* lookup(const nlohmann::json& o, const std::string& dotted) {
@@ -307,11 +309,9 @@ std::vector<std::int64_t> record_lines(const std::string& text, std::size_t firs
   return lines;
 }
 
-std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& f) {
+void read_json(const std::filesystem::path& file, const Format& f, const EmitRow& emit) {
   TextInput in(file);
-  const std::string& text = in.contents();
   const auto names = wanted_columns(f);
-  std::vector<RawPose> rows;
   std::vector<std::string> values(names.size());
   std::vector<std::string_view> v(names.size());
   auto add = [&](const nlohmann::json& rec, std::int64_t line, const std::string& where) {
@@ -331,17 +331,25 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
       }
       v[i] = values[i];
     }
-    rows.push_back(make_row(f, names, v, line, fail));
+    emit(make_row(f, names, v, line, fail));
   };
-  const std::size_t first = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
-  if (first == std::string::npos) fail_at(file, 0, "empty file: no JSON records");
-  const bool whole = text[first] == '[' || !f.records_key.empty();
+  const char first_char = in.peek_nonblank();
+  if (first_char == '\0') fail_at(file, 0, "empty file: no JSON records");
+  const bool whole = first_char == '[' || !f.records_key.empty();
   if (whole) {
+    // A JSON document is parsed whole; 256 MiB of text is far beyond any recording in this layout.
+    const std::string text = in.read_rest(std::size_t{256} << 20);
+    const std::size_t first = text.find_first_not_of(" \t\r\n");
     nlohmann::json doc;
+    const char* read = text.data() + first;  // how far the parser got, for errors that carry no offset
     try {
-      doc = nlohmann::json::parse(text.begin() + static_cast<std::ptrdiff_t>(first), text.end());
+      doc = nlohmann::json::parse(CountingIterator(text.data() + first, &read),
+                                  CountingIterator(text.data() + text.size(), &read));
     } catch (const nlohmann::json::parse_error& e) {
       fail_at(file, line_of_byte(text, first + e.byte - 1), std::string("invalid JSON: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range.406: a number too large
+      fail_at(file, line_of_byte(text, static_cast<std::size_t>(read - text.data())),
+              std::string("invalid JSON: ") + e.what());
     }
     const nlohmann::json* arr = &doc;
     if (!f.records_key.empty()) {
@@ -356,7 +364,7 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
       ++k;
       add(rec, line, "record " + std::to_string(k) + ": ");
     }
-    return rows;
+    return;
   }
   std::string_view line;
   while (in.next(line)) {
@@ -365,11 +373,17 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
     try {
       rec = nlohmann::json::parse(line);
     } catch (const nlohmann::json::parse_error& e) {
+      const std::string_view t = trim(line);
+      if (!t.empty() && t.front() == '{' && t.back() != '}')
+        in.fail(std::string("invalid JSON line: ") + e.what() +
+                  "; the file looks like one JSON document spread over lines, not JSON Lines (one record "
+                "per line): set records_key to the key of its array of records");
+      in.fail(std::string("invalid JSON line: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range.406: a number too large
       in.fail(std::string("invalid JSON line: ") + e.what());
     }
     add(rec, in.line_number(), "");
   }
-  return rows;
 }
 
 }  // namespace
@@ -409,20 +423,28 @@ void check_format(const GenericFormat& f) {
 PoseTrace read_generic(const std::filesystem::path& file, const GenericFormat& f,
                        const ValidationPolicy& policy) {
   check_format(f);
-  std::vector<RawPose> rows = f.layout == Format::Layout::json ? read_json(file, f) : read_delimited(file, f);
-  if (rows.empty()) fail_at(file, 0, "no data rows");
-  if (f.rotation == Format::Rotation::euler) {
-    // A quaternion built from angles has no sign of its own (yaw 179.5 and -176 deg give nearly opposite
-    // ones): continue the previous row's hemisphere. This is not a repair of the data.
-    // Against the last finite one: a NaN row between (dropped by validation, or an error) sets none.
-    const Quat* prev = nullptr;
-    for (RawPose& r : rows) {
-      if (!std::isfinite(glm::dot(r.q, r.q))) continue;
+  // Streamed: each row is validated as it is read, so a bad file fails at its first bad row.
+  PoseValidator validator(policy, file, "generic");
+  std::int64_t rows = 0;
+  std::optional<Quat> prev;  // the last finite quaternion (euler)
+  const EmitRow emit = [&](RawPose r) {
+    ++rows;
+    if (f.rotation == Format::Rotation::euler && std::isfinite(glm::dot(r.q, r.q))) {
+      // A quaternion built from angles has no sign of its own (yaw 179.5 and -176 deg give nearly
+      // opposite ones): continue the previous row's hemisphere. This is not a repair of the data.
+      // Against the last finite one: a NaN row between (dropped by validation, or an error) sets none.
       if (prev && glm::dot(*prev, r.q) < 0) r.q = -r.q;
-      prev = &r.q;
+      prev = r.q;
     }
+    validator.add(r);
+  };
+  if (f.layout == Format::Layout::json) {
+    read_json(file, f, emit);
+  } else {
+    read_delimited(file, f, emit);
   }
-  PoseTrace out = validate_poses(rows, policy, file, "generic");
+  if (rows == 0) fail_at(file, 0, "no data rows");
+  PoseTrace out = validator.finish();
   if (f.time_origin == Format::TimeOrigin::first_sample) {
     // The origin is the first sample validation kept: a dropped first row (a NaN time, say) has no
     // time to take. Validation saw the times as written, so its notes match the file.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "tracking/trace_error.h"
 
@@ -94,150 +95,173 @@ bool check_time(const Row& row, bool values_finite, const Row* prev, const Valid
   return true;
 }
 
-// What both validations start with: the trace's file and format, the rows read, room for the rows.
-template <class Trace>
-Trace start_trace(const std::filesystem::path& file, std::string format, std::size_t rows) {
-  Trace out;
-  out.file = file;
-  out.format = std::move(format);
-  out.report.rows_read = static_cast<std::int64_t>(rows);
-  out.samples.reserve(rows);
-  out.lines.reserve(rows);
-  return out;
-}
-
-// And end with: the count notes, the rows kept, and an error when none are.
-template <class Trace>
-void finish_trace(Trace& out, Notes& notes, const std::filesystem::path& file, const char* kind) {
-  notes.finish();
-  out.report.rows_kept = static_cast<std::int64_t>(out.samples.size());
-  if (out.samples.empty()) fail_at(file, 0, std::string("no ") + kind + " rows left: the trace is empty");
-}
-
 }  // namespace
+
+struct PoseValidator::State {
+  Notes notes;
+  std::optional<RawPose> prev;
+  Quat prev_q;
+  State(ValidationReport& r, std::size_t per_kind) : notes(r, per_kind) {}
+};
+
+PoseValidator::PoseValidator(const ValidationPolicy& policy, std::filesystem::path file, std::string format)
+    : pol_(policy), file_(std::move(file)) {
+  out_.file = file_;
+  out_.format = std::move(format);
+  st_ = std::make_unique<State>(out_.report, pol_.notes_per_kind);
+}
+PoseValidator::~PoseValidator() = default;
+
+void PoseValidator::add(const RawPose& row) {
+  const ValidationPolicy& pol = pol_;
+  ValidationReport& rep = out_.report;
+  Notes& notes = st_->notes;
+  const auto& file = file_;
+  ++rep.rows_read;
+  const RawPose* prev = st_->prev ? &*st_->prev : nullptr;
+  if (!check_time(row, finite(row.q) && finite(row.p), prev, pol, file, rep, notes)) return;
+  Quat q = row.q;
+  const double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  const double err = std::abs(norm - 1.0);
+  rep.max_norm_error = std::max(rep.max_norm_error, err);
+  if (err > pol.unit_tolerance) {
+    if (pol.non_unit == OnProblem::error || norm < 1e-6)
+      fail_at(file, row.line,
+              "quaternion norm " + fmt("%.6g", norm) + " is not 1 (tolerance " + fmt("%g", pol.unit_tolerance) +
+                  (norm < 1e-6 ? "; a zero quaternion cannot be repaired)"
+                               : "); on_non_unit = \"normalize\" normalizes such rows"));
+    ++rep.renormalized;
+    notes.add(3, located(file, row.line, "normalized: quaternion norm " + fmt("%.6g", norm)));
+  }
+  q = q * (1.0 / norm);
+  std::uint8_t brk = 0;
+  if (prev) {
+    const Quat prev_q = st_->prev_q;
+    const double d = glm::dot(prev_q, q);
+    if (d < 0) {
+      if (pol.sign_flip == OnProblem::error)
+        fail_at(file, row.line,
+                "quaternion sign flip against line " + std::to_string(prev->line) + " (q·q_prev = " +
+                    fmt("%.4f", d) + "; q and -q are the same rotation); on_sign_flip = \"fix\" negates q");
+      ++rep.sign_flips_fixed;
+      notes.add(4, located(file, row.line, "fixed: quaternion sign flip"));
+      q = -q;
+    }
+    const Duration dt = row.t - prev->t;
+    rep.longest_interval = std::max(rep.longest_interval, dt);
+    if (pol.max_gap > Duration::zero() && dt > pol.max_gap) {
+      const std::string what = "gap of " + to_string(dt) + " after line " + std::to_string(prev->line) +
+                               " (limit " + to_string(pol.max_gap) + ")";
+      if (pol.gap == OnProblem::error)
+        fail_at(file, row.line, what + "; on_gap = \"hold\" keeps it without interpolating across");
+      ++rep.gaps;
+      notes.add(5, located(file, row.line, "held across: " + what));
+      brk = 1;
+    }
+    // Speed over max(dt, 5 ms): sub-millisecond timestamp jitter alone does not make a jump.
+    const double span = std::max(dt, kSpeedWindow).seconds();
+    const double ang = rad_to_deg(angle_between(prev_q, q));
+    const double lin = glm::length(row.p - prev->p);
+    const bool ang_jump = pol.max_speed_deg_s > 0 && ang / span > pol.max_speed_deg_s;
+    const bool lin_jump = pol.max_speed_m_s > 0 && lin / span > pol.max_speed_m_s;
+    if (!brk && (ang_jump || lin_jump)) {
+      const std::string what = "implausible jump after line " + std::to_string(prev->line) + ": " +
+                               (ang_jump ? fmt("%.1f deg", ang) + " in " + to_string(dt) + " (limit " +
+                                               fmt("%g deg/s", pol.max_speed_deg_s) + ")"
+                                         : fmt("%.3f m", lin) + " in " + to_string(dt) + " (limit " +
+                                               fmt("%g m/s", pol.max_speed_m_s) + ")") +
+                               ", a headset taken off or lost tracking?";
+      if (pol.jump == OnProblem::error)
+        fail_at(file, row.line, what + "; on_jump = \"hold\" keeps it without interpolating across");
+      ++rep.jumps;
+      notes.add(6, located(file, row.line, "held across: " + what));
+      brk = 1;
+    }
+  }
+  out_.samples.push_back({row.t, Pose{q, row.p}});
+  out_.lines.push_back(row.line);
+  out_.break_before.push_back(brk);
+  st_->prev = row;
+  st_->prev_q = q;
+}
+
+PoseTrace PoseValidator::finish() {
+  ValidationReport& rep = out_.report;
+  st_->notes.finish();
+  rep.rows_kept = static_cast<std::int64_t>(out_.samples.size());
+  if (out_.samples.empty()) fail_at(file_, 0, "no pose rows left: the trace is empty");
+  // Peak speed, each sample against the first later one at least 5 ms away, within unbroken runs.
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < out_.samples.size(); ++i) {
+    j = std::max(j, i + 1);
+    while (j < out_.samples.size() && !out_.break_before[j] && out_.samples[j].t - out_.samples[i].t < kSpeedWindow)
+      ++j;
+    if (j >= out_.samples.size()) break;
+    bool broken = false;
+    for (std::size_t k = i + 1; k <= j && !broken; ++k) broken = out_.break_before[k] != 0;
+    if (broken) continue;
+    const double sp = rad_to_deg(angle_between(out_.samples[i].pose.orientation, out_.samples[j].pose.orientation)) /
+                      (out_.samples[j].t - out_.samples[i].t).seconds();
+    rep.peak_speed_deg_s = std::max(rep.peak_speed_deg_s, sp);
+  }
+  return std::move(out_);
+}
+
+struct ImuValidator::State {
+  Notes notes;
+  std::optional<RawImu> prev;
+  State(ValidationReport& r, std::size_t per_kind) : notes(r, per_kind) {}
+};
+
+ImuValidator::ImuValidator(const ValidationPolicy& policy, std::filesystem::path file, std::string format)
+    : pol_(policy), file_(std::move(file)) {
+  out_.file = file_;
+  out_.format = std::move(format);
+  st_ = std::make_unique<State>(out_.report, pol_.notes_per_kind);
+}
+ImuValidator::~ImuValidator() = default;
+
+void ImuValidator::add(const RawImu& row) {
+  ValidationReport& rep = out_.report;
+  ++rep.rows_read;
+  const RawImu* prev = st_->prev ? &*st_->prev : nullptr;
+  if (!check_time(row, finite(row.s.accel_m_s2) && finite(row.s.gyro_rad_s), prev, pol_, file_, rep, st_->notes))
+    return;
+  if (prev) {
+    const Duration dt = row.s.t - prev->s.t;
+    rep.longest_interval = std::max(rep.longest_interval, dt);
+    if (pol_.max_gap > Duration::zero() && dt > pol_.max_gap) {
+      const std::string what = "gap of " + to_string(dt) + " after line " + std::to_string(prev->line) +
+                               " (limit " + to_string(pol_.max_gap) + ")";
+      if (pol_.gap == OnProblem::error) fail_at(file_, row.line, what + "; on_gap = \"hold\" keeps it");
+      ++rep.gaps;
+      st_->notes.add(5, located(file_, row.line, "kept: " + what));
+    }
+  }
+  out_.samples.push_back(row.s);
+  out_.lines.push_back(row.line);
+  st_->prev = row;
+}
+
+ImuTrace ImuValidator::finish() {
+  st_->notes.finish();
+  out_.report.rows_kept = static_cast<std::int64_t>(out_.samples.size());
+  if (out_.samples.empty()) fail_at(file_, 0, "no IMU rows left: the trace is empty");
+  return std::move(out_);
+}
 
 PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolicy& pol,
                          const std::filesystem::path& file, std::string format) {
-  PoseTrace out = start_trace<PoseTrace>(file, std::move(format), rows.size());
-  ValidationReport& rep = out.report;
-  Notes notes(rep, pol.notes_per_kind);
-  out.break_before.reserve(rows.size());
-
-  const RawPose* prev = nullptr;
-  Quat prev_q;
-  for (const RawPose& row : rows) {
-    if (!check_time(row, finite(row.q) && finite(row.p), prev, pol, file, rep, notes)) continue;
-    Quat q = row.q;
-    const double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-    const double err = std::abs(norm - 1.0);
-    rep.max_norm_error = std::max(rep.max_norm_error, err);
-    if (err > pol.unit_tolerance) {
-      if (pol.non_unit == OnProblem::error || norm < 1e-6)
-        fail_at(file, row.line,
-                "quaternion norm " + fmt("%.6g", norm) + " is not 1 (tolerance " +
-                    fmt("%g", pol.unit_tolerance) +
-                    (norm < 1e-6 ? "; a zero quaternion cannot be repaired)"
-                                 : "); on_non_unit = \"normalize\" normalizes such rows"));
-      ++rep.renormalized;
-      notes.add(3, located(file, row.line, "normalized: quaternion norm " + fmt("%.6g", norm)));
-    }
-    q = q * (1.0 / norm);
-    std::uint8_t brk = 0;
-    if (prev) {
-      const double d = glm::dot(prev_q, q);
-      if (d < 0) {
-        if (pol.sign_flip == OnProblem::error)
-          fail_at(file, row.line,
-                  "quaternion sign flip against line " + std::to_string(prev->line) + " (q·q_prev = " +
-                      fmt("%.4f", d) + "; q and -q are the same rotation); on_sign_flip = \"fix\" negates q");
-        ++rep.sign_flips_fixed;
-        notes.add(4, located(file, row.line, "fixed: quaternion sign flip"));
-        q = -q;
-      }
-      const Duration dt = row.t - prev->t;
-      rep.longest_interval = std::max(rep.longest_interval, dt);
-      if (pol.max_gap > Duration::zero() && dt > pol.max_gap) {
-        const std::string what = "gap of " + to_string(dt) + " after line " + std::to_string(prev->line) +
-                                 " (limit " + to_string(pol.max_gap) + ")";
-        if (pol.gap == OnProblem::error)
-          fail_at(file, row.line, what + "; on_gap = \"hold\" keeps it without interpolating across");
-        ++rep.gaps;
-        notes.add(5, located(file, row.line, "held across: " + what));
-        brk = 1;
-      }
-      // Speed over max(dt, 5 ms): sub-millisecond timestamp jitter alone does not make a jump.
-      const double span = std::max(dt, kSpeedWindow).seconds();
-      const double ang = rad_to_deg(angle_between(prev_q, q));
-      const double lin = glm::length(row.p - prev->p);
-      const bool ang_jump = pol.max_speed_deg_s > 0 && ang / span > pol.max_speed_deg_s;
-      const bool lin_jump = pol.max_speed_m_s > 0 && lin / span > pol.max_speed_m_s;
-      if (!brk && (ang_jump || lin_jump)) {
-        const std::string what = "implausible jump after line " + std::to_string(prev->line) + ": " +
-                                 (ang_jump ? fmt("%.1f deg", ang) + " in " + to_string(dt) + " (limit " +
-                                                 fmt("%g deg/s", pol.max_speed_deg_s) + ")"
-                                           : fmt("%.3f m", lin) + " in " + to_string(dt) + " (limit " +
-                                                 fmt("%g m/s", pol.max_speed_m_s) + ")") +
-                                 ", a headset taken off or lost tracking?";
-        if (pol.jump == OnProblem::error)
-          fail_at(file, row.line, what + "; on_jump = \"hold\" keeps it without interpolating across");
-        ++rep.jumps;
-        notes.add(6, located(file, row.line, "held across: " + what));
-        brk = 1;
-      }
-    }
-    out.samples.push_back({row.t, Pose{q, row.p}});
-    out.lines.push_back(row.line);
-    out.break_before.push_back(brk);
-    prev = &row;
-    prev_q = q;
-  }
-  finish_trace(out, notes, file, "pose");
-
-  // Peak speed, each sample against the first later one at least 5 ms away, within unbroken runs.
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < out.samples.size(); ++i) {
-    j = std::max(j, i + 1);
-    while (j < out.samples.size() && !out.break_before[j] &&
-           out.samples[j].t - out.samples[i].t < kSpeedWindow)
-      ++j;
-    if (j >= out.samples.size()) break;
-    bool broken = false;
-    for (std::size_t k = i + 1; k <= j && !broken; ++k) broken = out.break_before[k] != 0;
-    if (broken) continue;
-    const double s =
-        rad_to_deg(angle_between(out.samples[i].pose.orientation, out.samples[j].pose.orientation)) /
-        (out.samples[j].t - out.samples[i].t).seconds();
-    rep.peak_speed_deg_s = std::max(rep.peak_speed_deg_s, s);
-  }
-  return out;
+  PoseValidator v(pol, file, std::move(format));
+  for (const RawPose& row : rows) v.add(row);
+  return v.finish();
 }
 
 ImuTrace validate_imu(const std::vector<RawImu>& rows, const ValidationPolicy& pol,
                       const std::filesystem::path& file, std::string format) {
-  ImuTrace out = start_trace<ImuTrace>(file, std::move(format), rows.size());
-  ValidationReport& rep = out.report;
-  Notes notes(rep, pol.notes_per_kind);
-  const RawImu* prev = nullptr;
-  for (const RawImu& row : rows) {
-    if (!check_time(row, finite(row.s.accel_m_s2) && finite(row.s.gyro_rad_s), prev, pol, file, rep, notes))
-      continue;
-    if (prev) {
-      const Duration dt = row.s.t - prev->s.t;
-      rep.longest_interval = std::max(rep.longest_interval, dt);
-      if (pol.max_gap > Duration::zero() && dt > pol.max_gap) {
-        const std::string what = "gap of " + to_string(dt) + " after line " + std::to_string(prev->line) +
-                                 " (limit " + to_string(pol.max_gap) + ")";
-        if (pol.gap == OnProblem::error) fail_at(file, row.line, what + "; on_gap = \"hold\" keeps it");
-        ++rep.gaps;
-        notes.add(5, located(file, row.line, "kept: " + what));
-      }
-    }
-    out.samples.push_back(row.s);
-    out.lines.push_back(row.line);
-    prev = &row;
-  }
-  finish_trace(out, notes, file, "IMU");
-  return out;
+  ImuValidator v(pol, file, std::move(format));
+  for (const RawImu& row : rows) v.add(row);
+  return v.finish();
 }
 
 std::string summarize(const ValidationReport& r) {

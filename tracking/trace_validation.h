@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,8 +47,25 @@ struct RawPose {
   bool time_ok = true;    // false when the time field was not finite
 };
 
-// Checks and (where chosen) repairs `rows` in file order. Throws TraceError at the first problem whose
-// policy is `error`. An empty result (no rows kept) is an error too.
+// The checks, row by row as a reader streams them: add() throws TraceError at the first problem whose
+// policy is `error`, so a bad file fails at its first bad row, not after it is all read; finish()
+// returns the trace (an empty one, no rows kept, is an error too).
+class PoseValidator {
+ public:
+  PoseValidator(const ValidationPolicy& policy, std::filesystem::path file, std::string format);
+  ~PoseValidator();
+  void add(const RawPose& row);
+  PoseTrace finish();
+
+ private:
+  struct State;
+  ValidationPolicy pol_;
+  std::filesystem::path file_;
+  PoseTrace out_;
+  std::unique_ptr<State> st_;
+};
+
+// Checks and (where chosen) repairs `rows` in file order, through a PoseValidator.
 PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolicy& policy,
                          const std::filesystem::path& file, std::string format);
 
@@ -56,6 +74,20 @@ struct RawImu {
   ImuTraceSample s;
   std::int64_t line = 0;
   bool time_ok = true;
+};
+class ImuValidator {
+ public:
+  ImuValidator(const ValidationPolicy& policy, std::filesystem::path file, std::string format);
+  ~ImuValidator();
+  void add(const RawImu& row);
+  ImuTrace finish();
+
+ private:
+  struct State;
+  ValidationPolicy pol_;
+  std::filesystem::path file_;
+  ImuTrace out_;
+  std::unique_ptr<State> st_;
 };
 ImuTrace validate_imu(const std::vector<RawImu>& rows, const ValidationPolicy& policy,
                       const std::filesystem::path& file, std::string format);

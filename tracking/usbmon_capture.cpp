@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 
+#include "sim/core/input_file.h"
+
 namespace mtp::tracking {
 
 namespace fs = std::filesystem;
@@ -24,7 +26,10 @@ namespace {
 
 // The whole file, inflated if it is gzip (zlib reads other files through unchanged).
 std::string read_maybe_gzip(const fs::path& file) {
-  if (!fs::is_regular_file(file)) fail(file, "no such capture file");
+  if (const std::string problem = regular_file_problem(file); !problem.empty())
+    fail(file, fs::exists(file) ? problem : "no such capture file");
+  // A capture is read whole: 1 GiB (inflated) is hours of a headset's reports.
+  constexpr std::size_t kMaxBytes = std::size_t{1} << 30;
   gzFile gz = gzopen(file.c_str(), "rb");
   if (!gz) fail(file, "cannot open: " + std::string(std::strerror(errno)));
   std::string out;
@@ -39,6 +44,10 @@ std::string read_maybe_gzip(const fs::path& file) {
     }
     if (n == 0) break;
     out.append(buf, static_cast<std::size_t>(n));
+    if (out.size() > kMaxBytes) {
+      gzclose(gz);
+      fail(file, "larger than 1 GiB (inflated): too large for a capture read whole");
+    }
   }
   int err = 0;
   const std::string msg = gzerror(gz, &err);

@@ -97,3 +97,35 @@ TEST_CASE("Paths resolve against the config file's directory, arrays are checked
   CHECK_THROWS_WITH(root.get_doubles("v", {}, 2), Contains("expected 2 numbers, got 3"));
   CHECK_THROWS_WITH(root.get_doubles("w", {}), Contains("/exp/dir/e.toml:3:5: key 'w'"));
 }
+
+TEST_CASE("Input that would exhaust the TOML parser is refused before it, naming file and line", "[sim]") {
+  auto error = [](const std::string& text) {
+    try {
+      Document::parse(text, "exp.toml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // 40 000 dotted key parts once crashed toml++ by deep recursion.
+  std::string deep = "[experiment]\nname = \"x\"\na";
+  for (int i = 0; i < 40000; ++i) deep += ".a";
+  CHECK_THAT(error(deep + " = 1\n"), Contains("exp.toml:3: a key of more than 64 dotted parts"));
+  CHECK(error("[" + std::string(5000, 'a') + ".b]\n") == "no error");  // a long but shallow header is fine
+  std::string header = "[a";
+  for (int i = 0; i < 70; ++i) header += ".b";
+  CHECK_THAT(error("x = 1\n" + header + "]\n"), Contains("exp.toml:2: a key of more than 64 dotted parts"));
+  CHECK_THAT(error("x = " + std::string(100, '[') + std::string(100, ']') + "\n"),
+             Contains("exp.toml:1: arrays or inline tables nested more than 64 deep"));
+  std::string inl = "x = ";
+  for (int i = 0; i < 100; ++i) inl += "{a = ";
+  CHECK_THAT(error(inl + "1" + std::string(100, '}') + "\n"), Contains("nested more than 64 deep"));
+  CHECK_THAT(error("s = \"" + std::string(70000, 'x') + "\"\n"), Contains("exp.toml:1: the line is longer than 65536"));
+  CHECK_THAT(error("# " + std::string(2 << 20, 'x') + "\n"), Contains("bytes, more than the 1048576"));
+  // What the bounds must not refuse: dots in strings, comments and numbers, multi-line arrays and strings.
+  std::string fine = "a.b.c = 1\n\"k.e.y\" = 'v.a.l.u.e'\n# x.y.z.w\nf = [1.5, 2.5,\n 3.5]\n"
+                     "t = {p.q = 1, r = [1.0, {s.t = 2}]}\nm = \"\"\"\nx.y.z\n\"\"\"\n";
+  for (int i = 0; i < 100; ++i) fine += "v" + std::to_string(i) + " = [" + std::string("1.25, ") + "2.5]\n";
+  CHECK(error(fine) == "no error");
+  CHECK(error("x = [" + std::string(60, '[') + std::string(60, ']') + "]\n") == "no error");
+}

@@ -1,11 +1,11 @@
 #include <catch2/catch.hpp>
+#include <zlib.h>
 
 #include <fstream>
 #include <sstream>
 
 #include "sim/config.h"
 #include "sim/experiment.h"
-#include "sim/results_dir.h"
 #include "test_support.h"
 
 using namespace mtp;
@@ -156,4 +156,26 @@ TEST_CASE("bands.csv lists every band of every measured refresh", "[sim]") {
   }
   const std::string csv = bands_csv(r);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == static_cast<long>(r.bands.size()) + 1);
+}
+
+TEST_CASE("Every key is checked before a trace is read, and a bad trace fails at its first bad row", "[sim]") {
+  test::ScratchDir dir("keys_first");
+  // A misspelt key beside a trace that does not exist: the key is reported, the file never opened.
+  const auto file = write_file(dir.path() / "e.toml",
+                               "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"missing.csv\"\n"
+                               "interpolaton = \"squad\"\n");
+  CHECK_THROWS_WITH(load_experiment(file), Contains("e.toml:5:1: key 'motion.interpolaton': unknown key"));
+  // A bad first row, then a gzip stream that ends early: the row is reported, so the reader stopped there.
+  std::string rows = "0.000,0.5,0,0,0.5,0,0,1\n";  // |q| = 0.707
+  for (int i = 1; i < 100000; ++i) rows += std::to_string(i * 0.01) + ",0,0,0,1,0,0,1\n";
+  const auto gz = dir.path() / "bad.csv.gz";
+  {
+    gzFile g = gzopen(gz.c_str(), "wb");
+    gzwrite(g, rows.data(), static_cast<unsigned>(rows.size()));
+    gzclose(g);
+  }
+  std::filesystem::resize_file(gz, std::filesystem::file_size(gz) - 200);
+  const auto file2 = write_file(dir.path() / "e2.toml",
+                                "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"bad.csv.gz\"\n");
+  CHECK_THROWS_WITH(load_experiment(file2), Contains("bad.csv.gz:1: quaternion norm 0.707107 is not 1"));
 }

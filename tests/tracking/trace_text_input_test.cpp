@@ -2,8 +2,12 @@
 // endings, BOM and gzip detection by content.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
 #include <zlib.h>
+
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <fstream>
 
 #include "test_support.h"
@@ -74,7 +78,7 @@ TEST_CASE("Lines come without their LF or CRLF, after a BOM, and gzip is found b
   }
   TextInput z(gz);
   CHECK(z.was_gzip());
-  CHECK(z.contents() == "a\nb\nc\n");
+  CHECK(z.read_rest(100) == "a\nb\nc\n");
 
   const auto bin = dir.path() / "binary.dat";
   std::ofstream(bin, std::ios::binary) << std::string("ok\nbad\0line\n", 12);
@@ -84,4 +88,50 @@ TEST_CASE("Lines come without their LF or CRLF, after a BOM, and gzip is found b
   CHECK_THROWS_WITH(TextInput(dir.path() / "missing.csv"),
                     Contains("missing.csv: cannot open: No such file"));
   CHECK_THROWS_WITH(TextInput(dir.path()), Contains("is a directory"));
+}
+
+TEST_CASE("Only regular files are read: devices, FIFOs and folders are refused by name", "[tracking]") {
+  mtp::test::ScratchDir dir("text input kinds");
+  CHECK_THROWS_WITH(TextInput("/dev/zero"), Contains("/dev/zero: is a character device, not a regular file"));
+  const auto fifo = dir.path() / "pipe.csv";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(TextInput(fifo), Contains("pipe.csv: is a FIFO (named pipe), not a regular file"));
+  CHECK_THROWS_WITH(TextInput(dir.path()), Contains("is a directory"));
+}
+
+TEST_CASE("Lines stream: a bad first line fails before a corrupt tail is read, and long lines are refused",
+          "[tracking]") {
+  mtp::test::ScratchDir dir("text input stream");
+  // Many chunks of good lines, then a truncated gzip stream: the reader sees the lines first.
+  const auto gz = dir.path() / "big.gz";
+  std::string text;
+  for (int i = 0; i < 200000; ++i) text += "line " + std::to_string(i) + "\n";
+  {
+    gzFile g = gzopen(gz.c_str(), "wb");
+    gzwrite(g, text.data(), static_cast<unsigned>(text.size()));
+    gzclose(g);
+  }
+  const auto size = std::filesystem::file_size(gz);
+  std::filesystem::resize_file(gz, size - 100);  // cut the end off
+  TextInput in(gz);
+  std::string_view l;
+  REQUIRE(in.next(l));
+  CHECK(l == "line 0");
+  std::int64_t n = 1;
+  CHECK_THROWS_WITH(
+      [&] {
+        while (in.next(l)) REQUIRE(l == "line " + std::to_string(n++));
+      }(),
+      Contains("big.gz: gzip: truncated"));
+  CHECK(n > 150000);  // every line before the cut came out intact
+  // Lines across chunk boundaries come out whole.
+  TextInput whole = TextInput::from_string(text, "mem");
+  n = 0;
+  while (whole.next(l)) REQUIRE(l == "line " + std::to_string(n++));
+  CHECK(n == 200000);
+  const auto huge = dir.path() / "huge.csv";
+  std::ofstream(huge) << "ok\n" << std::string(TextInput::kMaxLineBytes + 10, 'x') << "\nafter\n";
+  TextInput h(huge);
+  REQUIRE(h.next(l));
+  CHECK_THROWS_WITH(h.next(l), Contains("huge.csv:2: the line is longer than 1 MiB"));
 }

@@ -23,6 +23,7 @@ Distribution summarize(std::vector<double> values);
 // The q-quantile (0 <= q <= 1) of sorted values, type 7.
 double quantile_sorted(const std::vector<double>& sorted, double q);
 
+// Its statistics as JSON; for an empty sample, count 0 and every statistic null.
 nlohmann::json to_json(const Distribution& d);
 
 }  // namespace mtp::sim

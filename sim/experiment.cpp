@@ -204,6 +204,7 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
   j["config"] = spec.config_as_read;
   j["motion"] = spec.motion.report;
   j["measured_refreshes"] = r.frames.size();
+  if (r.frames.empty()) j["no_statistics"] = why_nothing_measured(spec, r);
   j["presentation"] = to_json(r.presentation);
   j["reference_line"] = r.reference_line;
   j["error_px"] = to_json(r.error_px);
@@ -242,6 +243,11 @@ std::string rows_csv(const ExperimentResult& r) {
       "line,physical,eye,count,error_px_mean,error_px_p50,error_px_p95,error_px_p99,error_px_max,latency_ms_mean,latency_ms_max\n";
   char buf[256];
   for (const LineStats& l : r.lines) {
+    if (l.error_px.count == 0) {  // no statistics, not zeros
+      std::snprintf(buf, sizeof buf, "%d,%d,%s,0,,,,,,,\n", l.line, l.physical, l.eye.c_str());
+      out += buf;
+      continue;
+    }
     std::snprintf(buf, sizeof buf, "%d,%d,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f\n", l.line, l.physical,
                   l.eye.c_str(), l.error_px.count,
                   l.error_px.mean, l.error_px.p50, l.error_px.p95, l.error_px.p99, l.error_px.max, l.latency_ms.mean,
@@ -281,6 +287,18 @@ void write_results(const ExperimentSpec& spec, const ExperimentResult& r, const 
   write_results(spec, r, out);
 }
 
+std::string why_nothing_measured(const ExperimentSpec& spec, const ExperimentResult& r) {
+  if (!r.frames.empty()) return {};
+  const display::PresentationStats& ps = r.presentation.stats;
+  const std::string run = "the run lasts " + fmt("%g s", spec.duration.seconds()) + " with a warm-up of " +
+                          fmt("%g s", spec.warmup.seconds());
+  if (ps.frames_shown == 0)
+    return "no frame reached the display: " + run + ", and the application's render time is " +
+           fmt("%g ms", spec.loop.render_time.millis()) + " (" + std::to_string(ps.frames_presented) +
+           " frames presented, none shown)";
+  return "no refresh after the warm-up showed a frame on the reference line: " + run;
+}
+
 std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) {
   std::ostringstream o;
   o << "mtpsim " << MTPSIM_VERSION << "  experiment '" << spec.name << "'  seed " << spec.seed << "\n";
@@ -293,6 +311,10 @@ std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) 
     << ps.frames_shown << ", dropped " << ps.frames_dropped << ", repeated refreshes " << ps.repeated_refreshes
     << ", torn " << ps.torn_refreshes << ")\n";
   o << "                    mean       p50       p95       p99       max\n";
+  if (r.frames.empty()) {
+    o << "  no statistics: " << why_nothing_measured(spec, r) << "\n";
+    return o.str();
+  }
   auto row = [&](const char* label, const Distribution& d) {
     o << label << fmt("%10.3f", d.mean) << fmt("%10.3f", d.p50) << fmt("%10.3f", d.p95) << fmt("%10.3f", d.p99)
       << fmt("%10.3f", d.max) << "\n";

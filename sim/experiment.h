@@ -126,6 +126,9 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
 std::string frames_csv(const ExperimentResult& result);
 std::string rows_csv(const ExperimentResult& result);
 std::string bands_csv(const ExperimentResult& result);
+// Why a run measured no refresh (empty when it measured some): the run is too short for its render
+// time, or ends within the warm-up.
+std::string why_nothing_measured(const ExperimentSpec& spec, const ExperimentResult& result);
 // A short human-readable table of the result.
 std::string result_table(const ExperimentSpec& spec, const ExperimentResult& result);
 

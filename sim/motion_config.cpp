@@ -82,6 +82,8 @@ tracking::GenericFormat read_generic_format(const Table& m) {
     } catch (const std::invalid_argument& e) {
       g.fail(key, e.what());
     }
+    if (f.layout == F::Layout::delimited && !f.header && c.front() != '$')
+      g.fail(key, "column '" + c + "' is a header name, but header = false: name columns as $N (N the 1-based field)");
     return c;
   };
   const std::string d = g.get_string("delimiter", ",");
@@ -97,6 +99,7 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   f.skip_lines = static_cast<int>(g.get_int("skip_lines", 0, Range::closed(0, 1e6)));
   f.header = g.get_bool("header", true);
   f.comment = g.get_string("comment", "#");
+  f.ignore_extra_fields = g.get_choice("extra_fields", "error", {"error", "ignore"}) == "ignore";
   f.records_key = g.get_string("records_key", "");
   f.time_column = column("time_column", "t");
   const std::string unit = g.get_choice("time_unit", "s", {"s", "ms", "us", "ns"});

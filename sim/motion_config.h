@@ -18,16 +18,16 @@
 //   dwell_ms            number  300              still time after each turn, ms, >= 0
 //   random_targets      bool    false            seeded random targets in ±amplitude/2 instead
 //  kind = "random"       (band-limited random motion: sums of seeded sinusoids per axis)
-//   yaw_rms_deg         number  15               RMS angle about +Y, deg, >= 0
-//   pitch_rms_deg       number  8                RMS angle about +X, deg, >= 0
-//   roll_rms_deg        number  3                RMS angle about +Z, deg, >= 0
+//   yaw_rms_deg         number  15               RMS angle about +Y, deg, in [0, 180]
+//   pitch_rms_deg       number  8                RMS angle about +X, deg, in [0, 180]
+//   roll_rms_deg        number  3                RMS angle about +Z, deg, in [0, 180]
 //   min_frequency_hz    number  0.05             band, Hz, > 0
 //   max_frequency_hz    number  2                band, Hz, >= min_frequency_hz
 //   components          int     16               sinusoids per axis, [1, 1000]
 //  kind = "tremor"       (standing still: slow sway plus physiological tremor, per axis)
-//   sway_rms_deg            number 0.3           deg, >= 0
+//   sway_rms_deg            number 0.3           deg, in [0, 30]
 //   sway_max_frequency_hz   number 0.5           sway band is [0.05, this] Hz
-//   tremor_rms_deg          number 0.05          deg, >= 0
+//   tremor_rms_deg          number 0.05          deg, in [0, 30]
 //   tremor_min_frequency_hz number 8             Hz
 //   tremor_max_frequency_hz number 12            Hz
 //   components              int    8             sinusoids per band and axis, [1, 1000]
@@ -60,7 +60,10 @@
 //   skip_lines          int     0                lines before the header (or data)
 //   header              bool    true             the first line names the columns
 //   comment             string  "#"              prefix of lines to skip; "" for none
-//   records_key         string  ""               json: key (dotted) of the array of records
+//   extra_fields        string  "error"          error | ignore: rows with more (or fewer) fields than the
+//                                                header (or, without one, the first row)
+//   records_key         string  ""               json: key (dotted) of the array of records; a
+//                                                number picks an array element ("runs.0.samples")
 //   time_column         string  "t"              a header name, "$N" (1-based field, N <= 1e6), or a JSON key
 //   time_unit           string  "s"              s | ms | us | ns
 //   time_origin         string  "as_written"     as_written | first_sample (first kept sample at 0)

@@ -21,7 +21,7 @@ TrackerSettings read_tracker_settings(const config::Table& root) {
   s.ideal = false;
   const config::Table imu = tracker->table("imu");
   auto& c = s.imu;
-  c.rate_hz = imu.get_double("rate_hz", 1000.0, Range{0.0, 1e5, true, false});
+  c.rate_hz = imu.get_double("rate_hz", 1000.0, Range::closed(1.0, 1e5));
   c.gyro_noise_deg_s_rt_hz = imu.get_double("gyro_noise_deg_s_rt_hz", 0.007, Range::non_negative());
   c.accel_noise_m_s2_rt_hz = imu.get_double("accel_noise_m_s2_rt_hz", 0.0016, Range::non_negative());
   c.gyro_bias_deg_s = imu.get_double("gyro_bias_deg_s", 0.0, Range::non_negative());

@@ -8,7 +8,7 @@
 //   [tracker]
 //   kind                        string  "ideal"          ideal | imu_fusion
 //   [tracker.imu]               (only with kind = "imu_fusion")
-//   rate_hz                     number  1000             sample rate, (0, 100000]
+//   rate_hz                     number  1000             sample rate, [1, 100000]
 //   gyro_noise_deg_s_rt_hz      number  0.007            gyro white noise density, deg/s/√Hz
 //   accel_noise_m_s2_rt_hz      number  0.0016           accel white noise density, m/s²/√Hz
 //   gyro_bias_deg_s             number  0                σ of each gyro axis's initial bias, deg/s

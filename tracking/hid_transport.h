@@ -61,6 +61,15 @@ struct DeviceSelector {
   std::string describe() const;
 };
 
+// Transfers a transport received that carried no report, counted so that none is dropped silently:
+// completions with a failed URB status (other than the disconnects that end a recording), and empty ones.
+struct SkippedTransfers {
+  std::uint64_t failed = 0, empty = 0;
+  std::int32_t first_status = 0;        // the first failed one's status (a negative errno)
+  std::uint64_t first_packet = 0;       // and where it was (capture packet number; 0 live)
+  std::uint64_t total() const { return failed + empty; }
+};
+
 class HidTransport {
  public:
   virtual ~HidTransport() = default;
@@ -72,6 +81,8 @@ class HidTransport {
   virtual const HidDeviceInfo& info() const = 0;
   // True once a replay has delivered its last report; live devices never end.
   virtual bool ended() const { return false; }
+  // What was skipped so far.
+  virtual SkippedTransfers skipped() const { return {}; }
 };
 
 enum class HidBackend { hidapi, libusb };

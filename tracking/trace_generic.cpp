@@ -108,6 +108,7 @@ void read_delimited(const std::filesystem::path& file, const Format& f, const Em
   };
   for (std::size_t i = 0; i < names.size(); ++i)
     if (is_index(names[i])) idx[i] = static_cast<int>(field_of(names[i]));  // <= kMaxColumn - 1
+  std::size_t expected = 0;  // fields per row: the header's, or the first row's (0: not known yet)
   if (f.header) {
     bool found = false;
     while (in.next(line)) {
@@ -120,9 +121,20 @@ void read_delimited(const std::filesystem::path& file, const Format& f, const Em
         if (idx[i] < 0) {
           std::string have;
           for (auto h : fields) have += (have.empty() ? "" : ", ") + std::string(trim(h));
-          in.fail("the header has no column '" + names[i] + "' (it has: " + have + ")");
+          std::string hint;
+          if (fields.size() == 1) {  // every name in one field: another delimiter?
+            const std::string_view h = trim(fields[0]);
+            for (const auto& [c, name] : std::initializer_list<std::pair<char, const char*>>{
+                     {'\t', "\"tab\""}, {' ', "\"whitespace\""}, {';', "\";\""}, {',', "\",\""}, {'|', "\"|\""}})
+              if (c != f.delimiter && h.find(c) != std::string_view::npos) {
+                hint = "; the header is one field: is the delimiter " + std::string(name) + "?";
+                break;
+              }
+          }
+          in.fail("the header has no column '" + names[i] + "' (it has: " + have + ")" + hint);
         }
       }
+      expected = fields.size();
       found = true;
       break;
     }
@@ -141,6 +153,11 @@ void read_delimited(const std::filesystem::path& file, const Format& f, const Em
     if (fields.size() < need)
       in.fail("expected at least " + std::to_string(need) + " fields, found " +
               std::to_string(fields.size()));
+    if (expected == 0) expected = fields.size();
+    if (fields.size() != expected && !f.ignore_extra_fields)
+      in.fail("the row has " + std::to_string(fields.size()) + " fields, " +
+              (f.header ? "the header has " : "the first row has ") + std::to_string(expected) +
+              " (extra_fields = \"ignore\" accepts rows of other lengths)");
     for (std::size_t i = 0; i < names.size(); ++i) v[i] = fields[static_cast<std::size_t>(idx[i])];
     emit(make_row(f, names, v, in.line_number(), [&](const std::string& m) { in.fail(m); }));
   }

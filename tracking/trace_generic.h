@@ -36,6 +36,7 @@ struct GenericFormat {
   int skip_lines = 0;         // lines before the header (or the data, without a header)
   bool header = true;         // the first line after them names the columns
   std::string comment = "#";  // lines starting with it are skipped; "" for none
+  bool ignore_extra_fields = false;  // rows may have other field counts than the header (or first row)
   std::string records_key;    // JSON: key of the array of records; "" for a top-level array or JSON Lines
 
   std::string time_column = "t";

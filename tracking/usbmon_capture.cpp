@@ -135,7 +135,9 @@ UsbmonCapture UsbmonCapture::load(const fs::path& file) {
     pk.urb_id = load_le<std::uint64_t>(d);
     pk.type = static_cast<char>(d[8]);
     if (pk.type != 'S' && pk.type != 'C' && pk.type != 'E') {
-      fail_packet(file, n, "event type 0x" + std::to_string(d[8]) + " is not S, C or E (not usbmon data?)");
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", d[8]);
+      fail_packet(file, n, std::string("event type ") + hex + " is not S, C or E (not usbmon data?)");
     }
     if (d[9] > 3) fail_packet(file, n, "transfer type " + std::to_string(d[9]) + " is not 0..3");
     pk.xfer = static_cast<UsbXfer>(d[9]);

@@ -52,7 +52,17 @@ class UsbmonReplay final : public HidTransport {
         throw DeviceLost(cap_->file().string() + ": packet " + std::to_string(pk.number) + ": device " +
                          info_.path + " went away (URB status " + std::to_string(pk.status) + ")");
       }
-      if (pk.status != 0 || pk.data.empty()) continue;  // e.g. -ENOENT: a transfer the host cancelled
+      if (pk.status != 0) {  // e.g. -ENOENT: a transfer the host cancelled; -EPIPE: a stall
+        if (skipped_.failed++ == 0) {
+          skipped_.first_status = pk.status;
+          skipped_.first_packet = pk.number;
+        }
+        continue;
+      }
+      if (pk.data.empty()) {
+        ++skipped_.empty;
+        continue;
+      }
       return HidReport{pk.time, pk.endpoint, pk.data};
     }
     ended_ = true;
@@ -73,6 +83,7 @@ class UsbmonReplay final : public HidTransport {
 
   const HidDeviceInfo& info() const override { return info_; }
   bool ended() const override { return ended_; }
+  SkippedTransfers skipped() const override { return skipped_; }
 
  private:
   std::shared_ptr<const UsbmonCapture> cap_;
@@ -82,6 +93,7 @@ class UsbmonReplay final : public HidTransport {
   ReplayOptions opts_;
   std::size_t next_ = 0;
   bool ended_ = false;
+  SkippedTransfers skipped_;
   std::map<std::uint8_t, std::deque<std::vector<std::uint8_t>>> features_;
 };
 

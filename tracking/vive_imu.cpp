@@ -134,10 +134,16 @@ ImuSample ViveImuParser::scale(const ViveRawSample& s) const {
 }
 
 std::size_t ViveImuParser::decode(const HidReport& r, std::vector<ImuSample>& out) {
+  ++reports_seen_;
   if (r.data.empty() || r.data[0] != kViveImuReportId) {
-    ++stats_.other_reports;
+    if (imu_endpoint_ && r.endpoint == *imu_endpoint_) {
+      if (stats_.unexpected_reports++ == 0) stats_.first_unexpected = reports_seen_;
+    } else {
+      ++stats_.other_reports;
+    }
     return 0;
   }
+  if (!imu_endpoint_) imu_endpoint_ = r.endpoint;
   const auto slots = decode_vive_imu_report(r.data);
   ++stats_.imu_reports;
   const std::size_t before = out.size();

@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,7 +68,9 @@ std::array<ViveRawSample, 3> decode_vive_imu_report(const std::vector<std::uint8
 
 struct ViveImuStats {
   std::uint64_t imu_reports = 0;    // reports 0x20 decoded
-  std::uint64_t other_reports = 0;  // other report IDs, ignored
+  std::uint64_t other_reports = 0;  // other report IDs on other endpoints (light data), ignored
+  std::uint64_t unexpected_reports = 0;  // other report IDs on the IMU's endpoint: corrupt, counted
+  std::uint64_t first_unexpected = 0;    // the first one's index among the reports decoded (1-based)
   std::uint64_t samples = 0;        // samples emitted
   std::uint64_t repeated = 0;       // ring slots already emitted (or older)
   std::uint64_t stale = 0;          // the first report's history slots, dropped
@@ -100,6 +103,8 @@ class ViveImuParser {
   ViveImuScale scale_;
   bool head_axes_;
   ViveImuStats stats_;
+  std::uint64_t reports_seen_ = 0;
+  std::optional<std::uint8_t> imu_endpoint_;  // where the first 0x20 report came from
   bool started_ = false;
   std::uint8_t last_seq_ = 0;
   std::uint32_t last_tick32_ = 0;

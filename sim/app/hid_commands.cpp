@@ -71,6 +71,7 @@ class RecordingTransport final : public tracking::HidTransport {
   }
   const tracking::HidDeviceInfo& info() const override { return inner_.info(); }
   bool ended() const override { return inner_.ended(); }
+  tracking::SkippedTransfers skipped() const override { return inner_.skipped(); }
 
  private:
   tracking::HidTransport& inner_;
@@ -207,6 +208,17 @@ int record(const RecordOptions& o) {
   }
   if (pcap) pcap->flush();
   if (csv) csv->close();
+  // Nothing is dropped silently: transfers without a report, and corrupt reports on the IMU endpoint.
+  const SkippedTransfers sk = rt.skipped();
+  if (sk.failed)
+    std::cerr << "mtpsim: warning: skipped " << sk.failed << " transfers with a failed URB status (the first, "
+              << (sk.first_packet ? "packet " + std::to_string(sk.first_packet) + ", " : std::string())
+              << "status " << sk.first_status << ")\n";
+  if (sk.empty) std::cerr << "mtpsim: warning: skipped " << sk.empty << " empty transfers\n";
+  if (parser && parser->stats().unexpected_reports)
+    std::cerr << "mtpsim: warning: " << parser->stats().unexpected_reports
+              << " reports on the IMU endpoint had another report ID (corrupt?), the first being report "
+              << parser->stats().first_unexpected << "; they are not in the IMU data\n";
   if (!o.quiet) {
     std::cout << "recorded " << reports << " reports from " << hex4(info.vendor_id) << ":"
               << hex4(info.product_id) << " (" << source << ")";
@@ -214,7 +226,9 @@ int record(const RecordOptions& o) {
       const auto& st = parser->stats();
       std::cout << "; Vive IMU: " << st.samples << " samples, " << st.lost << " lost, " << st.stale
                 << " stale";
+      if (st.unexpected_reports) std::cout << ", " << st.unexpected_reports << " corrupt reports";
     }
+    if (sk.total()) std::cout << "; " << sk.total() << " transfers skipped";
     std::cout << " -> " << o.output << " (" << o.format << ")\n";
   }
   if (!lost.empty()) {

@@ -21,6 +21,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::string out_dir;
     std::optional<std::string> seed;
     bool quiet = false;
+    bool allow_empty = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
@@ -28,6 +29,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   run->add_option("-o,--output", opt->out_dir, "Results directory (default: results/<experiment name>)");
   run->add_option("--seed", opt->seed, "Override the experiment's seed (decimal, 0 to 2^63-1)");
   run->add_flag("-q,--quiet", opt->quiet, "Print nothing on success");
+  run->add_flag("--allow-empty", opt->allow_empty,
+                "Write results even when no refresh was measured (their statistics are then null)");
   run->callback([opt, &exit_code] {
     try {
       const auto t0 = std::chrono::steady_clock::now();
@@ -57,6 +60,12 @@ void add_run_command(CLI::App& app, int& exit_code) {
         if (done >= 1.0) std::fprintf(stderr, "\n");
       };
       const sim::ExperimentResult result = sim::run_experiment(spec);
+      if (result.frames.empty() && !opt->allow_empty) {
+        std::cerr << "mtpsim: error: " << spec.name << ": nothing was measured: " << sim::why_nothing_measured(spec, result)
+                  << "; no results written (--allow-empty writes them, with null statistics)\n";
+        exit_code = 1;
+        return;
+      }
       if (shown) std::fprintf(stderr, "mtpsim: %s: writing results\n", spec.name.c_str());
       sim::write_results(spec, result, out);
       const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -186,3 +186,65 @@ TEST_CASE("--seed takes one decimal range, the TOML's, and nothing else", "[cli]
   const Run max = run_mtpsim("run -q " + cfg + " -o " + quoted(dir.path() / "o") + " --seed 9223372036854775807");
   CHECK(max.exit_code == 0);
 }
+
+TEST_CASE("A run that measures nothing reports no statistics, exits non-zero and writes nothing", "[cli]") {
+  mtp::test::ScratchDir dir("cli_empty");
+  mtp::test::write_text(dir.path() / "x.toml", "[experiment]\nduration_s = 0.5\n[app]\nrender_time_ms = 1e6\n");
+  const std::string cfg = quoted(dir.path() / "x.toml");
+  const Run r = run_mtpsim("run " + cfg + " -o " + quoted(dir.path() / "o"));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("nothing was measured: no frame reached the display") &&
+                           Contains("no results written (--allow-empty writes them"));
+  CHECK_THAT(r.output, Contains("the run lasts 0.5 s with a warm-up of 0.2 s") && !Contains("MTP error [px]"));
+  CHECK_FALSE(fs::exists(dir.path() / "o"));
+  const Run allowed = run_mtpsim("run --allow-empty " + cfg + " -o " + quoted(dir.path() / "o"));
+  INFO(allowed.output);
+  REQUIRE(allowed.exit_code == 0);
+  CHECK_THAT(allowed.output, Contains("no statistics: no frame reached the display"));
+  nlohmann::json s;
+  std::ifstream(dir.path() / "o" / "summary.json") >> s;
+  CHECK(s["error_px"]["count"] == 0);
+  CHECK(s["error_px"]["mean"].is_null());
+  CHECK(s["latency_ms"]["p99"].is_null());
+  CHECK_THAT(s["no_statistics"].get<std::string>(), Contains("no frame reached the display"));
+}
+
+TEST_CASE("Non-regular files are refused as configs, naming what they are", "[cli]") {
+  mtp::test::ScratchDir dir("cli_nonregular");
+  const Run d = run_mtpsim("run " + quoted(dir.path()) + " -o " + quoted(dir.path() / "o"));
+  CHECK(d.exit_code == 1);
+  CHECK_THAT(d.output, Contains("the experiment file is a directory"));
+  const Run z = run_mtpsim("run /dev/zero -o " + quoted(dir.path() / "o"));
+  CHECK(z.exit_code == 1);
+  CHECK_THAT(z.output, Contains("/dev/zero: the experiment file is a character device, not a regular file"));
+}
+
+TEST_CASE("An IMU rate too low to simulate is an error at its key", "[cli]") {
+  mtp::test::ScratchDir dir("cli_rate");
+  mtp::test::write_text(dir.path() / "x.toml",
+                        "[experiment]\nduration_s = 0.5\n[tracker]\nkind = \"imu_fusion\"\n[tracker.imu]\nrate_hz = 1e-9\n");
+  const Run r = run_mtpsim("run " + quoted(dir.path() / "x.toml") + " -o " + quoted(dir.path() / "o"));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("x.toml:6:11: key 'tracker.imu.rate_hz': value 1e-09 is out of range: must be in [1, 100000]"));
+}
+
+TEST_CASE("The same experiment from a relative and an absolute config path gives byte-identical results",
+          "[cli]") {
+  mtp::test::ScratchDir dir("cli_paths");
+  fs::create_directories(dir.path() / "exp" / "data");
+  fs::copy_file(mtp::test::source_dir() / "tests/data/traces/nasrabadi_ok.csv", dir.path() / "exp/data/t.csv");
+  mtp::test::write_text(dir.path() / "exp" / "e.toml",
+                        "[experiment]\nduration_s = 0.1\nwarmup_s = 0.02\n[motion]\nkind = \"trace\"\n"
+                        "format = \"nasrabadi\"\npath = \"data/t.csv\"\non_too_short = \"hold\"\n");
+  const Run rel = mtp::test::run_mtpsim_in(dir.path(), "run -q exp/e.toml -o rel");
+  INFO(rel.output);
+  REQUIRE(rel.exit_code == 0);
+  const Run abs = run_mtpsim("run -q " + quoted(dir.path() / "exp" / "e.toml") + " -o " + quoted(dir.path() / "abs"));
+  REQUIRE(abs.exit_code == 0);
+  const Run inside = mtp::test::run_mtpsim_in(dir.path() / "exp", "run -q ./e.toml -o ../inside");
+  REQUIRE(inside.exit_code == 0);
+  CHECK(mtp::test::snapshot(dir.path() / "rel") == mtp::test::snapshot(dir.path() / "abs"));
+  CHECK(mtp::test::snapshot(dir.path() / "rel") == mtp::test::snapshot(dir.path() / "inside"));
+  CHECK_THAT(mtp::test::read_text(dir.path() / "rel" / "summary.json"), Contains("\"file\": \"data/t.csv\""));
+}

@@ -120,3 +120,14 @@ TEST_CASE("hid record never overwrites its input capture or an existing file", "
   CHECK_THAT(taken.output, Contains("a file is already there; mtpsim does not overwrite it"));
   CHECK(test::snapshot(dir.path()) == before);
 }
+
+TEST_CASE("hid record counts transfers that carried no report instead of dropping them silently", "[cli]") {
+  test::ScratchDir dir("hid_cli_faults");
+  const auto in = test::source_dir() / "tests/data/hid/vive_faults.pcap";
+  const Run r = mtpsim("hid record --replay " + q(in) + " -o " + q(dir.path() / "out.pcap"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("recorded 3 reports") && Contains("2 transfers skipped"));
+  CHECK_THAT(r.output, Contains("skipped 1 transfers with a failed URB status (the first, packet 4, status -32)"));
+  CHECK_THAT(r.output, Contains("skipped 1 empty transfers"));
+}

@@ -196,7 +196,7 @@ TEST_CASE("A generic $N column out of [1, 1e6] is an error at its key, not a wra
       "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"nasrabadi_ok.csv\"\n\n[motion.generic]\n"
       "header = false\n";
   // 2^32 + 1 would narrow to $1 in a 32-bit int and silently read the time column.
-  CHECK_THAT(error_of(head + "time_column = \"$1\"\nqx_column = \"$4294967297\"\n"),
+  CHECK_THAT(error_of(head + "time_column = \"$1\"\nqw_column = \"$2\"\nqx_column = \"$4294967297\"\n"),
              Contains("key 'motion.generic.qx_column': column '$4294967297': $N needs a whole number N in "
                       "[1, 1000000]"));
   CHECK_THAT(error_of(head + "time_column = \"$0\"\n"),
@@ -204,7 +204,13 @@ TEST_CASE("A generic $N column out of [1, 1e6] is an error at its key, not a wra
   // quat_start_column starts four fields, so it may be at most 1e6 - 3.
   CHECK_THAT(error_of(head + "time_column = \"$1\"\nquat_order = \"xyzw\"\nquat_start_column = 999998\n"),
              Contains("key 'motion.generic.quat_start_column'"));
-  CHECK_THAT(error_of(head + "time_column = \"$1\"\npx_column = \"$2\"\npy_column = \"$3\"\n"
-                             "pz_column = \"$1000001\"\n"),
+  CHECK_THAT(error_of(head + "time_column = \"$1\"\nquat_order = \"xyzw\"\npx_column = \"$2\"\n"
+                             "py_column = \"$3\"\npz_column = \"$1000001\"\n"),
              Contains("key 'motion.generic.pz_column': column '$1000001'"));
+  // Header names without a header: the key that names one, even when it is the default.
+  CHECK_THAT(error_of(head + "time_column = \"$1\"\n"),
+             Contains("exp.toml:6:1: key 'motion.generic.qw_column': column 'qw' is a header name, but header = "
+                      "false: name columns as $N"));
+  CHECK_THAT(error_of(head + "time_column = \"t\"\n"),
+             Contains("exp.toml:8:15: key 'motion.generic.time_column': column 't' is a header name"));
 }

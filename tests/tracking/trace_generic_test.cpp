@@ -307,3 +307,58 @@ TEST_CASE("Generic JSON records are located by the line they start on, for readi
   CHECK(last.samples[0].t == TimePoint::from_ns(1'000'000'000));
   CHECK(last.lines == std::vector<std::int64_t>{7, 9});
 }
+
+TEST_CASE("Generic rows must have the header's field count unless extra fields are asked to be ignored",
+          "[tracking]") {
+  mtp::test::ScratchDir dir("generic extra");
+  const auto p = dir.path() / "extra.csv";
+  mtp::test::write_text(p, "t,qw,qx,qy,qz\n0,1,0,0,0\n0.01,1,0,0,0,7\n0.02,1,0,0,0\n");
+  GenericFormat f;
+  CHECK_THAT(error_of(p, f), Contains("extra.csv:3: the row has 6 fields, the header has 5 (extra_fields = "
+                                      "\"ignore\" accepts rows of other lengths)"));
+  f.ignore_extra_fields = true;
+  CHECK(read_generic(p, f).samples.size() == 3);
+  // Without a header, the first row sets the count.
+  const auto q = dir.path() / "noheader.csv";
+  mtp::test::write_text(q, "0,1,0,0,0\n0.01,1,0,0,0\n0.02,1,0,0,0,0\n");
+  GenericFormat g;
+  g.header = false;
+  g.time_column = "$1";
+  g.quat_columns = {"$2", "$3", "$4", "$5"};
+  CHECK_THAT(error_of(q, g), Contains("noheader.csv:3: the row has 6 fields, the first row has 5"));
+}
+
+TEST_CASE("A header read as one field suggests the delimiter it holds", "[tracking]") {
+  mtp::test::ScratchDir dir("generic delim");
+  const auto p = dir.path() / "tabs.tsv";
+  mtp::test::write_text(p, "t\tqw\tqx\tqy\tqz\n0\t1\t0\t0\t0\n");
+  CHECK_THAT(error_of(p, GenericFormat{}), Contains("tabs.tsv:1: the header has no column 't'") &&
+                                               Contains("is the delimiter \"tab\"?"));
+  const auto s = dir.path() / "spaces.txt";
+  mtp::test::write_text(s, "timestamp viewpoint w x y z\n");
+  GenericFormat f;
+  f.time_column = "timestamp";
+  CHECK_THAT(error_of(s, f), Contains("is the delimiter \"whitespace\"?"));
+}
+
+TEST_CASE("JSON numbers too large for a double are located errors, in documents and in JSON Lines",
+          "[tracking]") {
+  mtp::test::ScratchDir dir("generic json overflow");
+  GenericFormat f;
+  f.layout = GenericFormat::Layout::json;
+  const auto doc = dir.path() / "big.json";
+  mtp::test::write_text(doc, "[{\"t\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0},\n"
+                             " {\"t\": 1e400, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}]\n");
+  CHECK_THAT(error_of(doc, f), Contains("big.json:2: invalid JSON: [json.exception.out_of_range.406] number "
+                                        "overflow parsing '1e400'"));
+  const auto lines = dir.path() / "big.jsonl";
+  mtp::test::write_text(lines, "{\"t\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}\n"
+                               "{\"t\": 1e400, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}\n");
+  CHECK_THAT(error_of(lines, f), Contains("big.jsonl:2: invalid JSON line: [json.exception.out_of_range.406]"));
+  const auto pretty = dir.path() / "pretty.json";
+  mtp::test::write_text(pretty, "{\n  \"records\": [\n    {\"t\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}\n  ]\n}\n");
+  CHECK_THAT(error_of(pretty, f), Contains("pretty.json:1: invalid JSON line") &&
+                                      Contains("looks like one JSON document spread over lines, not JSON Lines"));
+  f.records_key = "records";
+  CHECK(read_generic(pretty, f).samples.size() == 1);
+}

@@ -245,3 +245,18 @@ TEST_CASE("Malformed Vive input is rejected with a message saying what is wrong"
   CHECK_THROWS_WITH(parse_vive_config("{\"acc_bias\": [1, 2]}", "dev"), Catch::Contains("acc_bias"));
   CHECK_THROWS_WITH(parse_vive_config("{not json", "dev"), Catch::Contains("not valid JSON"));
 }
+
+TEST_CASE("A report with another ID on the IMU's endpoint is counted as corrupt, not dropped silently",
+          "[tracking]") {
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 1);
+  auto flipped = report({{3000, 11}, {51000, 12}, {99000, 13}});
+  flipped[0] = 0x21;  // one bit flipped in the report ID
+  CHECK(p.decode(at(101, flipped), out) == 0);
+  // Light data comes on another endpoint with its own IDs: ignored, counted apart.
+  CHECK(p.decode(HidReport{TimePoint::from_ns(101'500'000), 0x82, std::vector<std::uint8_t>(58, 0x25)}, out) == 0);
+  CHECK(p.stats().unexpected_reports == 1);
+  CHECK(p.stats().first_unexpected == 2);
+  CHECK(p.stats().other_reports == 1);
+}

@@ -61,3 +61,18 @@ struct.pack_into('<I', over, 36, 200)  # len_cap beyond the record
 write('data_overrun.pcap', pcap_header(220) + record(bytes(over), 1, 0))
 write('bad_gzip.pcap.gz', b'\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03' + b'garbage, not deflate data' * 4)
 write('truncated.pcap.gz', gzip.compress(good220)[:60])
+
+# A capture with faults a recording must count, not drop silently: a completion with status -32
+# (-EPIPE, a stall), an empty completion, and a report whose ID byte is 0x21 instead of 0x20.
+def faulty_packets():
+    p = good_packets(True)[:3]  # descriptor and the first IMU report
+    p.append(usbmon(30, 'C', 1, 0x81, 7, 3, 101, 1500, -32, 0, b'', None, True))
+    p.append(usbmon(31, 'C', 1, 0x81, 7, 3, 101, 1600, 0, 0, b'', None, True))
+    bad = bytearray(vive_report(11, 1000 + 48000))
+    bad[0] = 0x21
+    p.append(usbmon(32, 'C', 1, 0x81, 7, 3, 101, 2000, 0, 52, bytes(bad), None, True))
+    p.append(usbmon(33, 'C', 1, 0x81, 7, 3, 101, 3000, 0, 52, vive_report(12, 1000 + 96000), None, True))
+    return p
+
+
+write('vive_faults.pcap', pcap_header(220) + b''.join(record(p, 100, i) for i, p in enumerate(faulty_packets())))

@@ -27,6 +27,7 @@ endif()
 add_subdirectory(sim/core)
 add_subdirectory(tracking)
 add_subdirectory(display)
+add_subdirectory(sim/metrics)
 add_subdirectory(sim)
 
 if(MTPSIM_BUILD_BENCH)

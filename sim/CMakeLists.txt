@@ -4,7 +4,7 @@ file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mtpsim_sim STATIC ${sim_sources})
 add_library(mtpsim::sim ALIAS mtpsim_sim)
 target_link_libraries(mtpsim_sim
-  PUBLIC mtpsim::core mtpsim::tracking mtpsim::display nlohmann_json::nlohmann_json
+  PUBLIC mtpsim::core mtpsim::tracking mtpsim::display mtpsim::metrics nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(mtpsim_sim PUBLIC MTPSIM_VERSION="${PROJECT_VERSION}")
 mtpsim_warnings(mtpsim_sim)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sim/config.h"
+#include "sim/metrics/streaming_stats.h"
 #include "sim/display_config.h"
 #include "sim/results_dir.h"
 #include "sim/tracker_config.h"
@@ -121,7 +122,8 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
       lines.push_back(static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{spec.metric_lines})));
   }
   const int ref_line = r.reference_line;
-  std::vector<std::vector<double>> line_err(lines.size()), line_lat(lines.size());
+  // Streaming accumulators: memory independent of the run's length (sim/metrics/streaming_stats.h).
+  std::vector<StreamingStats> line_err(lines.size()), line_lat(lines.size());
 
   const TimePoint measure_from = TimePoint::origin() + spec.warmup;
   const double deg_to_px = spec.pixels_per_degree;
@@ -130,7 +132,7 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
       if (line < b.line_end) return b;
     return rr.bands.back();
   };
-  std::vector<double> all_err, all_lat, all_app, all_wait, all_display;
+  StreamingStats all_err, all_lat, all_app, all_wait, all_display;
   const std::size_t progress_step = std::max<std::size_t>(1, loop.refreshes.size() / 100);
   for (std::size_t k = 0; k < loop.refreshes.size(); ++k) {
     const RefreshRecord& rr = loop.refreshes[k];
@@ -168,30 +170,30 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
     }
     d.error_deg = rad_to_deg(angle_between(ref.pose.orientation, truth.pose_at(d.photon_time).pose.orientation));
     d.error_px = d.error_deg * deg_to_px;
-    all_err.push_back(d.error_px);
-    all_lat.push_back(d.latency_ms);
-    all_app.push_back(d.app_ms);
-    all_wait.push_back(d.wait_ms);
-    all_display.push_back(d.display_ms);
+    all_err.add(d.error_px);
+    all_lat.add(d.latency_ms);
+    all_app.add(d.app_ms);
+    all_wait.add(d.wait_ms);
+    all_display.add(d.display_ms);
     r.frames.push_back(d);
     for (std::size_t i = 0; i < lines.size(); ++i) {
       const ShownBand& b = band_of(rr, lines[i]);
       if (b.frame_id < 0) continue;
       const TimePoint photon = panel.photon_time(rr.refresh, lines[i]);
-      line_err[i].push_back(deg_to_px *
+      line_err[i].add(deg_to_px *
                             rad_to_deg(angle_between(b.pose.orientation, truth.pose_at(photon).pose.orientation)));
-      line_lat[i].push_back((photon - b.pose_time).millis());
+      line_lat[i].add((photon - b.pose_time).millis());
     }
   }
   if (spec.progress) spec.progress("measuring", 1.0);
-  r.error_px = summarize(std::move(all_err));
-  r.latency_ms = summarize(std::move(all_lat));
-  r.app_ms = summarize(std::move(all_app));
-  r.wait_ms = summarize(std::move(all_wait));
-  r.display_ms = summarize(std::move(all_display));
+  r.error_px = all_err.summary();
+  r.latency_ms = all_lat.summary();
+  r.app_ms = all_app.summary();
+  r.wait_ms = all_wait.summary();
+  r.display_ms = all_display.summary();
   for (std::size_t i = 0; i < lines.size(); ++i)
     r.lines.push_back({lines[i], panel.physical_index(lines[i]), display::to_string(panel.eye_of_line(lines[i])),
-                       summarize(std::move(line_err[i])), summarize(std::move(line_lat[i]))});
+                       line_err[i].summary(), line_lat[i].summary()});
   return r;
 }
 

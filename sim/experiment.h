@@ -29,7 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "display/panel.h"
-#include "sim/distribution.h"
+#include "sim/metrics/distribution.h"
 #include "sim/motion_config.h"
 #include "sim/vwg_loop.h"
 

@@ -1,4 +1,4 @@
-#include "sim/distribution.h"
+#include "sim/metrics/distribution.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
 #include <catch2/catch.hpp>
 
-#include "sim/distribution.h"
+#include "sim/metrics/distribution.h"
 
 using namespace mtp::sim;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-TEST_CASE("Percentiles interpolate between order statistics as numpy's default does", "[sim]") {
+TEST_CASE("Percentiles interpolate between order statistics as numpy's default does", "[metrics]") {
   // numpy.percentile([1..10], [50, 95, 99]) = 5.5, 9.55, 9.91
   std::vector<double> v{10, 9, 8, 7, 6, 5, 4, 3, 2, 1};
   const Distribution d = summarize(v);
@@ -20,7 +20,7 @@ TEST_CASE("Percentiles interpolate between order statistics as numpy's default d
   CHECK_THAT(d.stddev, WithinRel(3.0276503540974917, 1e-12));
 }
 
-TEST_CASE("The mean of many values stays exact with compensated summation", "[sim]") {
+TEST_CASE("The mean of many values stays exact with compensated summation", "[metrics]") {
   std::vector<double> v(1'000'001, 0.1);
   v[0] = 1e8;  // a large value swamps naive summation of the small ones
   const Distribution d = summarize(v);

@@ -1,0 +1,147 @@
+#include "sim/metrics/streaming_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace mtp::sim {
+
+StreamingStats::StreamingStats(double relative_error) : alpha_(relative_error) {
+  if (!(relative_error > 0 && relative_error < 0.5))
+    throw std::invalid_argument("StreamingStats: relative error must be in (0, 0.5)");
+  gamma_ = (1 + alpha_) / (1 - alpha_);
+  log_gamma_ = std::log(gamma_);
+}
+
+void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
+  if (counts.empty()) {
+    offset = index;
+    counts.assign(1, 0);
+  } else if (index < offset) {
+    counts.insert(counts.begin(), static_cast<std::size_t>(offset - index), 0);
+    offset = index;
+  } else if (index >= offset + static_cast<std::int64_t>(counts.size())) {
+    counts.resize(static_cast<std::size_t>(index - offset + 1), 0);
+  }
+  counts[static_cast<std::size_t>(index - offset)] += n;
+}
+
+std::int64_t StreamingStats::index_of(double m) const {
+  return static_cast<std::int64_t>(std::ceil(std::log(m) / log_gamma_));
+}
+
+double StreamingStats::value_of(std::int64_t i) const {
+  return 2.0 * std::exp(static_cast<double>(i) * log_gamma_) / (gamma_ + 1.0);
+}
+
+void StreamingStats::add(double x) {
+  if (!std::isfinite(x)) throw std::invalid_argument("StreamingStats: a non-finite value (" + std::to_string(x) + ")");
+  ++n_;
+  // Neumaier-compensated sum.
+  const double t = sum_ + x;
+  sum_c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
+  sum_ = t;
+  // Welford.
+  const double d = x - w_mean_;
+  w_mean_ += d / static_cast<double>(n_);
+  w_m2_ += d * (x - w_mean_);
+  if (n_ == 1) {
+    min_ = max_ = x;
+  } else {
+    min_ = std::min(min_, x);
+    max_ = std::max(max_, x);
+  }
+  const double m = std::abs(x);
+  if (m < kZeroBelow) {
+    ++zeros_;
+  } else {
+    (x > 0 ? pos_ : neg_).add(index_of(m));
+  }
+}
+
+void StreamingStats::merge(const StreamingStats& o) {
+  if (o.alpha_ != alpha_) throw std::invalid_argument("StreamingStats: merging sketches of different accuracy");
+  if (o.n_ == 0) return;
+  if (n_ == 0) {
+    *this = o;
+    return;
+  }
+  // Chan et al.'s pairwise update of the mean and M2.
+  const double na = static_cast<double>(n_), nb = static_cast<double>(o.n_), d = o.w_mean_ - w_mean_;
+  w_m2_ += o.w_m2_ + d * d * na * nb / (na + nb);
+  w_mean_ += d * nb / (na + nb);
+  const double t = sum_ + o.sum_;
+  sum_c_ += (std::abs(sum_) >= std::abs(o.sum_) ? (sum_ - t) + o.sum_ : (o.sum_ - t) + sum_) + o.sum_c_;
+  sum_ = t;
+  n_ += o.n_;
+  zeros_ += o.zeros_;
+  min_ = std::min(min_, o.min_);
+  max_ = std::max(max_, o.max_);
+  for (const auto* side : {&o.pos_, &o.neg_}) {
+    Side& mine = side == &o.pos_ ? pos_ : neg_;
+    for (std::size_t i = 0; i < side->counts.size(); ++i)
+      if (side->counts[i]) mine.add(side->offset + static_cast<std::int64_t>(i), side->counts[i]);
+  }
+}
+
+double StreamingStats::mean() const { return n_ ? (sum_ + sum_c_) / static_cast<double>(n_) : 0.0; }
+
+double StreamingStats::stddev() const { return n_ > 1 ? std::sqrt(std::max(0.0, w_m2_) / static_cast<double>(n_ - 1)) : 0.0; }
+
+double StreamingStats::order_statistic(std::uint64_t rank) const {
+  // In value order: negative buckets by decreasing magnitude, zeros, positive by increasing magnitude.
+  std::uint64_t seen = 0;
+  double v = 0;
+  bool found = false;
+  for (std::size_t k = neg_.counts.size(); k-- > 0 && !found;) {
+    seen += neg_.counts[k];
+    if (rank < seen) {
+      v = -value_of(neg_.offset + static_cast<std::int64_t>(k));
+      found = true;
+    }
+  }
+  if (!found) {
+    seen += zeros_;
+    if (rank < seen) {
+      v = 0;
+      found = true;
+    }
+  }
+  for (std::size_t k = 0; k < pos_.counts.size() && !found; ++k) {
+    seen += pos_.counts[k];
+    if (rank < seen) {
+      v = value_of(pos_.offset + static_cast<std::int64_t>(k));
+      found = true;
+    }
+  }
+  if (!found) v = max_;
+  return std::clamp(v, min_, max_);
+}
+
+double StreamingStats::quantile(double q) const {
+  if (n_ == 0) return 0.0;
+  q = std::clamp(q, 0.0, 1.0);
+  const double h = static_cast<double>(n_ - 1) * q;
+  const auto k = static_cast<std::uint64_t>(std::floor(h));
+  const double xk = order_statistic(k);
+  if (k + 1 >= n_) return xk;
+  const double xk1 = order_statistic(k + 1);
+  return xk + (h - static_cast<double>(k)) * (xk1 - xk);
+}
+
+Distribution StreamingStats::summary() const {
+  Distribution d;
+  d.count = n_;
+  if (n_ == 0) return d;
+  d.mean = mean();
+  d.stddev = stddev();
+  d.min = min_;
+  d.max = max_;
+  d.p50 = quantile(0.50);
+  d.p95 = quantile(0.95);
+  d.p99 = quantile(0.99);
+  return d;
+}
+
+}  // namespace mtp::sim

@@ -1,0 +1,104 @@
+// The streaming accumulator against the exact summary of the same values (sim/metrics/distribution.h).
+#include "sim/metrics/streaming_stats.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+using namespace mtp::sim;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+std::vector<double> sample(const std::string& kind, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<double> v(n);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::lognormal_distribution<double> ln(0.0, 2.0);
+  std::normal_distribution<double> nd(0.0, 10.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind == "uniform") v[i] = 30.0 + 10.0 * u(rng);
+    if (kind == "lognormal") v[i] = ln(rng);  // many decades
+    if (kind == "normal") v[i] = nd(rng);     // both signs
+    if (kind == "with zeros") v[i] = u(rng) < 0.3 ? 0.0 : 5.0 * u(rng);
+    if (kind == "two values") v[i] = u(rng) < 0.5 ? 20.1 : 34.165;
+  }
+  return v;
+}
+}  // namespace
+
+TEST_CASE("Streaming quantiles stay within the stated relative bound of the exact type-7 quantiles",
+          "[metrics]") {
+  const std::string kind = GENERATE(as<std::string>{}, "uniform", "lognormal", "normal", "with zeros", "two values");
+  const std::size_t n = GENERATE(as<std::size_t>{}, 1, 2, 7, 1000, 100000);
+  const double alpha = GENERATE(1e-3, 1e-2);
+  const std::vector<double> v = sample(kind, n, 42 + n);
+  StreamingStats s(alpha);
+  for (double x : v) s.add(x);
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const Distribution exact = summarize(v);
+  INFO(kind << ", n = " << n << ", alpha = " << alpha);
+  for (double q : {0.0, 0.01, 0.25, 0.5, 0.9, 0.95, 0.99, 0.999, 1.0}) {
+    const double h = static_cast<double>(n - 1) * q;
+    const auto k = static_cast<std::size_t>(std::floor(h));
+    const double bound = alpha * std::max(std::abs(sorted[k]), std::abs(sorted[std::min(k + 1, n - 1)])) + 1e-12;
+    INFO("q = " << q);
+    CHECK(std::abs(s.quantile(q) - quantile_sorted(sorted, q)) <= bound);
+  }
+  const Distribution d = s.summary();
+  CHECK(d.count == exact.count);
+  CHECK(d.min == exact.min);
+  CHECK(d.max == exact.max);
+  CHECK_THAT(d.mean, WithinRel(exact.mean, 1e-12) || WithinAbs(exact.mean, 1e-12));
+  CHECK_THAT(d.stddev, WithinRel(exact.stddev, 1e-9) || WithinAbs(exact.stddev, 1e-9));
+}
+
+TEST_CASE("A constant stream gives its value exactly, and zero spread", "[metrics]") {
+  StreamingStats s;
+  for (int i = 0; i < 1'000'000; ++i) s.add(34.165021);
+  const Distribution d = s.summary();
+  CHECK(d.p50 == 34.165021);
+  CHECK(d.p99 == 34.165021);
+  CHECK(d.stddev == 0.0);
+  CHECK_THAT(d.mean, WithinRel(34.165021, 1e-15));
+}
+
+TEST_CASE("Memory does not grow with the stream's length, only with the range of values", "[metrics]") {
+  StreamingStats a, b;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(10, 40);
+  for (int i = 0; i < 1000; ++i) a.add(u(rng));
+  for (int i = 0; i < 2'000'000; ++i) b.add(u(rng));
+  // The buckets between 10 and 40: log(4)/log(γ) ≈ 694 at α = 0.1 %; the same for both streams.
+  const double span = std::log(40.0 / 10.0) / std::log((1 + 1e-3) / (1 - 1e-3));
+  CHECK(a.buckets() <= static_cast<std::size_t>(span) + 2);
+  CHECK(b.buckets() <= static_cast<std::size_t>(span) + 2);
+  CHECK(b.buckets() >= static_cast<std::size_t>(span) - 2);  // two million values, the same counters
+  CHECK_THAT(b.quantile(0.5), WithinRel(25.0, 0.01));
+}
+
+TEST_CASE("Merged accumulators equal one accumulator over all the values", "[metrics]") {
+  const std::vector<double> v = sample("normal", 20000, 3);
+  StreamingStats all, first, second;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    all.add(v[i]);
+    (i < 7000 ? first : second).add(v[i]);
+  }
+  first.merge(second);
+  CHECK(first.count() == all.count());
+  CHECK_THAT(first.mean(), WithinAbs(all.mean(), 1e-12));
+  CHECK_THAT(first.stddev(), WithinRel(all.stddev(), 1e-12));
+  for (double q : {0.01, 0.5, 0.99}) CHECK(first.quantile(q) == all.quantile(q));
+}
+
+TEST_CASE("Non-finite values are refused, and an empty stream has count 0", "[metrics]") {
+  StreamingStats s;
+  CHECK_THROWS_AS(s.add(std::nan("")), std::invalid_argument);
+  CHECK_THROWS_AS(s.add(INFINITY), std::invalid_argument);
+  CHECK(s.summary().count == 0);
+  CHECK_THROWS_AS(StreamingStats(0.0), std::invalid_argument);
+}

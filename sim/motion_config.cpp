@@ -157,7 +157,13 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
           : tracking::Extrapolation::hold;
   const double start_s = m.get_double("start_s", 0.0, Range::non_negative());
   const bool hold_short = m.get_choice("on_too_short", "error", {"error", "hold"}) == "hold";
-  const tracking::ValidationPolicy policy = read_policy(m);
+  tracking::ValidationPolicy policy = read_policy(m);
+  std::optional<double> end_s;
+  if (m.has("end_s")) {
+    end_s = m.get_double("end_s", 0.0, Range::positive());
+    if (*end_s <= start_s) m.fail("end_s", "must be after start_s");
+    policy.window_end = Duration::from_seconds(*end_s);
+  }
   tracking::LibsurviveOptions lo;
   tracking::EurocOptions eo;
   std::optional<tracking::GenericFormat> generic;
@@ -202,7 +208,7 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
       m.fail("path", e.what());
     }
 
-    // Run time 0 is trace time first + start_s.
+    // Run time 0 is trace time first + start_s; validation kept nothing after end_s.
     const TimePoint first = trace.samples.front().t, last = trace.samples.back().t;
     const Duration start = Duration::from_seconds(start_s);
     if (first + start >= last)
@@ -212,9 +218,9 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
     const Duration covered = trace.samples.back().t - TimePoint::origin();
     const Duration wanted = end - TimePoint::origin();
     if (covered < wanted && !hold_short)
-      m.fail("path", path.string() + ": the trace covers " + to_string(covered) +
-                         " from start_s, the run lasts " + to_string(wanted) +
-                         " (shorten the run, or on_too_short = \"hold\")");
+      m.fail(end_s ? "end_s" : "path", path.string() + ": the trace covers " + to_string(covered) +
+                                           " from start_s" + (end_s ? " to end_s" : "") + ", the run lasts " +
+                                           to_string(wanted) + " (shorten the run, or on_too_short = \"hold\")");
 
     auto history = std::make_unique<tracking::PoseHistory>(trace, opt);
     out.report["source"] = history->describe();
@@ -227,6 +233,7 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
     out.report["interpolation"] = tracking::to_string(opt.interpolation);
     out.report["trace_span_s"] = (last - first).seconds();
     out.report["start_s"] = start_s;
+    if (end_s) out.report["end_s"] = *end_s;
     out.report["time_shift_ns"] = shift.count_ns();
     out.report["held_after_end_s"] = covered < wanted ? (wanted - covered).seconds() : 0.0;
     out.report["validation"] = to_json(trace.report);
@@ -240,6 +247,7 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
 nlohmann::json to_json(const tracking::ValidationReport& r) {
   nlohmann::json j;
   j["rows_read"] = r.rows_read;
+  j["rows_after_window"] = r.rows_after_window;
   j["rows_kept"] = r.rows_kept;
   j["dropped_non_finite"] = r.dropped_non_finite;
   j["dropped_time_backwards"] = r.dropped_time_backwards;

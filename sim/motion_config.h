@@ -38,6 +38,8 @@
 //   interpolation       string  "slerp"          slerp | squad
 //   extrapolation       string  "hold"           hold | constant_velocity (beyond the last sample)
 //   start_s             number  0                trace time (s after its first sample) put at run t = 0
+//   end_s               number  (none)           trace time (s after its first sample) after which
+//                                                nothing is used, checked or kept (trims the trace)
 //   on_too_short        string  "error"          error | hold: the trace ends before the run does
 //   axes                string  "x,y,z"          our x,y,z from the file's axes, e.g. "x,z,-y" for a
 //                                                z-up world (libsurvive, euroc, generic)

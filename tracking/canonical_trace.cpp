@@ -167,6 +167,10 @@ PoseTrace read_canonical_poses(const std::filesystem::path& file, const Validati
   double v[7];
   while (in.next(line)) {
     if (trim(line).empty()) continue;
+    if (validator.past_window()) {  // past end_s: counted, not parsed
+      validator.skip_row();
+      continue;
+    }
     if (trim(line).front() == '#') in.fail("comment lines may only precede the column header");
     std::int64_t t = 0;
     parse_numbers(in, line, f, kPoseNames, t, v);

@@ -29,9 +29,9 @@ std::string column_name(std::string_view f) {
 
 // Reads the rows of an ASL CSV: the indices of `wanted` columns (by header name, or the standard order
 // when there is no header), then every row's values for them. time is column 0, in ns.
-template <std::size_t N, class Emit>
+template <std::size_t N, class Emit, class Past>
 void read_asl(TextInput& in, const std::array<const char*, N>& wanted, const std::array<int, N>& standard,
-              const char* what, Emit&& emit) {
+              const char* what, Emit&& emit, Past&& past) {
   bool any = false;
   std::array<int, N> idx = standard;
   std::vector<std::string_view> f;
@@ -59,6 +59,7 @@ void read_asl(TextInput& in, const std::array<const char*, N>& wanted, const std
       continue;
     }
     first = false;
+    if (past()) continue;  // past end_s: counted by `past`, not parsed
     split_fields(line, ',', f);
     if (f.size() < min_fields)
       in.fail("expected at least " + std::to_string(min_fields) + " comma-separated fields, found " +
@@ -96,6 +97,11 @@ PoseTrace read_euroc_groundtruth(const std::filesystem::path& path, const Valida
              r.q = opt.world_axes.apply(Quat(v[3], v[4], v[5], v[6]));
              r.line = line;
              validator.add(r);
+           },
+           [&] {
+             if (!validator.past_window()) return false;
+             validator.skip_row();
+             return true;
            });
   return validator.finish();
 }
@@ -115,7 +121,8 @@ ImuTrace read_euroc_imu(const std::filesystem::path& path, const ValidationPolic
              r.s.accel_m_s2 = opt.body_axes.apply(Vec3(v[3], v[4], v[5]));
              r.line = line;
              validator.add(r);
-           });
+           },
+           [] { return false; });
   return validator.finish();
 }
 

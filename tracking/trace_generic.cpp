@@ -93,7 +93,9 @@ RawPose make_row(const Format& f, const std::vector<std::string>& names,
 
 using EmitRow = std::function<void(RawPose)>;
 
-void read_delimited(const std::filesystem::path& file, const Format& f, const EmitRow& emit) {
+// Rows past the validator's window (end_s) are counted, not parsed.
+void read_delimited(const std::filesystem::path& file, const Format& f, const EmitRow& emit,
+                    PoseValidator& validator) {
   TextInput in(file);
   std::string_view line;
   for (int i = 0; i < f.skip_lines; ++i)
@@ -149,6 +151,10 @@ void read_delimited(const std::filesystem::path& file, const Format& f, const Em
   std::vector<std::string_view> v(names.size());
   while (in.next(line)) {
     if (trim(line).empty() || is_comment(line)) continue;
+    if (validator.past_window()) {
+      validator.skip_row();
+      continue;
+    }
     split_fields(line, f.delimiter, fields);
     if (fields.size() < need)
       in.fail("expected at least " + std::to_string(need) + " fields, found " +
@@ -458,7 +464,7 @@ PoseTrace read_generic(const std::filesystem::path& file, const GenericFormat& f
   if (f.layout == Format::Layout::json) {
     read_json(file, f, emit);
   } else {
-    read_delimited(file, f, emit);
+    read_delimited(file, f, emit, validator);
   }
   if (rows == 0) fail_at(file, 0, "no data rows");
   PoseTrace out = validator.finish();

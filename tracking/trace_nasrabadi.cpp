@@ -83,6 +83,10 @@ PoseTrace read_nasrabadi(const std::filesystem::path& file, const ValidationPoli
   bool any = false;
   while (in.next(line)) {
     if (trim(line).empty()) continue;
+    if (validator.past_window()) {  // past end_s: counted, not parsed
+      validator.skip_row();
+      continue;
+    }
     const NasrabadiRow r = parse_row(in, line, f);
     any = true;
     RawPose p;
@@ -90,7 +94,7 @@ PoseTrace read_nasrabadi(const std::filesystem::path& file, const ValidationPoli
     p.q = r.q;
     p.line = r.line;
     validator.add(p);  // a NaN row reports as NaN before its view vector is looked at
-    if (options.check_view_vector) check_view(r, options, file);
+    if (options.check_view_vector && !validator.past_window()) check_view(r, options, file);
   }
   if (!any) fail_at(file, 0, "no data rows: the file is empty");
   return validator.finish();

@@ -101,6 +101,8 @@ struct PoseValidator::State {
   Notes notes;
   std::optional<RawPose> prev;
   Quat prev_q;
+  std::optional<TimePoint> first;  // the first kept row's time
+  bool past_window = false;
   State(ValidationReport& r, std::size_t per_kind) : notes(r, per_kind) {}
 };
 
@@ -117,6 +119,12 @@ void PoseValidator::add(const RawPose& row) {
   ValidationReport& rep = out_.report;
   Notes& notes = st_->notes;
   const auto& file = file_;
+  if (st_->past_window || (st_->first && row.time_ok && pol.window_end != Duration::max() &&
+                           row.t - *st_->first > pol.window_end)) {
+    st_->past_window = true;
+    ++rep.rows_after_window;
+    return;
+  }
   ++rep.rows_read;
   const RawPose* prev = st_->prev ? &*st_->prev : nullptr;
   if (!check_time(row, finite(row.q) && finite(row.p), prev, pol, file, rep, notes)) return;
@@ -181,9 +189,13 @@ void PoseValidator::add(const RawPose& row) {
   out_.samples.push_back({row.t, Pose{q, row.p}});
   out_.lines.push_back(row.line);
   out_.break_before.push_back(brk);
+  if (!st_->first) st_->first = row.t;
   st_->prev = row;
   st_->prev_q = q;
 }
+
+bool PoseValidator::past_window() const { return st_->past_window; }
+void PoseValidator::skip_row() { ++out_.report.rows_after_window; }
 
 PoseTrace PoseValidator::finish() {
   ValidationReport& rep = out_.report;

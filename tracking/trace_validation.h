@@ -36,6 +36,9 @@ struct ValidationPolicy {
   double max_speed_m_s = 20;                    // fastest plausible head translation; 0 disables
   OnProblem jump = OnProblem::error;            // repair: keep, do not interpolate across the jump
   std::size_t notes_per_kind = 5;               // located notes kept per kind of repair
+  // The window used: rows later than this after the first kept row end the checks (they are counted
+  // as rows_after_window, never checked or kept), so a bad burst past it cannot fail a run.
+  Duration window_end = Duration::max();
 };
 
 // A row as read, before checks: orientation as written (maybe not unit, maybe NaN).
@@ -55,6 +58,10 @@ class PoseValidator {
   PoseValidator(const ValidationPolicy& policy, std::filesystem::path file, std::string format);
   ~PoseValidator();
   void add(const RawPose& row);
+  // True once a row past policy.window_end was seen: later rows are neither checked nor kept.
+  bool past_window() const;
+  // Counts a row a reader saw past the window without parsing it (so a malformed tail cannot fail).
+  void skip_row();
   PoseTrace finish();
 
  private:

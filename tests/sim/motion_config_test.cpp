@@ -214,3 +214,23 @@ TEST_CASE("A generic $N column out of [1, 1e6] is an error at its key, not a wra
   CHECK_THAT(error_of(head + "time_column = \"t\"\n"),
              Contains("exp.toml:8:15: key 'motion.generic.time_column': column 't' is a header name"));
 }
+
+TEST_CASE("end_s trims a trace: a bad burst after it neither fails the run nor is kept, and is counted",
+          "[sim]") {
+  test::ScratchDir dir("end_s");
+  // 2 s of good rows at 100 Hz, then a headset taken off: a 170-degree jump and a NaN row.
+  std::string rows;
+  for (int i = 0; i <= 200; ++i) rows += std::to_string(i * 0.01) + ",0,0,0,1,0,0,1\n";
+  rows += "2.01,0,1,0,0.08,0,0,1\n2.02,nan,0,0,1,0,0,1\n2.03,0,0,0,1,0,0,1\n";
+  test::write_text(dir.path() / "t.csv", rows);
+  const std::string cfg = "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"" +
+                          (dir.path() / "t.csv").string() + "\"\n";
+  CHECK_THAT(error_of(cfg, 1.0), Contains("t.csv:202: "));  // checked whole without end_s
+  const auto s = read(cfg + "end_s = 1.5\n", 1.0);
+  CHECK(s.report["end_s"] == 1.5);
+  CHECK(s.report["samples"] == 151);  // 0 .. 1.5 s
+  CHECK(s.report["validation"]["rows_after_window"] == 53);
+  CHECK(s.report["validation"]["rows_read"] == 151);
+  CHECK_THAT(error_of(cfg + "end_s = 1.5\n", 1.8), Contains("key 'motion.end_s'") && Contains("to end_s"));
+  CHECK_THAT(error_of(cfg + "start_s = 1\nend_s = 0.5\n", 0.1), Contains("key 'motion.end_s': must be after start_s"));
+}

@@ -40,22 +40,29 @@ std::optional<int> Presenter::acquire(TimePoint t) {
 }
 
 PresentedFrame* Presenter::find_frame(std::int64_t id) {
-  auto it = std::lower_bound(frames_.begin(), frames_.end(), id,
+  // The frames a refresh shows are among the newest: gallop back from the end (doubling steps), then
+  // search between the last two probes, O(log distance from the end).
+  const std::size_t n = frames_.size();
+  std::size_t hi = n, step = 1;
+  while (step <= n && frames_[n - step].frame_id > id) {
+    hi = n - step;
+    step *= 2;
+  }
+  const std::size_t lo = step <= n ? n - step : 0;
+  const auto first = frames_.begin() + static_cast<std::ptrdiff_t>(lo);
+  const auto last = frames_.begin() + static_cast<std::ptrdiff_t>(hi);
+  auto it = std::lower_bound(first, last, id,
                              [](const PresentedFrame& f, std::int64_t v) { return f.frame_id < v; });
-  return it != frames_.end() && it->frame_id == id ? &*it : nullptr;
+  return it != last && it->frame_id == id ? &*it : nullptr;
 }
 
-void Presenter::count_shown(const ScreenRefresh& r, int sign) {
-  std::int64_t last = -2;
-  for (const ScreenBand& b : r.bands) {
-    if (b.frame_id == last || b.frame_id < 0) continue;  // ids only grow along a refresh's bands
-    last = b.frame_id;
-    PresentedFrame* f = find_frame(b.frame_id);
-    if (!f) continue;
-    f->refreshes_shown += sign;
-    if (sign > 0 && f->first_refresh < 0) f->first_refresh = r.refresh;
-    if (f->refreshes_shown == 0) f->first_refresh = -1;
-  }
+void Presenter::count_shown(std::int64_t refresh, std::int64_t frame_id, int sign) {
+  if (frame_id < 0) return;
+  PresentedFrame* f = find_frame(frame_id);
+  if (!f) return;
+  f->refreshes_shown += sign;
+  if (sign > 0 && f->first_refresh < 0) f->first_refresh = refresh;
+  if (f->refreshes_shown == 0) f->first_refresh = -1;
 }
 
 void Presenter::vblank(std::int64_t n) {
@@ -72,7 +79,7 @@ void Presenter::vblank(std::int64_t n) {
   r.refresh = n;
   r.latched = latched;
   r.bands.push_back({0, panel_.lines(), front_frame_});
-  count_shown(r, +1);
+  count_shown(n, front_frame_, +1);
   refreshes_.push_back(std::move(r));
 }
 
@@ -110,15 +117,22 @@ void Presenter::present(TimePoint t, int image, std::int64_t frame_id) {
   ScreenRefresh& r = refreshes_.back();
   const int line = panel_.first_line_scanned_after(r.refresh, t);
   if (line >= panel_.lines()) return;  // this scanout is over: the next refresh shows it whole
-  count_shown(r, -1);
-  while (!r.bands.empty() && r.bands.back().line_begin >= line) r.bands.pop_back();
+  // Only the bands from `line` on change: they are replaced by the new frame's band (the frames of a
+  // refresh's bands are distinct, ids growing down the lines, so each popped band is one frame fewer
+  // shown). Swaps within one line's slot replace each other's band; a band truncated at `line` keeps
+  // at least one line and stays shown. Each present pushes one band and one tear line, so the pops are
+  // amortised O(1) and a refresh holds at most lines() bands, whatever the number of presents.
+  while (!r.bands.empty() && r.bands.back().line_begin >= line) {
+    count_shown(r.refresh, r.bands.back().frame_id, -1);
+    r.bands.pop_back();
+  }
   while (!r.tear_lines.empty() && r.tear_lines.back() >= line) r.tear_lines.pop_back();
   if (!r.bands.empty()) {
     r.bands.back().line_end = line;
     r.tear_lines.push_back(line);
   }
   r.bands.push_back({line, panel_.lines(), frame_id});
-  count_shown(r, +1);
+  count_shown(r.refresh, frame_id, +1);
 }
 
 }  // namespace mtp::display

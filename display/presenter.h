@@ -12,6 +12,11 @@
 //              show the new frame, so a swap during the active scanout tears the refresh at that line.
 // acquire() returns a free image or nothing (the caller blocks until a vblank releases one). Each
 // refresh records its bands: runs of lines [begin, end) showing one frame (-1: nothing presented yet).
+// Cost: O(1) amortised per present and per vblank, whatever the rate of presents (plus finding a shown
+// frame's record, O(log k) for the k-th newest presented, k = 1 or 2 at high rates): an immediate swap
+// replaces only the bands from its tear line on, and swaps within one line's slot replace each other's
+// band (the later frame is the one the beam reads), so a refresh holds at most lines() bands and tear
+// lines however many frames were presented during it.
 // Ignores: the presentation engine's own latency (a latched image scans out in the same refresh),
 // out-of-order acquire, and vendor-specific queue depths beyond image_count.
 #pragma once
@@ -79,7 +84,8 @@ class Presenter {
 
  private:
   void vblank(std::int64_t n);
-  void count_shown(const ScreenRefresh& r, int sign);
+  // Adds sign to the refreshes showing frame_id (none for -1 or a frame not presented here).
+  void count_shown(std::int64_t refresh, std::int64_t frame_id, int sign);
   PresentedFrame* find_frame(std::int64_t id);
 
   const Panel& panel_;

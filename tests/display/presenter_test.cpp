@@ -227,6 +227,54 @@ TEST_CASE("Vsync off drops a frame swapped out before the beam read any of its l
   CHECK(presentation_stats(p).frames_dropped == 2);
 }
 
+TEST_CASE("Vsync off with a present every microsecond shows on each line the newest frame before its read",
+          "[display]") {
+  // 100 Hz, 10 µs line slots: line l of refresh n is read at (10000 n + 2005 + 10 l) µs; frame k is
+  // presented at (k + 1) µs. The display reads first at equal times, so line l shows frame
+  // 10000 n + 2003 + 10 l, the bands are the 800 lines and every line but the first is a tear line.
+  const Panel panel(panel_100hz());
+  Presenter p(panel, {PresentMode::immediate, 2});
+  const TimePoint end = TimePoint::origin() + 20_ms;
+  std::int64_t id = 0;
+  for (TimePoint t = TimePoint::origin() + 1_us; t < end; t += 1_us) {
+    const std::optional<int> image = p.acquire(t);
+    REQUIRE(image);  // immediate never blocks with 2 images
+    p.present(t, *image, id++);
+  }
+  p.advance_to(end);
+  REQUIRE(p.refreshes().size() == 3);
+  const std::int64_t presented = id;
+  std::vector<std::int64_t> shown_in(static_cast<std::size_t>(presented), -1);
+  for (std::int64_t n = 0; n < 2; ++n) {
+    const ScreenRefresh& r = p.refreshes()[static_cast<std::size_t>(n)];
+    REQUIRE(r.bands.size() == 800);
+    REQUIRE(r.tear_lines.size() == 799);
+    for (int l = 0; l < 800; ++l) {
+      const std::int64_t k = 10000 * n + 2003 + 10 * l;
+      CHECK(r.bands[static_cast<std::size_t>(l)].line_begin == l);
+      CHECK(r.bands[static_cast<std::size_t>(l)].line_end == l + 1);
+      CHECK(r.bands[static_cast<std::size_t>(l)].frame_id == k);
+      if (l > 0) CHECK(r.tear_lines[static_cast<std::size_t>(l - 1)] == l);
+      shown_in[static_cast<std::size_t>(k)] = n;
+    }
+  }
+  // Refresh 2 starts at the end with the last frame (presented at 19999 µs) on every line.
+  REQUIRE(p.refreshes()[2].bands.size() == 1);
+  CHECK(p.refreshes()[2].bands[0].frame_id == presented - 1);
+  shown_in.back() = 2;
+  for (const PresentedFrame& f : p.frames()) {
+    const std::int64_t n = shown_in[static_cast<std::size_t>(f.frame_id)];
+    CHECK(f.refreshes_shown == (n >= 0 ? 1 : 0));
+    CHECK(f.first_refresh == n);
+  }
+  const PresentationStats st = presentation_stats(p);
+  CHECK(st.frames_presented == 19999);
+  CHECK(st.frames_shown == 2 * 800 + 1);
+  CHECK(st.frames_dropped == 19999 - st.frames_shown);
+  CHECK(st.tear_lines == 2 * 799);
+  CHECK(st.torn_refreshes == 2);
+}
+
 TEST_CASE("Mailbox never shows an older frame than FIFO for the same presents", "[display]") {
   const Panel panel(panel_90hz());
   const std::uint64_t seed = GENERATE(1, 2, 3, 4, 5);

@@ -7,16 +7,23 @@ namespace mtp::display {
 
 FramePacer::FramePacer(const Panel& panel, PacerConfig config) : panel_(panel), config_(config) {
   if (config_.history < 1) throw std::invalid_argument("mtpsim: frame pacer: history must be >= 1");
+  render_.values.reserve(static_cast<std::size_t>(config_.history));
+  compositor_.values.reserve(static_cast<std::size_t>(config_.history));
 }
 
-void FramePacer::push(std::deque<Duration>& h, Duration d) {
-  h.push_back(d);
-  while (static_cast<int>(h.size()) > config_.history) h.pop_front();
+void FramePacer::push(History& h, Duration d) const {
+  const auto capacity = static_cast<std::size_t>(config_.history);
+  if (h.values.size() < capacity) {
+    h.values.push_back(d);
+    return;
+  }
+  h.values[h.next] = d;  // replaces the oldest
+  h.next = (h.next + 1) % capacity;
 }
 
-Duration FramePacer::max_of(const std::deque<Duration>& h) {
+Duration FramePacer::max_of(const History& h) {
   Duration m = Duration::zero();
-  for (const Duration d : h) m = std::max(m, d);
+  for (const Duration d : h.values) m = std::max(m, d);
   return m;
 }
 
@@ -24,7 +31,7 @@ FrameTiming FramePacer::wait_frame(TimePoint now) {
   const Duration before = config_.deadline_before_vblank + config_.safety;
   // Before any measurement, assume the frame takes all the time a refresh leaves it.
   const Duration render =
-      render_.empty() ? std::max(Duration::zero(), panel_.period(0) - before) : render_estimate();
+      render_.values.empty() ? std::max(Duration::zero(), panel_.period(0) - before) : render_estimate();
   auto deadline = [&](std::int64_t n) { return panel_.vblank_start(n) - before; };
   // The display latches (and the compositor warps) before the application acts at equal times, so a frame
   // makes deadline(n) only when it is done strictly before it: the first refresh whose deadline is after

@@ -16,8 +16,9 @@
 // empty when the frame is done, as a compositor's is).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <deque>
+#include <vector>
 
 #include "display/panel.h"
 #include "sim/core/time.h"
@@ -52,12 +53,18 @@ class FramePacer {
   Duration compositor_estimate() const { return max_of(compositor_); }
 
  private:
-  void push(std::deque<Duration>& h, Duration d);
-  static Duration max_of(const std::deque<Duration>& h);
+  // The last `history` measurements, in a ring allocated once (reporting, once per frame, allocates
+  // nothing).
+  struct History {
+    std::vector<Duration> values;  // at most history entries; the oldest at `next` once full
+    std::size_t next = 0;
+  };
+  void push(History& h, Duration d) const;
+  static Duration max_of(const History& h);
 
   const Panel& panel_;
   PacerConfig config_;
-  std::deque<Duration> render_, compositor_;
+  History render_, compositor_;
   std::int64_t last_target_ = -1;
 };
 

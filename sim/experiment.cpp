@@ -92,10 +92,12 @@ ExperimentResult run_experiment(const ExperimentSpec& spec) {
 
   const TimePoint measure_from = TimePoint::origin() + spec.warmup;
   const double deg_to_px = spec.pixels_per_degree;
+  // The band showing a line: bands are in line order, so a binary search (a refresh torn at every line
+  // has as many bands as lines).
   auto band_of = [](const RefreshRecord& rr, int line) -> const ShownBand& {
-    for (const ShownBand& b : rr.bands)
-      if (line < b.line_end) return b;
-    return rr.bands.back();
+    const auto it = std::upper_bound(rr.bands.begin(), rr.bands.end(), line,
+                                     [](int l, const ShownBand& b) { return l < b.line_end; });
+    return it != rr.bands.end() ? *it : rr.bands.back();
   };
   std::vector<double> all_err, all_lat, all_app, all_wait, all_display;
   const std::size_t progress_step = std::max<std::size_t>(1, loop.refreshes.size() / 100);

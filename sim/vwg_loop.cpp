@@ -222,6 +222,9 @@ void run_beam_racing(const Panel& panel, const LoopConfig& cfg, const tracking::
     out.presentation.slices += static_cast<std::int64_t>(runs.size());
     out.presentation.late_slices += rr.late_slices;
     if (rr.dropped) out.presentation.dropped_slices += slices;
+    // What ran, in the events an event-driven run would have had: this refresh's scanout and each
+    // slice rendered (see LoopResult::events).
+    out.events += 1 + static_cast<std::uint64_t>(runs.size());
     out.refreshes.push_back(std::move(rr));
   }
 }

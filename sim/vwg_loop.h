@@ -18,9 +18,12 @@
 //                whose scanout ends while the GPU is still busy is dropped (no slice rendered, every line
 //                stale), which keeps a GPU slower than the panel from falling ever further behind.
 // Output: what each application frame (or slice) did, and for every refresh which frame (and which pose
-// and pose time) each band of lines shows. Metrics (MTP error against ground truth at the photon time
-// of each line) are computed from these records in experiment.cpp.
-// Ignores: render-time variation (render_time is fixed), GPU sharing between the app and the compositor.
+// and pose time) each band of lines shows, and the count of simulation steps that ran
+// (LoopResult::events: queue events, or beam racing's refreshes and slices). Metrics (MTP error against
+// ground truth at the photon time of each line) are computed from these records in experiment.cpp. Cost:
+// linear in the frames presented plus the bands (tear lines) recorded, one event per frame, however short the
+// render time (display/presenter.h: a refresh holds at most one band per line). Ignores: render-time
+// variation (render_time is fixed), GPU sharing between the app and the compositor.
 #pragma once
 
 #include <cstdint>
@@ -111,6 +114,13 @@ struct PresentationReport {
 struct LoopResult {
   std::vector<FrameRecord> frames;
   std::vector<RefreshRecord> refreshes;
+  // The simulation steps that ran (the work of the run, for rates such as events per second):
+  //   direct, compositor  the events the event queue executed (the app's start, frames done, blocked
+  //                       acquires retried at vblanks, pacer wake-ups, warps started and done);
+  //   beam racing         computed refresh by refresh in closed form, without the queue: one per
+  //                       refresh raced (dropped ones included) plus one per slice rendered, the events
+  //                       an event-driven run would have executed. A GPU that keeps up renders every
+  //                       slice: refreshes x (slices + 1).
   std::uint64_t events = 0;
   PresentationReport presentation;
 };

@@ -64,6 +64,40 @@ TEST_CASE("With vsync off a 5 ms render tears every 100 Hz refresh at line 300",
   CHECK(r.presentation.stats.frames_dropped == 0);
 }
 
+TEST_CASE("With vsync off and a 1 us render each line shows the newest frame presented before its read",
+          "[sim]") {
+  // Frame k starts at k µs and presents at (k + 1) µs; line l of refresh n is read at
+  // (10000 n + 2005 + 10 l) µs, after the present of frame 10000 n + 2003 + 10 l and at the present of
+  // the next (the display reads first). One event per frame (30 000 in 30 ms) and the app's start.
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.render_time = 1_us;
+  cfg.present_mode = display::PresentMode::immediate;
+  cfg.end = TimePoint::origin() + 30_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 800);
+  REQUIRE(r.refreshes.size() == 3);
+  CHECK(r.frames.size() == 30000);
+  CHECK(r.events == 30000 + 1);
+  for (const RefreshRecord& rr : r.refreshes) {
+    REQUIRE(rr.bands.size() == 800);
+    REQUIRE(rr.tear_lines.size() == 799);
+    for (int l = 0; l < 800; ++l) {
+      const ShownBand& b = rr.bands[static_cast<std::size_t>(l)];
+      CHECK(b.frame_id == 10000 * rr.refresh + 2003 + 10 * l);
+      CHECK(b.pose_time == TimePoint::origin() + 1_us * b.frame_id);
+    }
+  }
+  const display::PresentationStats& st = r.presentation.stats;
+  CHECK(st.frames_presented == 30000);
+  CHECK(st.frames_shown == 3 * 800);
+  CHECK(st.tear_lines == 3 * 799);
+  // Frames after the last one shown (29993) are pending; the others not shown are dropped.
+  CHECK(st.frames_pending == 30000 - 29994);
+  CHECK(st.frames_dropped == 29994 - 3 * 800);
+}
+
 TEST_CASE("A late warp shows each refresh with the pose sampled its margin before the vblank", "[sim]") {
   const display::Panel panel(panel_90hz());
   const tracking::ConstantTurn turn(100.0);
@@ -266,6 +300,53 @@ TEST_CASE("Beam racing on a GPU slower than the panel drops refreshes instead of
   CHECK(r.presentation.dropped_slices == 8 * dropped);
   CHECK(r.presentation.slices == 8 * 41);
   CHECK(r.presentation.slices + r.presentation.dropped_slices == 8 * 100);
+  // What ran: every refresh raced or dropped, and each slice rendered.
+  CHECK(r.events == 100 + 8 * 41);
+}
+
+TEST_CASE("Beam racing counts an event per refresh and per slice rendered, not zero", "[sim]") {
+  // A GPU fast enough for every slice (0.5 ms a slice, 8 a refresh): 100 ms at 100 Hz are 10 refreshes.
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.beam = {8, 1_ms};
+  cfg.render_time = 4_ms;
+  cfg.end = TimePoint::origin() + 100_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  REQUIRE(r.refreshes.size() == 10);
+  CHECK(r.presentation.slices == 10 * 8);
+  CHECK(r.frames.size() == 10 * 8);
+  CHECK(r.events == 10 * (8 + 1));
+}
+
+TEST_CASE("Every arrangement counts the events that ran", "[sim]") {
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.end = TimePoint::origin() + 1_s;
+  cfg.render_time = 5_ms;
+  SECTION("direct immediate: the start and one event per frame, each presented when done") {
+    cfg.present_mode = display::PresentMode::immediate;
+    const LoopResult r = run_vwg_loop(panel, cfg, turn);
+    CHECK(r.frames.size() == 200);  // back to back from 0, the last started at 995 ms
+    CHECK(r.events == 1 + r.frames.size());
+  }
+  SECTION("compositor: the start, each frame's end, each warp's start and the end of each warp of a frame") {
+    cfg.compositor.enabled = true;
+    cfg.image_count = 3;
+    const LoopResult r = run_vwg_loop(panel, cfg, turn);
+    std::uint64_t done = 0, starts = 0;
+    for (const FrameRecord& f : r.frames)
+      if (f.render_done <= cfg.end) ++done;
+    for (std::int64_t n = panel.refresh_at_or_after(panel.vblank_start(0) + cfg.compositor.margin);
+         display::warp_start(panel, cfg.compositor, n) < cfg.end; ++n)
+      ++starts;
+    const auto warps = static_cast<std::uint64_t>(r.presentation.warps + r.presentation.lost_warps);
+    CHECK(starts == 100);
+    CHECK(warps == starts);  // the first frame is done (5 ms) before the first warp (8 ms)
+    CHECK(r.events == 1 + done + starts + warps);
+  }
 }
 
 TEST_CASE("The pacer starts frames just in time and predicts their display time exactly", "[sim]") {

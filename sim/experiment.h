@@ -101,7 +101,7 @@ struct ExperimentResult {
   Distribution app_ms, wait_ms, display_ms;
   PresentationReport presentation;  // repeated/dropped frames, tears, judder, warps, slices, pacer
   int reference_line = 0;           // the line per-refresh metrics are measured on (the middle line)
-  std::uint64_t events = 0;
+  std::uint64_t events = 0;         // the simulation steps that ran: LoopResult::events (sim/vwg_loop.h)
 };
 
 ExperimentResult run_experiment(const ExperimentSpec& spec);

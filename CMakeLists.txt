@@ -26,6 +26,7 @@ endif()
 # sim's experiment layer (mtpsim::sim) and the mtpsim executable stand on all.
 add_subdirectory(sim/core)
 add_subdirectory(tracking)
+add_subdirectory(render)
 add_subdirectory(display)
 add_subdirectory(sim)
 

@@ -10,6 +10,10 @@ find_package(ZLIB REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+# render/: images through OpenImageIO, OBJ meshes through tinyobjloader. Debian 12's OpenImageIOConfig.cmake
+# fails unless openimageio-tools is installed (its targets name /usr/bin/iconvert), so pkg-config it is.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(tinyobjloader REQUIRED)
 if(MTPSIM_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()

@@ -1,5 +1,6 @@
 # Catch2 2.13 tests, registered one test case per ctest test. Tags per folder: [core] [sim] [display]
-# [tracking] [cli]. Tests that need ../shared find it through MTPSIM_SHARED_DIR or next to the source tree.
+# [tracking] [render] [cli]. Tests that need ../shared find it through MTPSIM_SHARED_DIR or next to the
+# source tree.
 include(Catch)
 
 add_library(mtpsim_test_main STATIC test_main.cpp test_support.cpp)
@@ -33,4 +34,5 @@ endfunction()
 mtpsim_test_folder(core mtpsim::core)
 mtpsim_test_folder(tracking mtpsim::tracking)
 mtpsim_test_folder(display mtpsim::display)
+mtpsim_test_folder(render mtpsim::render)
 mtpsim_test_folder(sim mtpsim::sim)

@@ -1,0 +1,51 @@
+// framebuffer.h: the render target: colour and depth per sample, cleared, then resolved to an image.
+//
+// Models: an RGBA8 colour buffer and a float depth buffer (window depth in [0, 1], more than the
+// spec's 24 bits) with 1 sample per pixel, or 4 at the standard D3D/GL positions (scene-spec.md §3:
+// (0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875) within the pixel, y up). Samples of a
+// pixel are adjacent in memory; pixels row-major from the bottom row. The resolve averages a pixel's
+// samples per channel, rounded to nearest, as the MSAA resolve of the peer benchmark. Ignores: other
+// sample counts and patterns, stencil, sRGB targets.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "render/image.h"
+
+namespace mtp::render {
+
+// Sample positions within a pixel ([0, 1)², y up) for 1 and 4 samples.
+inline constexpr std::array<glm::vec2, 1> kSamplePositions1{{{0.5f, 0.5f}}};
+inline constexpr std::array<glm::vec2, 4> kSamplePositions4{
+    {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}}};
+
+class Framebuffer {
+ public:
+  // samples: 1 or 4 (else std::invalid_argument); width, height in [1, 8192].
+  Framebuffer(int width, int height, int samples = 1);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int samples() const { return samples_; }
+
+  void clear(Rgba8 colour, float depth = 1.0f);
+  // The image: sample 0 per pixel without MSAA, the average of the samples with it.
+  ColorImage resolve() const;
+  // Copies (1 sample) or resolves into `out`, which must have the framebuffer's size.
+  void resolve_into(ColorImage& out) const;
+  DepthImage depth_image() const;  // sample 0's depth per pixel
+
+  std::size_t index(int x, int y) const { return (static_cast<std::size_t>(y) * width_ + x) * samples_; }
+  Rgba8* colour_at(int x, int y) { return &colour_[index(x, y)]; }
+  float* depth_at(int x, int y) { return &depth_[index(x, y)]; }
+
+ private:
+  int width_, height_, samples_;
+  std::vector<Rgba8> colour_;
+  std::vector<float> depth_;
+};
+
+}  // namespace mtp::render

@@ -1,0 +1,326 @@
+#include "render/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include "render/texture.h"
+
+namespace mtp::render {
+namespace {
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
+}
+
+Rgba8 to_rgba8(const glm::vec3& c) {
+  const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+  return Rgba8(q(c.r), q(c.g), q(c.b), 255);
+}
+
+ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
+  ClipVertex r;
+  r.clip = a.clip + (b.clip - a.clip) * t;
+  r.v.world = a.v.world + (b.v.world - a.v.world) * t;
+  r.v.normal = a.v.normal + (b.v.normal - a.v.normal) * t;
+  r.v.uv = a.v.uv + (b.v.uv - a.v.uv) * t;
+  r.v.colour = a.v.colour + (b.v.colour - a.v.colour) * t;
+  return r;
+}
+
+// The clip planes as dot(plane, clip) >= 0, in the order of outcode's bits.
+std::array<glm::vec4, 6> planes(const glm::vec2& g) {
+  return {glm::vec4(0, 0, 1, 1),    glm::vec4(0, 0, -1, 1),  glm::vec4(1, 0, 0, g.x),
+          glm::vec4(-1, 0, 0, g.x), glm::vec4(0, 1, 0, g.y), glm::vec4(0, -1, 0, g.y)};
+}
+
+}  // namespace
+
+std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& camera,
+                                           const Lighting& lighting, ShadingFrequency shading) {
+  const glm::mat4 model(object.model);
+  const glm::mat3 normal_matrix(glm::inverseTranspose(glm::dmat3(object.model)));
+  const glm::mat4 clip_from_world(camera.clip_from_world());
+  const glm::vec3 eye(camera.position());
+  std::vector<ClipVertex> out(object.mesh.vertices.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Vertex& v = object.mesh.vertices[i];
+    ClipVertex& o = out[i];
+    const glm::vec4 world = model * glm::vec4(v.position, 1.0f);
+    o.v.world = glm::vec3(world);
+    o.v.normal = normal_matrix * v.normal;
+    o.v.uv = v.uv;
+    o.clip = clip_from_world * world;
+    if (shading == ShadingFrequency::per_vertex)
+      o.v.colour = shade(object.material, lighting, o.v.world, glm::normalize(o.v.normal), eye);
+  }
+  return out;
+}
+
+glm::vec2 guard_band(int width, int height) {
+  return {static_cast<float>(1.0 + 2.0 * kGuardBandPixels / width),
+          static_cast<float>(1.0 + 2.0 * kGuardBandPixels / height)};
+}
+
+unsigned outcode(const glm::vec4& c, const glm::vec2& g) {
+  unsigned code = 0;
+  const auto p = planes(g);
+  for (unsigned i = 0; i < 6; ++i)
+    if (glm::dot(p[i], c) < 0.0f) code |= 1u << i;
+  return code;
+}
+
+int clip_triangle(const std::array<ClipVertex, 3>& in, const glm::vec2& guard,
+                  std::array<ClipVertex, kMaxClipVertices>& out) {
+  std::array<ClipVertex, kMaxClipVertices> a, b;
+  std::copy(in.begin(), in.end(), a.begin());
+  int n = 3;
+  for (const glm::vec4& plane : planes(guard)) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const ClipVertex& p = a[static_cast<std::size_t>(i)];
+      const ClipVertex& q = a[static_cast<std::size_t>((i + 1) % n)];
+      const float dp = glm::dot(plane, p.clip), dq = glm::dot(plane, q.clip);
+      if (dp >= 0) b[static_cast<std::size_t>(m++)] = p;
+      if ((dp >= 0) != (dq >= 0) && m < kMaxClipVertices)
+        b[static_cast<std::size_t>(m++)] = lerp(p, q, dp / (dp - dq));
+    }
+    n = m;
+    a = b;
+    if (n < 3) return 0;
+  }
+  std::copy(a.begin(), a.begin() + n, out.begin());
+  return n;
+}
+
+SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
+                           const std::array<std::uint32_t, 3>& index, int width, int height, CullMode cull,
+                           SetupTriangle& t) {
+  std::array<std::int64_t, 3> X, Y;
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec4& c = v[static_cast<std::size_t>(k)]->clip;
+    const double iw = 1.0 / c.w;
+    const double px = (c.x * iw * 0.5 + 0.5) * width, py = (c.y * iw * 0.5 + 0.5) * height;
+    X[static_cast<std::size_t>(k)] = std::llround(px * kSubpixelScale);
+    Y[static_cast<std::size_t>(k)] = std::llround(py * kSubpixelScale);
+    t.z[static_cast<std::size_t>(k)] = static_cast<float>(c.z * iw * 0.5 + 0.5);
+    t.inv_w[static_cast<std::size_t>(k)] = static_cast<float>(iw);
+    t.vertex[static_cast<std::size_t>(k)] = index[static_cast<std::size_t>(k)];
+  }
+  std::int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
+  if (area2 == 0) return SetupResult::zero_area;
+  if (area2 < 0) {
+    if (cull == CullMode::back) return SetupResult::culled;
+    std::swap(X[1], X[2]);
+    std::swap(Y[1], Y[2]);
+    std::swap(t.z[1], t.z[2]);
+    std::swap(t.inv_w[1], t.inv_w[2]);
+    std::swap(t.vertex[1], t.vertex[2]);
+    area2 = -area2;
+  }
+  // Pixels whose square meets the bounding box (conservative for any sample position).
+  const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
+  const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
+  t.x0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_x, kSubpixelScale)));
+  t.y0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_y, kSubpixelScale)));
+  t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x, kSubpixelScale)));
+  t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y, kSubpixelScale)));
+  if (t.x0 > t.x1 || t.y0 > t.y1) return SetupResult::empty;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;  // edge i runs from vertex j to vertex k
+    const std::int64_t A = Y[j] - Y[k], B = X[k] - X[j];
+    const std::int64_t C = -(A * X[j] + B * Y[j]);
+    // Top-left rule (y up, counter-clockwise): a left edge goes down (dy < 0), a top edge goes left.
+    const bool top_left = A > 0 || (A == 0 && B < 0);
+    const std::int64_t half = kSubpixelScale / 2;
+    t.c[i] = A * half + B * half + C - (top_left ? 0 : 1);
+    t.step_x[i] = A * kSubpixelScale;
+    t.step_y[i] = B * kSubpixelScale;
+    t.dx[i] = A;
+    t.dy[i] = B;
+  }
+  t.inv_area2 = static_cast<float>(1.0 / static_cast<double>(area2));
+  return SetupResult::drawn;
+}
+
+TileBins make_bins(int width, int height) {
+  TileBins b;
+  b.columns = (width + kTileSize - 1) / kTileSize;
+  b.rows = (height + kTileSize - 1) / kTileSize;
+  b.triangles.resize(static_cast<std::size_t>(b.columns) * b.rows);
+  return b;
+}
+
+void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) {
+  for (auto& bin : bins.triangles) bin.clear();
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const SetupTriangle& t = triangles[i];
+    for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
+      for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
+        bins.triangles[static_cast<std::size_t>(ty) * bins.columns + tx].push_back(
+            static_cast<std::uint32_t>(i));
+  }
+}
+
+namespace {
+
+// The shade stage: interpolates the varyings at barycentrics l (perspective-correct) and shades.
+struct Shader {
+  const Material& material;
+  const Lighting& lighting;
+  glm::vec3 eye;
+  ShadingFrequency shading;
+  const std::vector<ClipVertex>& vertices;
+
+  static glm::vec2 uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, glm::vec3 l) {
+    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
+    return (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) / (q.x + q.y + q.z);
+  }
+
+  glm::vec3 operator()(const SetupTriangle& t, glm::vec3 l) const {
+    const std::array<const Varyings*, 3> v{&vertices[t.vertex[0]].v, &vertices[t.vertex[1]].v,
+                                           &vertices[t.vertex[2]].v};
+    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
+    const float s = 1.0f / (q.x + q.y + q.z);
+    if (shading == ShadingFrequency::per_vertex)
+      return (q.x * v[0]->colour + q.y * v[1]->colour + q.z * v[2]->colour) * s;
+    const glm::vec3 world = (q.x * v[0]->world + q.y * v[1]->world + q.z * v[2]->world) * s;
+    const glm::vec3 normal = glm::normalize(q.x * v[0]->normal + q.y * v[1]->normal + q.z * v[2]->normal);
+    glm::vec3 tex(1.0f);
+    if (material.texture) {
+      // LOD from the screen-space derivatives: uv one pixel to the right and one pixel up.
+      const glm::vec3 ldx(t.step_x[0] * t.inv_area2, t.step_x[1] * t.inv_area2, t.step_x[2] * t.inv_area2);
+      const glm::vec3 ldy(t.step_y[0] * t.inv_area2, t.step_y[1] * t.inv_area2, t.step_y[2] * t.inv_area2);
+      const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
+      const glm::vec2 du_dx = (uv_at(v, t, l + ldx) - uv) * material.uv_scale;
+      const glm::vec2 du_dy = (uv_at(v, t, l + ldy) - uv) * material.uv_scale;
+      tex =
+          glm::vec3(material.texture->trilinear(uv * material.uv_scale, material.texture->lod(du_dx, du_dy)));
+    }
+    return shade(material, lighting, world, normal, eye, tex);
+  }
+};
+
+template <int Samples>
+void draw_tile(const std::vector<SetupTriangle>& tris, const std::vector<std::uint32_t>& bin, int tx0,
+               int ty0, int tx1, int ty1, const Shader& shader, Framebuffer& fb, std::size_t& fragments) {
+  // Sample offsets from the pixel centre, in pixels.
+  std::array<glm::vec2, Samples> off;
+  for (int s = 0; s < Samples; ++s)
+    off[static_cast<std::size_t>(s)] =
+        (Samples == 1 ? kSamplePositions1[0] : kSamplePositions4[static_cast<std::size_t>(s)]) -
+        glm::vec2(0.5f);
+  for (const std::uint32_t index : bin) {
+    const SetupTriangle& t = tris[index];
+    const float dzdx = (t.step_x[0] * t.z[0] + t.step_x[1] * t.z[1] + t.step_x[2] * t.z[2]) * t.inv_area2;
+    const float dzdy = (t.step_y[0] * t.z[0] + t.step_y[1] * t.z[1] + t.step_y[2] * t.z[2]) * t.inv_area2;
+    traverse<Samples>(
+        t, tx0, ty0, tx1, ty1, [&](int x, int y, const std::array<std::int64_t, 3>& e, unsigned mask) {
+          const glm::vec3 l =
+              glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])) *
+              t.inv_area2;
+          const float z = l.x * t.z[0] + l.y * t.z[1] + l.z * t.z[2];
+          float* depth = fb.depth_at(x, y);
+          unsigned pass = 0;
+          std::array<float, Samples> zs;
+          for (int s = 0; s < Samples; ++s) {
+            const auto su = static_cast<std::size_t>(s);
+            zs[su] = Samples == 1 ? z : z + dzdx * off[su].x + dzdy * off[su].y;
+            if ((mask >> s & 1u) && zs[su] < depth[s]) pass |= 1u << s;
+          }
+          if (!pass) return;
+          ++fragments;
+          const Rgba8 c = to_rgba8(shader(t, l));
+          Rgba8* colour = fb.colour_at(x, y);
+          for (int s = 0; s < Samples; ++s)
+            if (pass >> s & 1u) {
+              colour[s] = c;
+              depth[s] = zs[static_cast<std::size_t>(s)];
+            }
+        });
+  }
+}
+
+}  // namespace
+
+RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, const RasterOptions& options) {
+  RasterStats stats;
+  const int W = fb.width(), H = fb.height();
+  const glm::vec2 guard = guard_band(W, H);
+  std::vector<SetupTriangle> tris;
+  TileBins bins = make_bins(W, H);
+  for (const Object& object : scene.objects) {
+    std::vector<ClipVertex> verts = transform_vertices(object, camera, scene.lighting, options.shading);
+    std::vector<unsigned> codes(verts.size());
+    for (std::size_t i = 0; i < verts.size(); ++i) codes[i] = outcode(verts[i].clip, guard);
+    tris.clear();
+    tris.reserve(object.mesh.triangle_count() / 2 + 16);
+    const auto count = [&stats](SetupResult r) {
+      if (r == SetupResult::culled) ++stats.culled;
+      if (r == SetupResult::zero_area) ++stats.zero_area;
+    };
+    for (std::size_t f = 0; f + 2 < object.mesh.indices.size(); f += 3) {
+      ++stats.triangles;
+      const std::array<std::uint32_t, 3> idx{object.mesh.indices[f], object.mesh.indices[f + 1],
+                                             object.mesh.indices[f + 2]};
+      const unsigned c0 = codes[idx[0]], c1 = codes[idx[1]], c2 = codes[idx[2]];
+      if (c0 & c1 & c2) {
+        ++stats.outside;
+        continue;
+      }
+      SetupTriangle t;
+      if ((c0 | c1 | c2) == 0) {
+        const SetupResult r =
+            setup_triangle({&verts[idx[0]], &verts[idx[1]], &verts[idx[2]]}, idx, W, H, options.cull, t);
+        if (r == SetupResult::drawn) tris.push_back(t);
+        count(r);
+        continue;
+      }
+      ++stats.clipped;
+      std::array<ClipVertex, kMaxClipVertices> poly;
+      const int n = clip_triangle({verts[idx[0]], verts[idx[1]], verts[idx[2]]}, guard, poly);
+      if (n == 0) continue;
+      const auto base = static_cast<std::uint32_t>(verts.size());
+      // verts may reallocate here; setup_triangle below takes pointers after the push.
+      for (int k = 0; k < n; ++k) verts.push_back(poly[static_cast<std::size_t>(k)]);
+      for (int k = 1; k + 1 < n; ++k) {
+        const std::array<std::uint32_t, 3> fan{base, base + std::uint32_t(k), base + std::uint32_t(k) + 1};
+        const SetupResult r =
+            setup_triangle({&verts[fan[0]], &verts[fan[1]], &verts[fan[2]]}, fan, W, H, options.cull, t);
+        if (r == SetupResult::drawn) tris.push_back(t);
+        count(r);
+      }
+    }
+    stats.set_up += tris.size();
+    bin_triangles(tris, bins);
+    const Shader shader{object.material, scene.lighting, glm::vec3(camera.position()), options.shading,
+                        verts};
+    for (int ty = 0; ty < bins.rows; ++ty)
+      for (int tx = 0; tx < bins.columns; ++tx) {
+        const auto& bin = bins.triangles[static_cast<std::size_t>(ty) * bins.columns + tx];
+        if (bin.empty()) continue;
+        const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+        const int x1 = std::min(W, x0 + kTileSize) - 1, y1 = std::min(H, y0 + kTileSize) - 1;
+        if (fb.samples() == 1)
+          draw_tile<1>(tris, bin, x0, y0, x1, y1, shader, fb, stats.fragments);
+        else
+          draw_tile<4>(tris, bin, x0, y0, x1, y1, shader, fb, stats.fragments);
+      }
+  }
+  return stats;
+}
+
+ColorImage render(const Scene& scene, const Camera& camera, int width, int height, int samples,
+                  const RasterOptions& options) {
+  Framebuffer fb(width, height, samples);
+  fb.clear(scene.clear_color, 1.0f);
+  draw(scene, camera, fb, options);
+  return fb.resolve();
+}
+
+}  // namespace mtp::render

@@ -1,0 +1,158 @@
+// rasterizer.h: a tiled software rasterizer that draws a Scene the way a GPU does.
+//
+// Models: the fixed-function pipeline of OpenGL in named stages, each a function:
+//   vertex    transform_vertices: model, normal and clip transforms (and per-vertex shading);
+//   clip      clip_triangle: Sutherland–Hodgman in homogeneous clip space against the near and far
+//             planes and a guard band kGuardBandPixels beyond the viewport (x, y never clipped inside);
+//   setup     setup_triangle: viewport transform, snapping to kSubpixelBits of sub-pixel precision,
+//             back-face culling, zero-area rejection, integer edge functions with the top-left fill
+//             rule (Giesen, "Triangle rasterization in practice", 2013; Pineda 1988);
+//   bin       bin_triangles: each triangle into the kTileSize × kTileSize tiles its bounds touch;
+//   traverse  traverse: the pixels of one tile, edge functions stepped incrementally, 1 or 4 samples;
+//   shade     per fragment: perspective-correct barycentric interpolation (LaValle eq. 7.13: value/w
+//             and 1/w interpolated, then divided) of world position, normal and uv, then shading.h.
+// Pixel (x, y) has its centre at (x + 0.5, y + 0.5), y up; depth is NDC z mapped to [0, 1], tested
+// LESS and written. Counter-clockwise triangles are front faces. Tiles are independent after binning,
+// so they can later be drawn by several threads. With 4× MSAA, coverage and depth are per sample and a
+// pixel is shaded once per triangle at its centre. Ignores: blending, stencil, scissor, centroid
+// sampling, polygon offset, lines and points.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "render/camera.h"
+#include "render/framebuffer.h"
+#include "render/scene.h"
+
+namespace mtp::render {
+
+constexpr int kSubpixelBits = 8;  // vertex positions snap to 1/256 pixel
+constexpr std::int64_t kSubpixelScale = 1 << kSubpixelBits;
+constexpr int kTileSize = 64;              // pixels per tile side
+constexpr double kGuardBandPixels = 4096;  // triangles within this margin are not clipped
+constexpr int kMaxClipVertices = 9;        // a triangle clipped by 6 planes
+
+enum class CullMode { none, back };
+enum class ShadingFrequency { per_pixel, per_vertex };
+
+struct RasterOptions {
+  CullMode cull = CullMode::back;
+  ShadingFrequency shading = ShadingFrequency::per_pixel;
+};
+
+// What the stages did, counted over a draw.
+struct RasterStats {
+  std::size_t triangles = 0;  // submitted
+  std::size_t outside = 0;    // rejected: entirely outside a clip plane
+  std::size_t clipped = 0;    // cut by a clip plane
+  std::size_t culled = 0;     // back faces
+  std::size_t zero_area = 0;  // no area after snapping
+  std::size_t set_up = 0;     // reached the bins
+  std::size_t fragments = 0;  // pixels shaded
+};
+
+// Per-vertex values interpolated over a triangle.
+struct Varyings {
+  glm::vec3 world{0.0f};
+  glm::vec3 normal{0.0f};
+  glm::vec2 uv{0.0f};
+  glm::vec3 colour{0.0f};  // per-vertex shading only
+};
+
+struct ClipVertex {
+  glm::vec4 clip{0.0f};
+  Varyings v;
+};
+
+// --- vertex stage
+std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& camera,
+                                           const Lighting& lighting, ShadingFrequency shading);
+
+// --- clip stage
+// Bit i set: the vertex is outside plane i (near, far, and the guard band's left, right, bottom, top).
+unsigned outcode(const glm::vec4& clip, const glm::vec2& guard);
+// The guard band as |x| <= guard.x · w, |y| <= guard.y · w for a width × height viewport.
+glm::vec2 guard_band(int width, int height);
+// Clips a triangle; writes the polygon (0 or 3..kMaxClipVertices vertices, same winding) and returns
+// its vertex count.
+int clip_triangle(const std::array<ClipVertex, 3>& in, const glm::vec2& guard,
+                  std::array<ClipVertex, kMaxClipVertices>& out);
+
+// --- setup stage
+struct SetupTriangle {
+  // Edge i (opposite vertex i) at the centre of pixel (x, y): e_i = c[i] + x·step_x[i] + y·step_y[i],
+  // in sub-pixel² units, with the top-left rule's bias folded into c: covered when all e_i >= 0.
+  // dx[i], dy[i] are the steps per sub-pixel unit (for sample offsets).
+  std::array<std::int64_t, 3> c{}, step_x{}, step_y{}, dx{}, dy{};
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;   // inclusive pixel bounds, within the viewport
+  float inv_area2 = 0;                    // 1 / (twice the area), sub-pixel² units
+  std::array<float, 3> z{}, inv_w{};      // window depth and 1/w per vertex
+  std::array<std::uint32_t, 3> vertex{};  // indices of the three vertices' varyings
+};
+enum class SetupResult { drawn, culled, zero_area, empty };
+// Sets up a triangle whose vertices all lie inside the guard band (w > 0).
+SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
+                           const std::array<std::uint32_t, 3>& index, int width, int height, CullMode cull,
+                           SetupTriangle& out);
+
+// --- bin stage
+struct TileBins {
+  int columns = 0, rows = 0;
+  std::vector<std::vector<std::uint32_t>> triangles;  // per tile (row-major), in submission order
+};
+TileBins make_bins(int width, int height);
+void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins);
+
+// --- traverse stage
+// Calls fragment(x, y, e, mask) for every pixel of the tile rectangle [tx0, tx1] × [ty0, ty1] (inclusive)
+// where at least one of the Samples samples (1 or 4, kSamplePositions*) is covered; e holds the edge
+// values at the pixel centre, bit s of mask says sample s is covered.
+template <int Samples, class Fragment>
+void traverse(const SetupTriangle& t, int tx0, int ty0, int tx1, int ty1, Fragment&& fragment) {
+  const int x0 = t.x0 > tx0 ? t.x0 : tx0, x1 = t.x1 < tx1 ? t.x1 : tx1;
+  const int y0 = t.y0 > ty0 ? t.y0 : ty0, y1 = t.y1 < ty1 ? t.y1 : ty1;
+  if (x0 > x1 || y0 > y1) return;
+  std::array<std::int64_t, 3> row;
+  for (int i = 0; i < 3; ++i) row[i] = t.c[i] + x0 * t.step_x[i] + y0 * t.step_y[i];
+  // Sample offsets from the pixel centre in sub-pixel units (exact: multiples of 1/8 pixel).
+  constexpr auto offset = [](float p) { return static_cast<std::int64_t>((p - 0.5f) * kSubpixelScale); };
+  for (int y = y0; y <= y1; ++y) {
+    std::array<std::int64_t, 3> e = row;
+    for (int x = x0; x <= x1; ++x) {
+      unsigned mask = 0;
+      if constexpr (Samples == 1) {
+        mask = (e[0] | e[1] | e[2]) >= 0 ? 1u : 0u;
+      } else {
+        static_assert(Samples == 4, "1 or 4 samples");
+        for (int s = 0; s < 4; ++s) {
+          const std::int64_t ox = offset(kSamplePositions4[static_cast<std::size_t>(s)].x);
+          const std::int64_t oy = offset(kSamplePositions4[static_cast<std::size_t>(s)].y);
+          const std::int64_t s0 = e[0] + ox * t.dx[0] + oy * t.dy[0];
+          const std::int64_t s1 = e[1] + ox * t.dx[1] + oy * t.dy[1];
+          const std::int64_t s2 = e[2] + ox * t.dx[2] + oy * t.dy[2];
+          if ((s0 | s1 | s2) >= 0) mask |= 1u << s;
+        }
+      }
+      if (mask) fragment(x, y, e, mask);
+      for (int i = 0; i < 3; ++i) e[i] += t.step_x[i];
+    }
+    for (int i = 0; i < 3; ++i) row[i] += t.step_y[i];
+  }
+}
+
+// --- the whole pipeline
+// Draws every object of the scene into fb (not cleared first), depth test LESS.
+RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb,
+                 const RasterOptions& options = {});
+// Clears to the scene's clear colour and depth 1, draws, resolves: one frame.
+ColorImage render(const Scene& scene, const Camera& camera, int width, int height, int samples = 1,
+                  const RasterOptions& options = {});
+
+}  // namespace mtp::render

@@ -1,0 +1,78 @@
+#include "render/ray_caster.h"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "render/texture.h"
+
+namespace mtp::render {
+
+Bvh RayCaster::build(const Scene& scene, std::vector<glm::vec3>& world, std::vector<glm::vec3>& normal,
+                     std::vector<glm::vec2>& uv, std::vector<TriangleRef>& tris) {
+  std::vector<glm::vec3> corners;
+  for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    const auto base = static_cast<std::uint32_t>(world.size());
+    const glm::mat3 nm(glm::inverseTranspose(glm::dmat3(obj.model)));
+    const glm::mat4 model(obj.model);
+    for (const Vertex& v : obj.mesh.vertices) {
+      world.push_back(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+      normal.push_back(nm * v.normal);
+      uv.push_back(v.uv);
+    }
+    for (std::size_t f = 0; f + 2 < obj.mesh.indices.size(); f += 3) {
+      TriangleRef t{
+          o, {base + obj.mesh.indices[f], base + obj.mesh.indices[f + 1], base + obj.mesh.indices[f + 2]}};
+      for (auto i : t.v) corners.push_back(world[i]);
+      tris.push_back(t);
+    }
+  }
+  return Bvh(std::move(corners));
+}
+
+RayCaster::RayCaster(const Scene& scene) : scene_(scene), bvh_(build(scene, world_, normal_, uv_, tris_)) {}
+
+Rgba8 RayCaster::trace(const Ray& ray, const glm::vec3& eye) const {
+  const auto hit = bvh_.closest_hit(ray);
+  if (!hit) return scene_.clear_color;
+  const TriangleRef& t = tris_[hit->triangle];
+  const float w0 = 1.0f - hit->u - hit->v;
+  const auto mix = [&](const auto& a) { return w0 * a[t.v[0]] + hit->u * a[t.v[1]] + hit->v * a[t.v[2]]; };
+  const Material& m = scene_.objects[t.object].material;
+  const glm::vec3 p = mix(world_);
+  const glm::vec3 n = glm::normalize(mix(normal_));
+  glm::vec3 tex(1.0f);
+  if (m.texture) tex = glm::vec3(m.texture->bilinear(0, mix(uv_) * m.uv_scale));
+  const glm::vec3 c = shade(m, scene_.lighting, p, n, eye, tex);
+  const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+  return Rgba8(q(c.r), q(c.g), q(c.b), 255);
+}
+
+ColorImage RayCaster::render(const Camera& camera) const {
+  const int W = camera.projection.width(), H = camera.projection.height();
+  ColorImage img(W, H);
+  const glm::vec3 eye(camera.position());
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const Ray r{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
+      img.at(x, y) = trace(r, eye);
+    }
+  return img;
+}
+
+std::vector<bool> RayCaster::hit_mask(const Camera& camera) const {
+  const int W = camera.projection.width(), H = camera.projection.height();
+  std::vector<bool> mask(static_cast<std::size_t>(W) * H);
+  const glm::vec3 eye(camera.position());
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const Ray r{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
+      mask[static_cast<std::size_t>(y) * W + x] = bvh_.closest_hit(r).has_value();
+    }
+  return mask;
+}
+
+}  // namespace mtp::render

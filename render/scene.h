@@ -1,0 +1,40 @@
+// scene.h: what a frame draws (objects, materials, lights, clear colour), and the benchmark scene.
+//
+// Models: a list of objects, each a mesh with a model matrix and one material, lit by one Lighting
+// (shading.h). Normals go through the inverse transpose of the model's upper 3×3. The benchmark scene
+// and camera are scene-spec.md §1–§5 exactly: the UV sphere, M = Rx(20°)·Ry(30°), the eye at
+// (0, 0, 1.5), a 90° vertical FOV with near 0.1 and far 100, the directional light towards
+// normalize(0.5, 0.7, 1), albedo (0.8, 0.5, 0.3) with 0.1 ambient, 0.8 diffuse and 0.5 specular at
+// shininess 32, and the optional checker texture at uv·(8, 4). Ignores: scene graphs, animation,
+// instancing.
+#pragma once
+
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/mesh.h"
+#include "render/shading.h"
+
+namespace mtp::render {
+
+struct Object {
+  Mesh mesh;
+  glm::dmat4 model{1.0};
+  Material material;
+};
+
+struct Scene {
+  std::vector<Object> objects;
+  Lighting lighting;
+  Rgba8 clear_color{26, 26, 38, 255};  // (0.1, 0.1, 0.15, 1) as RGBA8
+};
+
+// The spec's scene with the UV sphere of `stacks` stacks (50, 158, 500), optionally textured.
+Scene benchmark_scene(int stacks, bool textured);
+// The spec's camera for a width × height image.
+Camera benchmark_camera(int width, int height);
+
+}  // namespace mtp::render

@@ -1,0 +1,52 @@
+// shading.h: materials, lights and the shading equation both renderers evaluate.
+//
+// Models: LaValle, Virtual Reality, §7.1: Lambert (eq. 7.1, 7.2), Blinn-Phong with the bisector
+// b = (ℓ + v)/|ℓ + v| (7.3, 7.4), an ambient term (7.5) and the sum over several lights (7.6):
+//   L = a ⊙ t ⊙ I_a + Σᵢ [d ⊙ t ⊙ Iᵢ max(0, n·ℓᵢ) + s ⊙ Iᵢ max(0, n·bᵢ)^x],
+// with the specular term only where n·ℓᵢ > 0 (a surface facing away from a light gets no highlight),
+// t the texture's RGB (1 without a texture) modulating the ambient and diffuse reflectances. Lights
+// are directional (ℓ constant) or point lights (ℓ towards the light's position; no fall-off, as in the
+// book). The result is clamped to [0, 1]. Ignores: shadows, attenuation, global illumination, BRDFs
+// beyond Blinn-Phong (7.7), sRGB (all values are linear UNORM, as the peer benchmark).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace mtp::render {
+
+class Texture;
+
+struct Material {
+  glm::vec3 ambient{0.1f};                 // a: reflectance of the ambient light
+  glm::vec3 diffuse{0.8f};                 // d
+  glm::vec3 specular{0.0f};                // s
+  float shininess = 32.0f;                 // x
+  std::shared_ptr<const Texture> texture;  // optional: t = its RGB, sampled trilinearly
+  glm::vec2 uv_scale{1.0f};                // texture coordinate = uv_scale ⊙ the mesh's uv
+};
+
+struct DirectionalLight {
+  glm::vec3 to_light{0.0f, 0.0f, 1.0f};  // unit direction from the surface to the light
+  glm::vec3 intensity{1.0f};
+};
+
+struct PointLight {
+  glm::vec3 position{0.0f};
+  glm::vec3 intensity{1.0f};
+};
+
+struct Lighting {
+  glm::vec3 ambient{1.0f};  // I_a
+  std::vector<DirectionalLight> directional;
+  std::vector<PointLight> point;
+};
+
+// Shades a surface point p with unit normal n seen from `eye` (eq. 7.6), t the texture RGB.
+glm::vec3 shade(const Material& m, const Lighting& l, const glm::vec3& p, const glm::vec3& n,
+                const glm::vec3& eye, const glm::vec3& t = glm::vec3(1.0f));
+
+}  // namespace mtp::render

@@ -1,0 +1,48 @@
+// texture.h: an RGBA8 texture with its mip chain, sampled bilinearly or trilinearly.
+//
+// Models: OpenGL's texture sampling for UNORM RGBA8 (no sRGB decode) with wrap REPEAT: texel centres
+// at integer + 0.5, row 0 at v = 0; a full mip chain down to 1×1, each level the 2×2 box average of
+// the one above (rounded to the nearest 8-bit value, as the level is stored); bilinear filtering within
+// a level; LINEAR_MIPMAP_LINEAR (trilinear) between the two levels nearest the level of detail
+// λ = log2(ρ), ρ = max(|∂(s,t)/∂x|, |∂(s,t)/∂y|) in texels per pixel (GL 4.6 §8.14). λ ≤ 0 magnifies
+// with the bilinear level 0. Also the spec's benchmark checker texture (scene-spec.md §5). Ignores:
+// anisotropic filtering, LOD bias and clamps, border colours, non-power-of-two rounding subtleties
+// (each level halves with floor, down to 1).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
+namespace mtp::render {
+
+struct MipLevel {
+  int width = 0, height = 0;
+  std::vector<std::uint32_t> texels;  // RGBA8, R in the low byte; row-major, row 0 at v = 0
+};
+
+class Texture {
+ public:
+  // Builds the full mip chain from level 0 (width × height RGBA8 texels, R in the low byte).
+  Texture(int width, int height, std::vector<std::uint32_t> texels);
+
+  const MipLevel& level(int i) const { return levels_[static_cast<std::size_t>(i)]; }
+  int level_count() const { return static_cast<int>(levels_.size()); }
+
+  // Bilinear sample of one level at texture coordinate uv (REPEAT), RGBA in [0, 1].
+  glm::vec4 bilinear(int level, glm::vec2 uv) const;
+  // Trilinear sample at level of detail `lod` (λ; <= 0: level 0 bilinear).
+  glm::vec4 trilinear(glm::vec2 uv, float lod) const;
+  // λ from the screen-space derivatives of uv (per pixel, in texture-coordinate units).
+  float lod(glm::vec2 duv_dx, glm::vec2 duv_dy) const;
+
+ private:
+  std::vector<MipLevel> levels_;
+};
+
+// The spec's 1024×1024 checker: c = ((x>>6) ^ (y>>6)) & 1, R = c ? 255 : 64, G = x>>2, B = y>>2.
+Texture benchmark_texture();
+
+}  // namespace mtp::render

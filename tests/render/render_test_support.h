@@ -1,0 +1,78 @@
+// render_test_support.h: the spec's frames, rendered once per test process and shared by the tests.
+#pragma once
+
+#include <map>
+#include <tuple>
+
+#include "render/rasterizer.h"
+#include "render/ray_caster.h"
+#include "render/scene.h"
+
+namespace mtp::render::test {
+
+// The spec's check values (scene-spec.md §9) at 1080×1200.
+struct SpecRow {
+  int stacks;
+  int samples;
+  bool textured;
+  double coverage, r, g, b;
+};
+inline constexpr SpecRow kSpec10k{50, 1, false, 0.6971, 106.95, 72.27, 52.61};
+inline constexpr SpecRow kSpec10kTex{50, 1, true, 0.6971, 72.19, 43.10, 35.15};
+inline constexpr SpecRow kSpec100k{158, 1, false, 0.6980, 107.08, 72.34, 52.64};
+inline constexpr SpecRow kSpec100kTex{158, 1, true, 0.6980, 72.27, 43.11, 35.14};
+inline constexpr SpecRow kSpec100kMsaa{158, 4, false, 0.6990, 107.08, 72.34, 52.64};
+inline constexpr int kWidth = 1080, kHeight = 1200;
+
+inline const Scene& spec_scene(int stacks, bool textured) {
+  static std::map<std::pair<int, bool>, Scene> cache;
+  auto it = cache.find({stacks, textured});
+  if (it == cache.end())
+    it = cache.emplace(std::make_pair(stacks, textured), benchmark_scene(stacks, textured)).first;
+  return it->second;
+}
+
+// The rasterizer's frame of the spec scene at 1080×1200.
+inline const ColorImage& raster_frame(int stacks, bool textured, int samples) {
+  static std::map<std::tuple<int, bool, int>, ColorImage> cache;
+  const auto key = std::make_tuple(stacks, textured, samples);
+  auto it = cache.find(key);
+  if (it == cache.end())
+    it = cache
+             .emplace(key, render(spec_scene(stacks, textured), benchmark_camera(kWidth, kHeight), kWidth,
+                                  kHeight, samples))
+             .first;
+  return it->second;
+}
+
+// The ray caster's frame of the untextured spec scene at 1080×1200.
+inline const ColorImage& ray_frame(int stacks) {
+  static std::map<int, ColorImage> cache;
+  auto it = cache.find(stacks);
+  if (it == cache.end())
+    it = cache.emplace(stacks, RayCaster(spec_scene(stacks, false)).render(benchmark_camera(kWidth, kHeight)))
+             .first;
+  return it->second;
+}
+
+// Pixels at least `margin` pixels from a silhouette: every pixel in the (2·margin+1)² square around
+// them is either covered or not in `coverage_of` (by its difference from the clear colour).
+inline std::vector<bool> away_from_silhouettes(const ColorImage& coverage_of, Rgba8 clear, int margin) {
+  const int W = coverage_of.width, H = coverage_of.height;
+  const auto covered = [&](int x, int y) {
+    const Rgba8 p = coverage_of.at(x, y);
+    return std::abs(p.r - clear.r) > 1 || std::abs(p.g - clear.g) > 1 || std::abs(p.b - clear.b) > 1;
+  };
+  std::vector<bool> mask(static_cast<std::size_t>(W) * H, false);
+  for (int y = margin; y < H - margin; ++y)
+    for (int x = margin; x < W - margin; ++x) {
+      const bool c = covered(x, y);
+      bool same = true;
+      for (int dy = -margin; dy <= margin && same; ++dy)
+        for (int dx = -margin; dx <= margin && same; ++dx) same = covered(x + dx, y + dy) == c;
+      mask[static_cast<std::size_t>(y) * W + x] = same;
+    }
+  return mask;
+}
+
+}  // namespace mtp::render::test

@@ -130,7 +130,7 @@ SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
   t.y0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_y, kSubpixelScale)));
   t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x, kSubpixelScale)));
   t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y, kSubpixelScale)));
-  if (t.x0 > t.x1 || t.y0 > t.y1) return SetupResult::empty;
+  if (t.x0 > t.x1 || t.y0 > t.y1) return SetupResult::no_pixels;
   for (std::size_t i = 0; i < 3; ++i) {
     const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;  // edge i runs from vertex j to vertex k
     const std::int64_t A = Y[j] - Y[k], B = X[k] - X[j];
@@ -263,6 +263,7 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
     const auto count = [&stats](SetupResult r) {
       if (r == SetupResult::culled) ++stats.culled;
       if (r == SetupResult::zero_area) ++stats.zero_area;
+      if (r == SetupResult::no_pixels) ++stats.no_pixels;
     };
     for (std::size_t f = 0; f + 2 < object.mesh.indices.size(); f += 3) {
       ++stats.triangles;
@@ -315,8 +316,8 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
   return stats;
 }
 
-ColorImage render(const Scene& scene, const Camera& camera, int width, int height, int samples,
-                  const RasterOptions& options) {
+ColorImage render_frame(const Scene& scene, const Camera& camera, int width, int height, int samples,
+                        const RasterOptions& options) {
   Framebuffer fb(width, height, samples);
   fb.clear(scene.clear_color, 1.0f);
   draw(scene, camera, fb, options);

@@ -54,6 +54,7 @@ struct RasterStats {
   std::size_t clipped = 0;    // cut by a clip plane
   std::size_t culled = 0;     // back faces
   std::size_t zero_area = 0;  // no area after snapping
+  std::size_t no_pixels = 0;  // inside the guard band but off the viewport, or between pixel centres
   std::size_t set_up = 0;     // reached the bins
   std::size_t fragments = 0;  // pixels shaded
 };
@@ -96,7 +97,7 @@ struct SetupTriangle {
   std::array<float, 3> z{}, inv_w{};      // window depth and 1/w per vertex
   std::array<std::uint32_t, 3> vertex{};  // indices of the three vertices' varyings
 };
-enum class SetupResult { drawn, culled, zero_area, empty };
+enum class SetupResult { drawn, culled, zero_area, no_pixels };
 // Sets up a triangle whose vertices all lie inside the guard band (w > 0).
 SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
                            const std::array<std::uint32_t, 3>& index, int width, int height, CullMode cull,
@@ -152,7 +153,7 @@ void traverse(const SetupTriangle& t, int tx0, int ty0, int tx1, int ty1, Fragme
 RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb,
                  const RasterOptions& options = {});
 // Clears to the scene's clear colour and depth 1, draws, resolves: one frame.
-ColorImage render(const Scene& scene, const Camera& camera, int width, int height, int samples = 1,
-                  const RasterOptions& options = {});
+ColorImage render_frame(const Scene& scene, const Camera& camera, int width, int height, int samples = 1,
+                        const RasterOptions& options = {});
 
 }  // namespace mtp::render

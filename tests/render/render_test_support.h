@@ -39,8 +39,8 @@ inline const ColorImage& raster_frame(int stacks, bool textured, int samples) {
   auto it = cache.find(key);
   if (it == cache.end())
     it = cache
-             .emplace(key, render(spec_scene(stacks, textured), benchmark_camera(kWidth, kHeight), kWidth,
-                                  kHeight, samples))
+             .emplace(key, render_frame(spec_scene(stacks, textured), benchmark_camera(kWidth, kHeight),
+                                        kWidth, kHeight, samples))
              .first;
   return it->second;
 }

@@ -40,20 +40,22 @@ float hit_box(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& o, cons
 
 std::optional<RayHit> intersect_triangle(const Ray& r, const glm::vec3& p0, const glm::vec3& p1,
                                          const glm::vec3& p2) {
-  const glm::vec3 e1 = p1 - p0, e2 = p2 - p0;
-  const glm::vec3 pv = glm::cross(r.direction, e2);
-  const float det = glm::dot(e1, pv);
-  if (det == 0.0f || !std::isfinite(det)) return std::nullopt;  // parallel or degenerate (zero area)
-  const float inv = 1.0f / det;
-  const glm::vec3 tv = r.origin - p0;
-  const float u = glm::dot(tv, pv) * inv;
-  if (u < 0.0f || u > 1.0f) return std::nullopt;
-  const glm::vec3 qv = glm::cross(tv, e1);
-  const float v = glm::dot(r.direction, qv) * inv;
-  if (v < 0.0f || u + v > 1.0f) return std::nullopt;
-  const float t = glm::dot(e2, qv) * inv;
+  // In double: thin triangles (the sphere's poles) and grazing rays keep their digits.
+  const glm::dvec3 o(r.origin), dir(r.direction), a(p0);
+  const glm::dvec3 e1 = glm::dvec3(p1) - a, e2 = glm::dvec3(p2) - a;
+  const glm::dvec3 pv = glm::cross(dir, e2);
+  const double det = glm::dot(e1, pv);
+  if (det == 0.0 || !std::isfinite(det)) return std::nullopt;  // parallel or degenerate (zero area)
+  const double inv = 1.0 / det;
+  const glm::dvec3 tv = o - a;
+  const double u = glm::dot(tv, pv) * inv;
+  if (u < -kEdgeTolerance || u > 1.0 + kEdgeTolerance) return std::nullopt;
+  const glm::dvec3 qv = glm::cross(tv, e1);
+  const double v = glm::dot(dir, qv) * inv;
+  if (v < -kEdgeTolerance || u + v > 1.0 + kEdgeTolerance) return std::nullopt;
+  const double t = glm::dot(e2, qv) * inv;
   if (t < r.t_min || t > r.t_max) return std::nullopt;
-  return RayHit{t, 0, u, v};
+  return RayHit{static_cast<float>(t), 0, static_cast<float>(u), static_cast<float>(v)};
 }
 
 Bvh::Bvh(std::vector<glm::vec3> corners) : corners_(std::move(corners)) {
@@ -145,7 +147,12 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   std::optional<RayHit> best;
   if (order_.empty()) return best;
   Ray r = ray;
-  const glm::vec3 inv_d = 1.0f / r.direction;
+  // A zero direction component would make (bound - origin) · inf a NaN where a box face passes through
+  // the origin; a tiny component of the same sign keeps the slab test exact and finite.
+  glm::vec3 d = r.direction;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(d[k]) < 1e-20f) d[k] = std::copysign(1e-20f, d[k]);
+  const glm::vec3 inv_d = 1.0f / d;
   std::array<std::uint32_t, kMaxDepth + 2> stack;
   int sp = 0;
   if (hit_box(nodes_[0].lo, nodes_[0].hi, r.origin, inv_d, r.t_min, r.t_max) == INFINITY) return best;

@@ -3,9 +3,11 @@
 // Models: a binary BVH of axis-aligned boxes (MacDonald & Booth 1990's SAH, evaluated over kSahBins
 // bins of the centroid bounds along the widest axis, as Wald 2007), leaves of at most kMaxLeafSize
 // triangles; closest-hit traversal near child first with Möller–Trumbore ray–triangle tests
-// (Möller & Trumbore 1997), two-sided (no back-face culling, as Embree's default), t in [t_min, t_max].
-// Ignores: refitting, instancing, SIMD packets, spatial splits, watertightness at shared edges (a ray
-// exactly through an edge may miss both triangles: measure zero, and the tests allow it).
+// (Möller & Trumbore 1997, evaluated in double so the thin triangles at a sphere's poles and grazing rays
+// keep their digits), two-sided (no back-face culling, as Embree's default), t in [t_min, t_max].
+// Barycentric tests accept kEdgeTolerance beyond the edges, so a ray exactly through a shared edge (the
+// sphere's seam, a pixel centre on an edge) hits one of its triangles instead of slipping through both.
+// Ignores: refitting, instancing, SIMD packets, spatial splits, exact watertightness (Woop et al. 2013).
 #pragma once
 
 #include <cstdint>
@@ -18,7 +20,8 @@ namespace mtp::render {
 
 constexpr int kSahBins = 16;
 constexpr int kMaxLeafSize = 4;
-constexpr int kMaxDepth = 60;  // deeper nodes become (larger) leaves
+constexpr float kEdgeTolerance = 1e-6f;  // barycentric slack at the edges
+constexpr int kMaxDepth = 60;            // deeper nodes become (larger) leaves
 
 struct Ray {
   glm::vec3 origin{0.0f};

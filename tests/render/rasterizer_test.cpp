@@ -38,7 +38,7 @@ TEST_CASE("The rasterizer's 100k frames match llvmpipe's reference images pixel 
   REQUIRE(ref.width == kWidth);
   REQUIRE(ref.height == kHeight);
   const std::size_t over1 = count_differing(ours, ref, 1), over0 = count_differing(ours, ref, 0);
-  const auto interior = away_from_silhouettes(ref, Rgba8(26, 26, 38, 255), 1);
+  const auto interior = away_from_silhouettes(ours, ref, Rgba8(26, 26, 38, 255), 1);
   const std::size_t interior_over1 = count_differing(ours, ref, 1, &interior);
   INFO("textured " << textured << ": " << over0 << " pixels differ, " << over1 << " by more than 1, "
                    << interior_over1 << " of them away from silhouettes; max difference there "
@@ -330,7 +330,7 @@ TEST_CASE("A floor crossing the near plane is clipped and drawn as the ray caste
   const RasterStats st = draw(s, cam, fb);
   CHECK(st.clipped > 0);
   const ColorImage raster = fb.resolve(), ray = RayCaster(s).render(cam);
-  const auto interior = away_from_silhouettes(ray, s.clear_color, 1);
+  const auto interior = away_from_silhouettes(raster, ray, s.clear_color, 1);
   CHECK(count_differing(raster, ray, 1, &interior) == 0);
   CHECK(check_values(raster, s.clear_color).coverage > 0.3);
 }

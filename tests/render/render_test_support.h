@@ -55,21 +55,23 @@ inline const ColorImage& ray_frame(int stacks) {
   return it->second;
 }
 
-// Pixels at least `margin` pixels from a silhouette: every pixel in the (2·margin+1)² square around
-// them is either covered or not in `coverage_of` (by its difference from the clear colour).
-inline std::vector<bool> away_from_silhouettes(const ColorImage& coverage_of, Rgba8 clear, int margin) {
-  const int W = coverage_of.width, H = coverage_of.height;
-  const auto covered = [&](int x, int y) {
-    const Rgba8 p = coverage_of.at(x, y);
+// Pixels at least `margin` pixels from a silhouette of either image: in the (2·margin+1)² square around
+// them, each image's coverage (its difference from the clear colour) is the same everywhere.
+inline std::vector<bool> away_from_silhouettes(const ColorImage& a, const ColorImage& b, Rgba8 clear,
+                                               int margin) {
+  const int W = a.width, H = a.height;
+  const auto covered = [&](const ColorImage& img, int x, int y) {
+    const Rgba8 p = img.at(x, y);
     return std::abs(p.r - clear.r) > 1 || std::abs(p.g - clear.g) > 1 || std::abs(p.b - clear.b) > 1;
   };
   std::vector<bool> mask(static_cast<std::size_t>(W) * H, false);
   for (int y = margin; y < H - margin; ++y)
     for (int x = margin; x < W - margin; ++x) {
-      const bool c = covered(x, y);
+      const bool ca = covered(a, x, y), cb = covered(b, x, y);
       bool same = true;
       for (int dy = -margin; dy <= margin && same; ++dy)
-        for (int dx = -margin; dx <= margin && same; ++dx) same = covered(x + dx, y + dy) == c;
+        for (int dx = -margin; dx <= margin && same; ++dx)
+          same = covered(a, x + dx, y + dy) == ca && covered(b, x + dx, y + dy) == cb;
       mask[static_cast<std::size_t>(y) * W + x] = same;
     }
   return mask;

@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+
+#include <glm/geometric.hpp>
+
+#include "render/bvh.h"
+#include "render/mesh.h"
+#include "sim/core/random.h"
+
+using namespace mtp;
+using namespace mtp::render;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+glm::vec3 random_point(RandomStream& rng, float r) {
+  return {float(rng.uniform(-r, r)), float(rng.uniform(-r, r)), float(rng.uniform(-r, r))};
+}
+}  // namespace
+
+TEST_CASE("Moller-Trumbore finds a triangle's hit point and barycentrics in closed form", "[render]") {
+  const glm::vec3 p0(0, 0, -2), p1(2, 0, -2), p2(0, 2, -2);
+  const float u = GENERATE(0.1f, 0.25f, 0.6f), v = GENERATE(0.05f, 0.3f);
+  const glm::vec3 target = p0 + u * (p1 - p0) + v * (p2 - p0);
+  const Ray r{glm::vec3(0.3f, 0.2f, 1.0f), glm::normalize(target - glm::vec3(0.3f, 0.2f, 1.0f))};
+  const auto h = intersect_triangle(r, p0, p1, p2);
+  REQUIRE(h);
+  CHECK_THAT(h->u, WithinAbs(u, 1e-5));
+  CHECK_THAT(h->v, WithinAbs(v, 1e-5));
+  CHECK_THAT(h->t, WithinRel(glm::length(target - r.origin), 1e-5f));
+  // Two-sided: the same ray through the triangle wound the other way hits it too.
+  CHECK(intersect_triangle(r, p0, p2, p1));
+  // Outside the triangle, behind the origin, and degenerate triangles: no hit.
+  CHECK_FALSE(intersect_triangle(Ray{r.origin, glm::normalize(p1 + p2 - r.origin)}, p0, p1, p2));
+  CHECK_FALSE(intersect_triangle(Ray{r.origin, -r.direction}, p0, p1, p2));
+  CHECK_FALSE(intersect_triangle(r, p0, p0, p2));
+}
+
+TEST_CASE("The BVH's closest hit is the brute-force closest hit", "[render]") {
+  const std::uint64_t seed = GENERATE(1, 2, 3);
+  RandomStream rng(seed);
+  std::vector<glm::vec3> corners;
+  for (int i = 0; i < 2000; ++i) {
+    const glm::vec3 c = random_point(rng, 5);
+    for (int k = 0; k < 3; ++k) corners.push_back(c + random_point(rng, 0.4f));
+  }
+  const Bvh bvh(corners);
+  CHECK(bvh.triangle_count() == 2000);
+  CHECK(bvh.depth() < 40);
+  int hits = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Ray r{random_point(rng, 7), glm::normalize(random_point(rng, 1))};
+    std::optional<RayHit> best;
+    for (std::uint32_t t = 0; t < 2000; ++t)
+      if (auto h = intersect_triangle(r, corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]))
+        if (!best || h->t < best->t) best = RayHit{h->t, t, h->u, h->v};
+    const auto got = bvh.closest_hit(r);
+    REQUIRE(got.has_value() == best.has_value());
+    if (best) {
+      ++hits;
+      CHECK(got->triangle == best->triangle);
+      CHECK(got->t == best->t);
+    }
+  }
+  CHECK(hits > 50);  // the rays do hit things
+}
+
+TEST_CASE("The SAH BVH of the spec sphere is shallow and finds its surface", "[render]") {
+  const Mesh m = uv_sphere(50);
+  std::vector<glm::vec3> corners;
+  for (auto i : m.indices) corners.push_back(m.vertices[i].position);
+  const Bvh bvh(corners);
+  CHECK(bvh.depth() < 30);
+  CHECK(bvh.node_count() < 2 * bvh.triangle_count());
+  const float z = GENERATE(-0.5f, 0.0f, 0.7f);
+  const auto h = bvh.closest_hit(Ray{glm::vec3(0, z, 5), glm::vec3(0, 0, -1)});
+  REQUIRE(h);
+  // The faceted sphere lies within the unit sphere, and within 1 - cos(pi/50) of it.
+  const float expected = 5.0f - std::sqrt(1.0f - z * z);
+  CHECK(h->t >= expected - 1e-5f);
+  CHECK(h->t <= expected + 0.002f / std::sqrt(1.0f - z * z));
+}
+
+TEST_CASE("An empty BVH hits nothing", "[render]") {
+  const Bvh bvh({});
+  CHECK_FALSE(bvh.closest_hit(Ray{}));
+}

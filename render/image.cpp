@@ -19,7 +19,8 @@ void write_rows(const std::filesystem::path& path, int w, int h, int channels, O
                 const std::vector<T>& bottom_up, std::size_t values_per_pixel) {
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) fail(path, "cannot write: " + OIIO::geterror());
-  const OIIO::ImageSpec spec(w, h, channels, type);
+  OIIO::ImageSpec spec(w, h, channels, type);
+  spec.attribute("oiio:UnassociatedAlpha", 1);  // RGBA8 as given: no (un)premultiplying
   if (!out->open(path.string(), spec)) fail(path, "cannot write: " + out->geterror());
   // Start at the last (top) row and step backwards: the file's row 0 is the top.
   const auto stride = static_cast<OIIO::stride_t>(sizeof(T) * values_per_pixel * static_cast<std::size_t>(w));
@@ -39,7 +40,9 @@ void write_depth(const std::filesystem::path& path, const DepthImage& image) {
 }
 
 ColorImage read_image(const std::filesystem::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path.string(), &config);
   if (!in) fail(path, "cannot read: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.nchannels < 3)

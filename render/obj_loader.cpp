@@ -1,5 +1,6 @@
 #include "render/obj_loader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -66,12 +67,13 @@ void validate(const std::filesystem::path& path, std::istream& in) {
       int layout = -1;  // which of v/vt/vn every corner of this face gives, as a bit mask
       for (std::size_t i = 1; i < tok.size(); ++i) {
         const std::string_view corner = tok[i];
+        if (std::count(corner.begin(), corner.end(), '/') > 2)
+          fail(path, n, "malformed face corner '" + std::string(corner) + "'");
         int mask = 0;
         std::size_t part = 0, start = 0;
         for (std::size_t k = 0; k <= corner.size(); ++k) {
           if (k < corner.size() && corner[k] != '/') continue;
           const std::string_view field = corner.substr(start, k - start);
-          if (part > 2) fail(path, n, "malformed face corner '" + std::string(corner) + "'");
           if (field.empty()) {
             if (part == 0) fail(path, n, "face corner '" + std::string(corner) + "' has no vertex index");
           } else {

@@ -1,0 +1,81 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include <glm/geometric.hpp>
+
+#include "render/obj_loader.h"
+#include "test_support.h"
+
+using namespace mtp::render;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+std::filesystem::path write(const std::filesystem::path& dir, const std::string& name,
+                            const std::string& text) {
+  const auto p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("An OBJ quad with normals and texture coordinates loads as two triangles", "[render]") {
+  mtp::test::ScratchDir dir("obj_quad");
+  const auto p = write(dir.path(), "quad.obj",
+                       "# a unit quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                       "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
+  const Mesh m = load_obj(p);
+  REQUIRE(m.triangle_count() == 2);
+  REQUIRE(m.vertices.size() == 4);
+  for (const Vertex& v : m.vertices) CHECK(v.normal == glm::vec3(0, 0, 1));
+  int corners_at_1_1 = 0;
+  for (const Vertex& v : m.vertices)
+    if (v.position == glm::vec3(1, 1, 0)) {
+      ++corners_at_1_1;
+      CHECK(v.uv == glm::vec2(1, 1));
+    }
+  CHECK(corners_at_1_1 == 1);
+}
+
+TEST_CASE("OBJ faces with negative indices and no normals get smooth normals", "[render]") {
+  mtp::test::ScratchDir dir("obj_negative");
+  // A tetrahedron corner: three faces around the origin, given with relative indices.
+  const auto p =
+      write(dir.path(), "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf -4 -3 -2\nf -4 -2 -1\nf -4 -1 -3\n");
+  const Mesh m = load_obj(p);
+  REQUIRE(m.triangle_count() == 3);
+  REQUIRE(m.vertices.size() == 4);
+  for (const Vertex& v : m.vertices) CHECK_THAT(glm::length(v.normal), WithinAbs(1.0, 1e-6));
+  // Vertex (1, 0, 0) touches the faces with normals +Z and +Y (of equal area): their bisector.
+  for (const Vertex& v : m.vertices)
+    if (v.position == glm::vec3(1, 0, 0)) {
+      CHECK_THAT(v.normal.y, WithinAbs(std::sqrt(0.5), 1e-6));
+      CHECK_THAT(v.normal.z, WithinAbs(std::sqrt(0.5), 1e-6));
+    }
+}
+
+TEST_CASE("Bad OBJ input is an error naming the file, the line and the problem", "[render]") {
+  mtp::test::ScratchDir dir("obj_bad");
+  const auto [text, line, problem] = GENERATE(table<std::string, std::string, std::string>({
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", ":4:", "at least 3 vertices"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 9\n", ":5:", "vertex index 9 out of range"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", ":4:", "out of range"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", ":4:", "index 0"},
+      {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", ":2:", "non-finite"},
+      {"v 0 0 0\nv 1 inf 0\n", ":2:", "non-finite"},
+      {"v 0 0\n", ":1:", "needs 3 numbers"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/x 2 3\n", ":4:", "malformed face index"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2 3\n", ":4:", "normal index 1 out of range"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3\n", ":5:", "mix index layouts"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", ":4:", "malformed face corner"},
+      {"v 0 0 zero\n", ":1:", "not a number"},
+  }));
+  const auto p = write(dir.path(), "bad.obj", text);
+  CHECK_THROWS_WITH(load_obj(p), Contains(p.string() + line) && Contains(problem));
+}
+
+TEST_CASE("A missing OBJ file is an error naming it", "[render]") {
+  CHECK_THROWS_WITH(load_obj("/nonexistent/dir/mesh.obj"),
+                    Contains("/nonexistent/dir/mesh.obj") && Contains("cannot open"));
+}

@@ -8,6 +8,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "render/normal_mapping.h"
 #include "render/texture.h"
 
 namespace mtp::render {
@@ -190,17 +191,27 @@ struct Shader {
     if (shading == ShadingFrequency::per_vertex)
       return (q.x * v[0]->colour + q.y * v[1]->colour + q.z * v[2]->colour) * s;
     const glm::vec3 world = (q.x * v[0]->world + q.y * v[1]->world + q.z * v[2]->world) * s;
-    const glm::vec3 normal = glm::normalize(q.x * v[0]->normal + q.y * v[1]->normal + q.z * v[2]->normal);
+    glm::vec3 normal = glm::normalize(q.x * v[0]->normal + q.y * v[1]->normal + q.z * v[2]->normal);
     glm::vec3 tex(1.0f);
+    if (!material.texture && !material.normal_map && !material.bump_map)
+      return shade(material, lighting, world, normal, eye, tex);
+    const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
     if (material.texture) {
       // LOD from the screen-space derivatives: uv one pixel to the right and one pixel up.
-      const glm::vec3 ldx(t.step_x[0] * t.inv_area2, t.step_x[1] * t.inv_area2, t.step_x[2] * t.inv_area2);
-      const glm::vec3 ldy(t.step_y[0] * t.inv_area2, t.step_y[1] * t.inv_area2, t.step_y[2] * t.inv_area2);
-      const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
+      const glm::vec3 ldx =
+          glm::vec3(float(t.step_x[0]), float(t.step_x[1]), float(t.step_x[2])) * t.inv_area2;
+      const glm::vec3 ldy =
+          glm::vec3(float(t.step_y[0]), float(t.step_y[1]), float(t.step_y[2])) * t.inv_area2;
       const glm::vec2 du_dx = (uv_at(v, t, l + ldx) - uv) * material.uv_scale;
       const glm::vec2 du_dy = (uv_at(v, t, l + ldy) - uv) * material.uv_scale;
       tex =
           glm::vec3(material.texture->trilinear(uv * material.uv_scale, material.texture->lod(du_dx, du_dy)));
+    }
+    if (material.normal_map || material.bump_map) {
+      const glm::vec2 k = material.uv_scale;
+      normal = surface_normal(material, normal, uv,
+                              surface_derivatives(v[0]->world, v[1]->world, v[2]->world, v[0]->uv * k,
+                                                  v[1]->uv * k, v[2]->uv * k));
     }
     return shade(material, lighting, world, normal, eye, tex);
   }

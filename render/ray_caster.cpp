@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "render/normal_mapping.h"
 #include "render/texture.h"
 
 namespace mtp::render {
@@ -43,9 +44,16 @@ Rgba8 RayCaster::trace(const Ray& ray, const glm::vec3& eye) const {
   const auto mix = [&](const auto& a) { return w0 * a[t.v[0]] + hit->u * a[t.v[1]] + hit->v * a[t.v[2]]; };
   const Material& m = scene_.objects[t.object].material;
   const glm::vec3 p = mix(world_);
-  const glm::vec3 n = glm::normalize(mix(normal_));
+  glm::vec3 n = glm::normalize(mix(normal_));
   glm::vec3 tex(1.0f);
-  if (m.texture) tex = glm::vec3(m.texture->bilinear(0, mix(uv_) * m.uv_scale));
+  const glm::vec2 uv = mix(uv_);
+  if (m.texture) tex = glm::vec3(m.texture->bilinear(0, uv * m.uv_scale));
+  if (m.normal_map || m.bump_map) {
+    const glm::vec2 k = m.uv_scale;
+    n = surface_normal(m, n, uv,
+                       surface_derivatives(world_[t.v[0]], world_[t.v[1]], world_[t.v[2]], uv_[t.v[0]] * k,
+                                           uv_[t.v[1]] * k, uv_[t.v[2]] * k));
+  }
   const glm::vec3 c = shade(m, scene_.lighting, p, n, eye, tex);
   const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
   return Rgba8(q(c.r), q(c.g), q(c.b), 255);

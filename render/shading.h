@@ -21,12 +21,15 @@ namespace mtp::render {
 class Texture;
 
 struct Material {
-  glm::vec3 ambient{0.1f};                 // a: reflectance of the ambient light
-  glm::vec3 diffuse{0.8f};                 // d
-  glm::vec3 specular{0.0f};                // s
-  float shininess = 32.0f;                 // x
-  std::shared_ptr<const Texture> texture;  // optional: t = its RGB, sampled trilinearly
-  glm::vec2 uv_scale{1.0f};                // texture coordinate = uv_scale ⊙ the mesh's uv
+  glm::vec3 ambient{0.1f};                    // a: reflectance of the ambient light
+  glm::vec3 diffuse{0.8f};                    // d
+  glm::vec3 specular{0.0f};                   // s
+  float shininess = 32.0f;                    // x
+  std::shared_ptr<const Texture> texture;     // optional: t = its RGB, sampled trilinearly
+  glm::vec2 uv_scale{1.0f};                   // texture coordinate = uv_scale ⊙ the mesh's uv
+  std::shared_ptr<const Texture> normal_map;  // optional: tangent-space normals (normal_mapping.h)
+  std::shared_ptr<const Texture> bump_map;    // optional: heights in its red channel (normal_mapping.h)
+  float bump_height = 0.0f;                   // bump map height of red = 1, in world units
 };
 
 struct DirectionalLight {

@@ -5,9 +5,13 @@
 #include <glm/geometric.hpp>
 
 #include "render/obj_loader.h"
+#include "render/rasterizer.h"
+#include "render/ray_caster.h"
+#include "render_test_support.h"
 #include "test_support.h"
 
 using namespace mtp::render;
+namespace test = mtp::render::test;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 
@@ -78,4 +82,27 @@ TEST_CASE("Bad OBJ input is an error naming the file, the line and the problem",
 TEST_CASE("A missing OBJ file is an error naming it", "[render]") {
   CHECK_THROWS_WITH(load_obj("/nonexistent/dir/mesh.obj"),
                     Contains("/nonexistent/dir/mesh.obj") && Contains("cannot open"));
+}
+
+TEST_CASE("An OBJ mesh renders alike through the rasterizer and the ray caster", "[render]") {
+  mtp::test::ScratchDir dir("obj_render");
+  // An octahedron without normals (the loader smooths them), faces counter-clockwise from outside.
+  const auto p = write(dir.path(), "octa.obj",
+                       "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+                       "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n");
+  Scene s;
+  Object o;
+  o.mesh = load_obj(p);
+  o.material.specular = glm::vec3(0.4f);
+  s.objects.push_back(o);
+  s.lighting.directional.push_back({glm::normalize(glm::vec3(0.3f, 0.8f, 0.5f)), glm::vec3(0.8f)});
+  s.lighting.point.push_back({glm::vec3(-2, 0, 2), glm::vec3(0.3f)});
+  mtp::Pose head;
+  head.position = {0.4, 0.3, 3};
+  const Camera cam = eye_camera(head, eye_offset(Eye::right, 0.064),
+                                mtp::Projection(mtp::Fov{-0.6, 0.5, 0.55, -0.5}, 160, 120));
+  const ColorImage raster = render_frame(s, cam, 160, 120), ray = RayCaster(s).render(cam);
+  const auto interior = test::away_from_silhouettes(raster, ray, s.clear_color, 1);
+  CHECK(count_differing(raster, ray, 1, &interior) == 0);
+  CHECK(check_values(raster, s.clear_color).coverage > 0.1);  // measured 0.156
 }

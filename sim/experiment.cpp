@@ -203,6 +203,7 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
   nlohmann::json j;
   j["program"] = "mtpsim";
   j["version"] = MTPSIM_VERSION;
+  j["schema_version"] = kSummarySchemaVersion;
   j["experiment"] = spec.name;
   j["seed"] = spec.seed;
   j["config"] = spec.config_as_read;

@@ -35,6 +35,10 @@
 
 namespace mtp::sim {
 
+// The layout of summary.json, raised whenever a key changes meaning or moves, so scripts can tell
+// formats apart. 1: summary.json lists its "files"; absent statistics are null.
+inline constexpr int kSummarySchemaVersion = 1;
+
 struct ExperimentSpec {
   std::filesystem::path file;
   std::string name;

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   mtp::app::add_run_command(app, exit_code);
+  mtp::app::add_check_command(app, exit_code);
   mtp::app::add_hid_commands(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -15,6 +15,24 @@
 
 namespace mtp::app {
 
+void add_check_command(CLI::App& app, int& exit_code) {
+  auto config = std::make_shared<std::string>();
+  CLI::App* check = app.add_subcommand(
+      "check", "Validate an experiment file and every file it reads, without running it");
+  check->add_option("config", *config, "Experiment file (TOML)")->required();
+  check->callback([config, &exit_code] {
+    try {
+      const sim::ExperimentSpec spec = sim::load_experiment(*config);
+      std::cout << *config << ": ok: experiment '" << spec.name << "', " << spec.duration.seconds()
+                << " s; motion: " << spec.motion.report.value("source", std::string("?")) << "\n";
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::cerr << "mtpsim: error: " << e.what() << "\n";
+      exit_code = 1;
+    }
+  });
+}
+
 void add_run_command(CLI::App& app, int& exit_code) {
   struct Options {
     std::string config;

@@ -167,7 +167,7 @@ TEST_CASE("An unwritable output location is refused before the simulation starts
                            !Contains("simulated in"));
 }
 
-TEST_CASE("--seed takes one decimal range, the TOML's, and nothing else", "[cli]") {
+TEST_CASE("The seed option takes one decimal range, the TOML's, and nothing else", "[cli]") {
   mtp::test::ScratchDir dir("cli_seed");
   mtp::test::write_text(dir.path() / "x.toml", kShortRun);
   const std::string cfg = quoted(dir.path() / "x.toml");
@@ -247,4 +247,17 @@ TEST_CASE("The same experiment from a relative and an absolute config path gives
   CHECK(mtp::test::snapshot(dir.path() / "rel") == mtp::test::snapshot(dir.path() / "abs"));
   CHECK(mtp::test::snapshot(dir.path() / "rel") == mtp::test::snapshot(dir.path() / "inside"));
   CHECK_THAT(mtp::test::read_text(dir.path() / "rel" / "summary.json"), Contains("\"file\": \"data/t.csv\""));
+}
+
+TEST_CASE("mtpsim check validates a config and the files it reads without running or writing", "[cli]") {
+  mtp::test::ScratchDir dir("cli_check");
+  const Run ok = mtp::test::run_mtpsim_in(dir.path(), "check " + quoted(mtp::test::source_dir() / "experiments/quickstart.toml"));
+  INFO(ok.output);
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.output, Contains("quickstart.toml: ok: experiment 'quickstart'"));
+  CHECK(fs::is_empty(dir.path()));  // no results folder
+  mtp::test::write_text(dir.path() / "bad.toml", "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"nope.csv\"\n");
+  const Run bad = run_mtpsim("check " + quoted(dir.path() / "bad.toml"));
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.output, Contains("bad.toml:4:8: key 'motion.path'") && Contains("nope.csv: cannot open"));
 }

@@ -1,5 +1,8 @@
 #include "tracking/trace_libsurvive.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include <cmath>
 #include <set>
 
@@ -50,7 +53,12 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
       continue;
     }
     if (type != "POSE" && type != "i" && type != "VELOCITY") {
-      ++rec.skipped_lines[std::string(type)];
+      // Record types are words (POSE, LH_POSE, B, W...). A number or a codename in the type's place is a
+      // line of another shape (no device field): counted under one key, not one key per value.
+      const bool word = std::all_of(type.begin(), type.end(), [](char c) {
+        return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+      });
+      ++rec.skipped_lines[word ? std::string(type) : std::string("(lines of another shape)")];
       continue;
     }
     const auto t = parse_decimal_ns(f[0], 1'000'000'000);

@@ -181,3 +181,20 @@ TEST_CASE("libsurvive reader picks a named device, reads CRLF data lines and gzi
   CHECK_THAT(a.imu.samples[0].accel_m_s2.z, WithinRel(9.80665, 1e-12));
   CHECK(a.imu.samples[1].t - a.imu.samples[0].t == Duration::ms(1));
 }
+
+TEST_CASE("libsurvive lines of another shape are counted under one key, not one key per value",
+          "[tracking]") {
+  mtp::test::ScratchDir dir("libsurvive shapes");
+  const auto p = dir.path() / "shapes.rec";
+  std::string text;
+  for (int i = 0; i < 5; ++i)
+    text += std::to_string(0.01 * i) + " T20 POSE 0 0 0 1 0 0 0\n";
+  // Lines whose type field holds a number or a codename: no device field.
+  text += "0.05 LH_POSE 123456 1 2\n0.06 KN0 9876 x\n0.07 T20 WM0 y\n0.08 T20 LH_POSE 0 0 0 1 0 0 0\n";
+  mtp::test::write_text(p, text);
+  const LibsurviveRecording rec = read_libsurvive(p, {}, {}, {});
+  CHECK(rec.skipped_lines.at("(lines of another shape)") == 3);
+  CHECK(rec.skipped_lines.at("LH_POSE") == 1);
+  CHECK(rec.skipped_lines.size() == 2);
+  CHECK(rec.poses.samples.size() == 5);
+}

@@ -34,18 +34,21 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quote(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
 
 void check_inputs_outside(const fs::path& out, const std::vector<fs::path>& inputs, const char* what) {
   const fs::path r = resolved(out);
   for (const fs::path& in : inputs) {
     if (in.empty()) continue;
     const fs::path ri = resolved(in);
-    if (ri == r) throw OutputError(quote(out) + ": the " + std::string(what) + " is an input of this run (" +
-                                   in.string() + "); choose another output");
+    if (ri == r)
+      throw OutputError(quote(out) + ": the " + std::string(what) + " is an input of this run (" +
+                        in.string() + "); choose another output");
     if (is_within(ri, r))
-      throw OutputError(quote(out) + ": the " + std::string(what) + " holds an input of this run (" + in.string() +
-                        "); choose another output");
+      throw OutputError(quote(out) + ": the " + std::string(what) + " holds an input of this run (" +
+                        in.string() + "); choose another output");
   }
 }
 
@@ -134,7 +137,8 @@ ResultsFolderCheck inspect_results_folder(const fs::path& dir) {
     std::string list;
     for (std::size_t i = 0; i < foreign.size() && i < 5; ++i) list += (i ? ", " : "") + foreign[i];
     if (foreign.size() > 5) list += ", … (" + std::to_string(foreign.size()) + " entries)";
-    if (c.problem.empty()) c.problem = "is an mtpsim results folder that also holds files mtpsim did not write";
+    if (c.problem.empty())
+      c.problem = "is an mtpsim results folder that also holds files mtpsim did not write";
     c.problem += ": " + list;
     return c;
   }

@@ -33,14 +33,15 @@ inline const std::vector<std::string>& default_result_files() {
 
 // Throws OutputError unless `out` does not exist (nor as a dangling symbolic link), is not an input, and
 // its folder exists and is writable.
-void check_new_output_file(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs);
+void check_new_output_file(const std::filesystem::path& out,
+                           const std::vector<std::filesystem::path>& inputs);
 
 // What a results folder holds, as judged by its marker.
 struct ResultsFolderCheck {
-  bool exists = false;              // something is at the path
-  bool mtpsim_results = false;      // a folder with an mtpsim summary.json and nothing else
-  std::vector<std::string> files;   // its files (when mtpsim_results), summary.json included
-  std::string problem;              // why it is not replaceable, naming what is there (otherwise empty)
+  bool exists = false;             // something is at the path
+  bool mtpsim_results = false;     // a folder with an mtpsim summary.json and nothing else
+  std::vector<std::string> files;  // its files (when mtpsim_results), summary.json included
+  std::string problem;             // why it is not replaceable, naming what is there (otherwise empty)
 };
 ResultsFolderCheck inspect_results_folder(const std::filesystem::path& dir);
 

@@ -23,7 +23,8 @@ long pid_of(const std::string& entry, const std::string& name, const std::string
   const std::string prefix = "." + name + "." + tag + "-";
   if (entry.size() <= prefix.size() || entry.compare(0, prefix.size(), prefix) != 0) return -1;
   const std::string digits = entry.substr(prefix.size());
-  if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+  if (digits.size() > 9 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return -1;
   return std::strtol(digits.c_str(), nullptr, 10);
 }
@@ -35,7 +36,8 @@ void remove_owned(const fs::path& dir, const std::vector<std::string>& names) {
   std::vector<fs::path> files;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string n = it->path().filename().string();
-    if (!fs::is_regular_file(it->symlink_status(ec)) || std::find(names.begin(), names.end(), n) == names.end())
+    if (!fs::is_regular_file(it->symlink_status(ec)) ||
+        std::find(names.begin(), names.end(), n) == names.end())
       return;
     files.push_back(it->path());
   }
@@ -49,15 +51,18 @@ void clean_stale(const fs::path& parent, const std::string& name) {
   std::error_code ec;
   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string entry = it->path().filename().string();
-    if (const long pid = pid_of(entry, name, "partial"); pid > 0 && pid != ::getpid() && !process_alive(pid)) {
+    if (const long pid = pid_of(entry, name, "partial");
+        pid > 0 && pid != ::getpid() && !process_alive(pid)) {
       // A staging folder is ours only when it carries the marker.
       if (!fs::is_regular_file(fs::symlink_status(it->path() / kStagingMarker, ec))) continue;
       std::vector<std::string> names = default_result_files();
       names.push_back(kStagingMarker);
-      for (const auto& e : fs::directory_iterator(it->path(), ec)) names.push_back(e.path().filename().string());
+      for (const auto& e : fs::directory_iterator(it->path(), ec))
+        names.push_back(e.path().filename().string());
       // Everything listed, but only plain files: remove_owned refuses folders and links.
       remove_owned(it->path(), names);
-    } else if (const long old = pid_of(entry, name, "old"); old > 0 && old != ::getpid() && !process_alive(old)) {
+    } else if (const long old = pid_of(entry, name, "old");
+               old > 0 && old != ::getpid() && !process_alive(old)) {
       const ResultsFolderCheck c = inspect_results_folder(it->path());
       if (c.mtpsim_results) remove_owned(it->path(), c.files);
     }
@@ -66,7 +71,9 @@ void clean_stale(const fs::path& parent, const std::string& name) {
 
 }  // namespace
 
-std::string staging_name(const std::string& name, long pid) { return "." + name + ".partial-" + std::to_string(pid); }
+std::string staging_name(const std::string& name, long pid) {
+  return "." + name + ".partial-" + std::to_string(pid);
+}
 
 ResultsDir::ResultsDir(fs::path final_dir, const std::vector<fs::path>& inputs)
     : shown_(std::move(final_dir)), inputs_(inputs) {

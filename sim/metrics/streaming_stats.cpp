@@ -36,7 +36,8 @@ double StreamingStats::value_of(std::int64_t i) const {
 }
 
 void StreamingStats::add(double x) {
-  if (!std::isfinite(x)) throw std::invalid_argument("StreamingStats: a non-finite value (" + std::to_string(x) + ")");
+  if (!std::isfinite(x))
+    throw std::invalid_argument("StreamingStats: a non-finite value (" + std::to_string(x) + ")");
   ++n_;
   // Neumaier-compensated sum.
   const double t = sum_ + x;
@@ -61,7 +62,8 @@ void StreamingStats::add(double x) {
 }
 
 void StreamingStats::merge(const StreamingStats& o) {
-  if (o.alpha_ != alpha_) throw std::invalid_argument("StreamingStats: merging sketches of different accuracy");
+  if (o.alpha_ != alpha_)
+    throw std::invalid_argument("StreamingStats: merging sketches of different accuracy");
   if (o.n_ == 0) return;
   if (n_ == 0) {
     *this = o;
@@ -85,9 +87,13 @@ void StreamingStats::merge(const StreamingStats& o) {
   }
 }
 
-double StreamingStats::mean() const { return n_ ? (sum_ + sum_c_) / static_cast<double>(n_) : 0.0; }
+double StreamingStats::mean() const {
+  return n_ ? (sum_ + sum_c_) / static_cast<double>(n_) : 0.0;
+}
 
-double StreamingStats::stddev() const { return n_ > 1 ? std::sqrt(std::max(0.0, w_m2_) / static_cast<double>(n_ - 1)) : 0.0; }
+double StreamingStats::stddev() const {
+  return n_ > 1 ? std::sqrt(std::max(0.0, w_m2_) / static_cast<double>(n_ - 1)) : 0.0;
+}
 
 double StreamingStats::order_statistic(std::uint64_t rank) const {
   // In value order: negative buckets by decreasing magnitude, zeros, positive by increasing magnitude.

@@ -56,7 +56,7 @@ class StreamingStats {
 
   double alpha_, gamma_, log_gamma_;
   std::uint64_t n_ = 0, zeros_ = 0;
-  double sum_ = 0, sum_c_ = 0;  // Neumaier
+  double sum_ = 0, sum_c_ = 0;    // Neumaier
   double w_mean_ = 0, w_m2_ = 0;  // Welford
   double min_ = 0, max_ = 0;
   Side pos_, neg_;

@@ -32,7 +32,8 @@ std::vector<double> sample(const std::string& kind, std::size_t n, std::uint64_t
 
 TEST_CASE("Streaming quantiles stay within the stated relative bound of the exact type-7 quantiles",
           "[metrics]") {
-  const std::string kind = GENERATE(as<std::string>{}, "uniform", "lognormal", "normal", "with zeros", "two values");
+  const std::string kind =
+      GENERATE(as<std::string>{}, "uniform", "lognormal", "normal", "with zeros", "two values");
   const std::size_t n = GENERATE(as<std::size_t>{}, 1, 2, 7, 1000, 100000);
   const double alpha = GENERATE(1e-3, 1e-2);
   const std::vector<double> v = sample(kind, n, 42 + n);
@@ -45,7 +46,8 @@ TEST_CASE("Streaming quantiles stay within the stated relative bound of the exac
   for (double q : {0.0, 0.01, 0.25, 0.5, 0.9, 0.95, 0.99, 0.999, 1.0}) {
     const double h = static_cast<double>(n - 1) * q;
     const auto k = static_cast<std::size_t>(std::floor(h));
-    const double bound = alpha * std::max(std::abs(sorted[k]), std::abs(sorted[std::min(k + 1, n - 1)])) + 1e-12;
+    const double bound =
+        alpha * std::max(std::abs(sorted[k]), std::abs(sorted[std::min(k + 1, n - 1)])) + 1e-12;
     INFO("q = " << q);
     CHECK(std::abs(s.quantile(q) - quantile_sorted(sorted, q)) <= bound);
   }

@@ -53,15 +53,16 @@ TEST_CASE("Results appear whole or not at all", "[sim]") {
   CHECK(entries == 1);
 }
 
-TEST_CASE("A folder holding a user's files is never replaced, and the refusal comes before any work", "[sim]") {
+TEST_CASE("A folder holding a user's files is never replaced, and the refusal comes before any work",
+          "[sim]") {
   test::ScratchDir dir("user_folder");
   const fs::path mine = dir.path() / "mydata";
   fs::create_directories(mine / "sub");
   test::write_text(mine / "notes.txt", "my notes\n");
   test::write_text(mine / "sub" / "thesis.tex", "\\chapter{}\n");
   const std::string before = test::snapshot(dir.path());
-  CHECK_THROWS_WITH(ResultsDir(mine), Contains("mydata' is a folder that mtpsim did not write") &&
-                                          Contains("notes.txt, sub"));
+  CHECK_THROWS_WITH(ResultsDir(mine),
+                    Contains("mydata' is a folder that mtpsim did not write") && Contains("notes.txt, sub"));
   // A results folder of mtpsim's into which the user put a file of their own.
   {
     ResultsDir out(dir.path() / "res");
@@ -149,7 +150,8 @@ TEST_CASE("A new output file may not exist already or be an input", "[sim]") {
   test::write_text(dir.path() / "cap.pcap", "capture");
   CHECK_THROWS_WITH(sim::check_new_output_file(dir.path() / "cap.pcap", {dir.path() / "cap.pcap"}),
                     Contains("is an input of this run"));
-  CHECK_THROWS_WITH(sim::check_new_output_file(dir.path() / "cap.pcap", {}), Contains("a file is already there"));
+  CHECK_THROWS_WITH(sim::check_new_output_file(dir.path() / "cap.pcap", {}),
+                    Contains("a file is already there"));
   CHECK_THROWS_WITH(sim::check_new_output_file(dir.path() / "no" / "x.pcap", {}), Contains("does not exist"));
   CHECK_NOTHROW(sim::check_new_output_file(dir.path() / "new.pcap", {dir.path() / "cap.pcap"}));
   CHECK(test::read_text(dir.path() / "cap.pcap") == "capture");

@@ -13,12 +13,22 @@ option(MTPSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(MTPSIM_BUILD_BENCH "Build the benchmark executables" ON)
 option(MTPSIM_CHECKED "Overflow checks on time arithmetic (on in Debug by default)" OFF)
 option(MTPSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(MTPSIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; libraries instrumented)" OFF)
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
 if(MTPSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MTPSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MTPSIM_FUZZ needs clang (libFuzzer): configure with --preset fuzz")
+  endif()
+  # Coverage instrumentation and sanitizers on everything of ours; fuzz/ links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -31,6 +41,9 @@ add_subdirectory(sim)
 
 if(MTPSIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MTPSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(MTPSIM_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@ packages=(
   libopenimageio-dev
   catch2 libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libtinyobjloader-dev libmeshoptimizer-dev libtbb-dev
+  clang-14 libclang-rt-14-dev python3  # the fuzz targets (scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

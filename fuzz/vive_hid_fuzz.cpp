@@ -1,0 +1,45 @@
+// A stream of HID input reports through the Vive IMU parser (tracking/vive_imu.h). The input is a
+// sequence of records {u8 length, u16 arrival delta in µs (little-endian), length bytes of report};
+// scripts/fuzz_seeds.py cuts the real capture's reports into this form.
+#include <cstring>
+
+#include "fuzz_support.h"
+#include "tracking/vive_imu.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace mtp;
+  using namespace mtp::tracking;
+  std::vector<HidReport> reports;
+  TimePoint t = TimePoint::from_ns(1'000'000'000);
+  for (std::size_t i = 0; i + 3 <= size;) {
+    const std::size_t len = data[i];
+    std::uint16_t dt = 0;
+    std::memcpy(&dt, data + i + 1, 2);
+    i += 3;
+    if (i + len > size) break;
+    t = t + Duration::ns(static_cast<std::int64_t>(dt) * 1000);
+    reports.push_back({t, 0x81, std::vector<std::uint8_t>(data + i, data + i + len)});
+    i += len;
+  }
+  ViveImuParser parser;
+  std::vector<ImuSample> out;
+  fuzz::guarded([&] {
+    for (const HidReport& r : reports) {
+      const std::size_t before = out.size();
+      const std::size_t n = parser.decode(r, out);
+      MTPSIM_FUZZ_CHECK(out.size() == before + n);
+      MTPSIM_FUZZ_CHECK(n <= 3);
+    }
+  });
+  // The parser's promises: causal times, increasing sequence numbers and sample times.
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    MTPSIM_FUZZ_CHECK(out[i].sample_time <= out[i].arrival_time);
+    if (i > 0) MTPSIM_FUZZ_CHECK(out[i - 1].sequence < out[i].sequence);
+  }
+  const ViveImuStats& s = parser.stats();
+  MTPSIM_FUZZ_CHECK(s.samples == out.size());
+  for (const HidReport& r : reports)
+    if (r.data.size() == kViveImuReportSize && r.data[0] == kViveImuReportId)
+      fuzz::guarded([&] { (void)decode_vive_imu_report(r.data); });
+  return 0;
+}

@@ -58,7 +58,7 @@ ViveImuConfig parse_vive_config(std::string json, const std::string& source) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(json);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     throw ViveError(source + ": vive config is not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw ViveError(source + ": vive config is not a JSON object");

@@ -19,6 +19,11 @@ inline std::filesystem::path corpus(const std::string& name) {
   return mtp::test::source_dir() / "tests/data/traces" / name;
 }
 
+// An input a fuzz target crashed on, kept as a regression: tests/data/fuzz-regressions/<target>/<name>.
+inline std::filesystem::path fuzz_regression(const std::string& target, const std::string& name) {
+  return mtp::test::source_dir() / "tests/data/fuzz-regressions" / target / name;
+}
+
 // A motion holding one fixed orientation at the origin, exactly.
 class Still final : public MotionSource {
  public:

@@ -4,11 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "test_support.h"
 #include "tracking/usbmon_replay.h"
 #include "tracking/vive_imu.h"
+#include "tracking_test_support.h"
 
 using namespace mtp;
 using namespace mtp::tracking;
@@ -244,4 +247,15 @@ TEST_CASE("Malformed Vive input is rejected with a message saying what is wrong"
   CHECK_THROWS_WITH(inflate_vive_config({{0x11, 70, 1}}), Catch::Contains("chunk 0"));
   CHECK_THROWS_WITH(parse_vive_config("{\"acc_bias\": [1, 2]}", "dev"), Catch::Contains("acc_bias"));
   CHECK_THROWS_WITH(parse_vive_config("{not json", "dev"), Catch::Contains("not valid JSON"));
+}
+
+TEST_CASE("A Vive config with a number beyond a double is rejected as invalid JSON, not thrown raw",
+          "[tracking]") {
+  // vive_config_fuzz found it: nlohmann's out_of_range (406) escaped the parse_error handler.
+  std::ifstream in(test_support::fuzz_regression("vive_config_fuzz", "number_overflow.json"));
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(!json.empty());
+  CHECK_THROWS_MATCHES(parse_vive_config(json, "dev"), ViveError,
+                       Catch::Matchers::Message("dev: vive config is not valid JSON: [json.exception."
+                                                "out_of_range.406] number overflow parsing '1e999'"));
 }

@@ -342,6 +342,8 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
       doc = nlohmann::json::parse(text.begin() + static_cast<std::ptrdiff_t>(first), text.end());
     } catch (const nlohmann::json::parse_error& e) {
       fail_at(file, line_of_byte(text, first + e.byte - 1), std::string("invalid JSON: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {  // out_of_range: a number like 1e999 (no position)
+      fail_at(file, 0, std::string("invalid JSON: ") + e.what());
     }
     const nlohmann::json* arr = &doc;
     if (!f.records_key.empty()) {
@@ -364,7 +366,7 @@ std::vector<RawPose> read_json(const std::filesystem::path& file, const Format& 
     nlohmann::json rec;
     try {
       rec = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
       in.fail(std::string("invalid JSON line: ") + e.what());
     }
     add(rec, in.line_number(), "");

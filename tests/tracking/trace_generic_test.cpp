@@ -307,3 +307,17 @@ TEST_CASE("Generic JSON records are located by the line they start on, for readi
   CHECK(last.samples[0].t == TimePoint::from_ns(1'000'000'000));
   CHECK(last.lines == std::vector<std::int64_t>{7, 9});
 }
+
+TEST_CASE("Generic JSON with a number beyond a double is a located error, not a raw nlohmann exception",
+          "[tracking]") {
+  // generic_json_fuzz found it: 1e999 makes nlohmann throw out_of_range (406), not parse_error.
+  using mtp::tracking::test_support::fuzz_regression;
+  GenericFormat f;
+  f.layout = GenericFormat::Layout::json;
+  const auto array = fuzz_regression("generic_json_fuzz", "number_overflow_array.json");
+  CHECK_THAT(error_of(array, f), Contains("number_overflow_array.json: invalid JSON: ") &&
+                                     Contains("number overflow parsing '1e999'"));
+  const auto lines = fuzz_regression("generic_json_fuzz", "number_overflow_lines.jsonl");
+  CHECK_THAT(error_of(lines, f), Contains("number_overflow_lines.jsonl:2: invalid JSON line: ") &&
+                                     Contains("number overflow parsing '1e400'"));
+}

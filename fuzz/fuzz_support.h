@@ -45,6 +45,15 @@ inline bool strict() {
   return s;
 }
 
+// MTPSIM_FUZZ_VERBOSE=1: print each clean error (to check what a seed reaches).
+inline bool verbose() {
+  static const bool v = [] {
+    const char* e = std::getenv("MTPSIM_FUZZ_VERBOSE");
+    return e && *e && *e != '0';
+  }();
+  return v;
+}
+
 // Runs `f`, accepting only the clean errors described above.
 template <class F>
 void guarded(F&& f) {
@@ -56,6 +65,7 @@ void guarded(F&& f) {
     if (strict()) finding(std::string("range error reached from input: ") + e.what());
   } catch (const std::runtime_error& e) {
     if (e.what()[0] == '\0') finding(std::string("empty message in ") + typeid(e).name());
+    if (verbose()) std::fprintf(stderr, "clean error: %s\n", e.what());
   } catch (const std::invalid_argument& e) {
     if (e.what()[0] == '\0') finding(std::string("empty message in ") + typeid(e).name());
   } catch (const std::exception& e) {

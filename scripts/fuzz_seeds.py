@@ -69,6 +69,19 @@ put('canonical_fuzz', 'pose.csv', b'# mtpsim-trace v1 pose\n# made by fuzz_seeds
     b'0,1,0,0,0,0,0,0\n10000000,0.9999,0.01,0,0,0.001,0,0\n20000000,0.9998,0.02,0,0,0.002,0,0\n')
 put('canonical_fuzz', 'imu.csv', b'# mtpsim-trace v1 imu\nt_ns,ax_m_s2,ay_m_s2,az_m_s2,gx_rad_s,gy_rad_s,gz_rad_s\n'
     b'0,0.1,9.81,0,0.01,0,0\n1000000,0.1,9.81,0,0.01,0,0\n2000000,0.1,9.8,0,0.02,0,0\n')
+# Experiments replaying the short traces experiment_toml_fuzz writes beside its input, in each format.
+for fmt, name, extra in (('nasrabadi', 'nasrabadi.csv', ''), ('mtpsim', 'mtpsim.csv', ''),
+                         ('libsurvive', 'libsurvive.rec', 'device = "T20"\naxes = "x,z,-y"\n'),
+                         ('euroc', 'euroc.csv', 'on_sign_flip = "fix"\nmax_gap_ms = 0\n'),
+                         ('generic', 'generic.csv', 'interpolation = "squad"\nextrapolation = "constant_velocity"\n'
+                          '[motion.generic]\nlayout = "delimited"\ndelimiter = ","\ntime_unit = "s"\n'
+                          'time_origin = "first_sample"\nrotation = "quaternion"\n')):
+    put('experiment_toml_fuzz', 'trace_' + fmt + '.toml', (
+        '[experiment]\nduration_s = 0.5\nwarmup_s = 0.1\n[motion]\nkind = "trace"\nformat = "%s"\n'
+        'path = "%s"\non_too_short = "hold"\nstart_s = 0.05\n%s' % (fmt, name, extra)).encode())
+put('experiment_toml_fuzz', 'trace_imu_fusion.toml', b'[experiment]\nduration_s = 0.3\n[motion]\nkind = "trace"\n'
+    b'format = "generic"\npath = "generic.csv"\non_too_short = "hold"\n[tracker]\nkind = "imu_fusion"\n'
+    b'[tracker.imu]\nrate_hz = 500\njitter_ms = 0.1\n[tracker.fusion]\nfilter = "mahony"\nintegral_gain = 0.1\n')
 put('generic_json_fuzz', 'runs.json', b'{"runs": [{"samples": [{"t": 0, "e": {"x": 0, "y": 10, "z": 0}},'
     b' {"t": 0.01, "e": {"x": 1, "y": 11, "z": 0}}]}]}\n')
 put('generic_csv_fuzz', 'plain.csv', b't,qw,qx,qy,qz\n0,1,0,0,0\n0.01,0.9999,0,0.0141,0\n0.02,0.9996,0,0.0283,0\n')

@@ -39,8 +39,9 @@ python3 scripts/fuzz_seeds.py . "$build/corpus" "$shared"
 mkdir -p "$build/logs"
 
 # Limits: an input that makes a parser allocate more than malloc_limit at once, or hold more than the
-# RSS limit, or run longer than the timeout, is a finding. -max_len keeps the TOML target below the
-# toml++ deep-recursion crash (~40 000 dotted key parts, fixed on another branch).
+# RSS limit, or run longer than the timeout, is a finding. -max_len=16384 keeps the TOML target below
+# the toml++ deep-recursion crash (~40 000 dotted key parts, 80 KB; under ASan already 64 KB; being
+# fixed on another branch), so the fuzzer spends no time on it.
 common=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1)
 failed=()
 printf '%-22s %12s %9s %s\n' target executions exec/s result

@@ -187,6 +187,9 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
 
   // Run time 0 is trace time first + start_s.
   const TimePoint first = trace.samples.front().t, last = trace.samples.back().t;
+  // Compared as seconds first: a start_s beyond the 64-bit ns range (1e10) cannot become a Duration.
+  if (start_s >= (last - first).seconds())
+    m.fail("start_s", "starts at or after the trace's end (" + to_string(last - first) + " long)");
   const Duration start = Duration::from_seconds(start_s);
   if (first + start >= last)
     m.fail("start_s", "starts at or after the trace's end (" + to_string(last - first) + " long)");

@@ -3,6 +3,9 @@
 // config's and the trace's location.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <iterator>
+
 #include "sim/motion_config.h"
 #include "test_support.h"
 #include "tracking/synthetic_motion.h"
@@ -206,4 +209,14 @@ TEST_CASE("A generic $N column out of [1, 1e6] is an error at its key, not a wra
   CHECK_THAT(error_of(head + "time_column = \"$1\"\npx_column = \"$2\"\npy_column = \"$3\"\n"
                              "pz_column = \"$1000001\"\n"),
              Contains("key 'motion.generic.pz_column': column '$1000001'"));
+}
+
+TEST_CASE("A trace start_s beyond the 64-bit ns range is a located error on the key", "[sim]") {
+  // experiment_toml_fuzz (MTPSIM_FUZZ_STRICT) found it: start_s = 1e10 reached Duration::from_seconds,
+  // whose std::range_error named neither the file nor the key.
+  std::ifstream in(test::source_dir() / "tests/data/fuzz-regressions/experiment_toml_fuzz/start_s_1e10.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(!text.empty());
+  CHECK_THAT(error_of(text),
+             Contains("exp.toml:5:11: key 'motion.start_s': starts at or after the trace's end"));
 }

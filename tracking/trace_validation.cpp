@@ -1,5 +1,6 @@
 #include "tracking/trace_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -128,7 +129,17 @@ PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolic
   for (const RawPose& row : rows) {
     if (!check_time(row, finite(row.q) && finite(row.p), prev, pol, file, rep, notes)) continue;
     Quat q = row.q;
-    const double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    // A finite component past ~1e154 overflows the sum of squares, and dividing by that infinite norm
+    // made a zero quaternion: scale by the largest component first (q = unit_q / divisor).
+    Quat unit_q = q;
+    double divisor = norm;
+    if (!std::isfinite(norm)) {
+      const double big = std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+      unit_q = q / big;
+      divisor = std::sqrt(glm::dot(unit_q, unit_q));
+      norm = big * divisor;  // may still be infinite (> 1.8e308): only reported
+    }
     const double err = std::abs(norm - 1.0);
     rep.max_norm_error = std::max(rep.max_norm_error, err);
     if (err > pol.unit_tolerance) {
@@ -141,7 +152,7 @@ PoseTrace validate_poses(const std::vector<RawPose>& rows, const ValidationPolic
       ++rep.renormalized;
       notes.add(3, located(file, row.line, "normalized: quaternion norm " + fmt("%.6g", norm)));
     }
-    q = q * (1.0 / norm);
+    q = unit_q * (1.0 / divisor);
     std::uint8_t brk = 0;
     if (prev) {
       const double d = glm::dot(prev_q, q);

@@ -114,3 +114,19 @@ TEST_CASE("EuRoC reader rejects each malformed file with its own located message
   CHECK_THROWS_WITH(read_euroc_imu(corpus("nasrabadi_ok.csv").parent_path()),
                     Contains("is a folder without mav0/imu0/data.csv"));
 }
+
+TEST_CASE("A quaternion with a component past 1e154 normalizes to a unit one instead of zero", "[tracking]") {
+  // euroc_fuzz found it: |q|^2 overflowed to infinity, and on_non_unit = normalize divided by it,
+  // keeping a zero quaternion in a trace that promises unit ones.
+  const auto file = test_support::fuzz_regression("euroc_fuzz", "huge_quaternion.csv");
+  CHECK_THROWS_WITH(read_euroc_groundtruth(file),
+                    Contains("huge_quaternion.csv:2: quaternion norm 1e+200 is not 1"));
+  ValidationPolicy normalize;
+  normalize.non_unit = OnProblem::repair;
+  const PoseTrace t = read_euroc_groundtruth(file, normalize);
+  REQUIRE(t.samples.size() == 1);
+  const Quat q = t.samples[0].pose.orientation;
+  CHECK_THAT(q.y, WithinAbs(1.0, 1e-12));
+  CHECK_THAT(q.w, WithinAbs(0.0, 1e-12));
+  CHECK(t.report.renormalized == 1);
+}

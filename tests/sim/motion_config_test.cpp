@@ -3,6 +3,9 @@
 // config's and the trace's location.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <iterator>
+
 #include "sim/motion_config.h"
 #include "test_support.h"
 #include "tracking/synthetic_motion.h"
@@ -233,4 +236,14 @@ TEST_CASE("end_s trims a trace: a bad burst after it neither fails the run nor i
   CHECK(s.report["validation"]["rows_read"] == 151);
   CHECK_THAT(error_of(cfg + "end_s = 1.5\n", 1.8), Contains("key 'motion.end_s'") && Contains("to end_s"));
   CHECK_THAT(error_of(cfg + "start_s = 1\nend_s = 0.5\n", 0.1), Contains("key 'motion.end_s': must be after start_s"));
+}
+
+TEST_CASE("A trace start_s beyond the 64-bit ns range is a located error on the key", "[sim]") {
+  // experiment_toml_fuzz (MTPSIM_FUZZ_STRICT) found it: start_s = 1e10 reached Duration::from_seconds,
+  // whose std::range_error named neither the file nor the key.
+  std::ifstream in(test::source_dir() / "tests/data/fuzz-regressions/experiment_toml_fuzz/start_s_1e10.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(!text.empty());
+  CHECK_THAT(error_of(text),
+             Contains("exp.toml:5:11: key 'motion.start_s': starts at or after the trace's end"));
 }

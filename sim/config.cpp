@@ -36,6 +36,15 @@ const char* type_name(const toml::node& n) {
   }
 }
 
+// For a number that came as a string ("8ms", "10 s"): what was written, and that the unit is in the name.
+std::string got_instead_of_number(const toml::node& n) {
+  const auto* s = n.as_string();
+  if (!s) return type_name(n);
+  std::string v = s->get();
+  if (v.size() > 40) v = v.substr(0, 40) + "...";
+  return "a string (\"" + v + "\"; write the number alone, without quotes or unit: the unit is in the key's name)";
+}
+
 std::string where(const std::filesystem::path& file, const toml::source_region& src) {
   std::string s = file.string();
   if (src.begin.line > 0) s += ":" + std::to_string(src.begin.line) + ":" + std::to_string(src.begin.column);
@@ -311,7 +320,7 @@ double Table::get_double(std::string_view key, double def, Range r) const {
   double v = def;
   if (n) {
     const auto num = as_number(*n);
-    if (!num) fail(key, std::string("expected a number, got ") + type_name(*n));
+    if (!num) fail(key, "expected a number, got " + got_instead_of_number(*n));
     v = *num;
     if (!std::isfinite(v)) fail(key, "expected a finite number, got " + format_number(v));
   }
@@ -330,7 +339,7 @@ std::int64_t Table::get_int(std::string_view key, std::int64_t def, Range r) con
   std::int64_t v = def;
   if (n) {
     const auto* i = n->as_integer();
-    if (!i) fail(key, std::string("expected an integer, got ") + type_name(*n));
+    if (!i) fail(key, "expected an integer, got " + got_instead_of_number(*n));
     v = i->get();
   }
   if (!r.contains(static_cast<double>(v)))

@@ -202,6 +202,12 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
       m.fail("path", e.what());
     }
 
+    // A trace of one sample has no motion to replay (a lone JSON object, a single row): say so at the
+    // trace, not as a start_s problem.
+    if (trace.samples.size() < 2)
+      m.fail("path", path.string() + ": the trace holds " +
+                         (trace.samples.empty() ? std::string("no samples") : "a single sample") +
+                         ", too few to replay (at least 2)");
     // Run time 0 is trace time first + start_s.
     const TimePoint first = trace.samples.front().t, last = trace.samples.back().t;
     const Duration start = Duration::from_seconds(start_s);

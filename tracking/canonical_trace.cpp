@@ -56,7 +56,7 @@ void parse_numbers(TextInput& in, std::string_view line, std::vector<std::string
   if (f.size() != N)
     in.fail("expected " + std::to_string(N) + " comma-separated fields, found " + std::to_string(f.size()));
   const auto t = parse_int(f[0]);
-  if (!t) in.fail("t_ns '" + std::string(trim(f[0])) + "' is not an integer number of nanoseconds");
+  if (!t) in.fail("t_ns '" + std::string(trim(f[0])) + "' is not an integer number of nanoseconds in the int64 range");
   t_ns = *t;
   for (std::size_t i = 1; i < N; ++i) {
     const auto d = parse_double(f[i]);

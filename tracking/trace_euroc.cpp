@@ -64,7 +64,7 @@ void read_asl(TextInput& in, const std::array<const char*, N>& wanted, const std
       in.fail("expected at least " + std::to_string(min_fields) + " comma-separated fields, found " +
               std::to_string(f.size()));
     const auto t = parse_int(f[0]);
-    if (!t) in.fail("timestamp '" + std::string(trim(f[0])) + "' is not an integer number of nanoseconds");
+    if (!t) in.fail("timestamp '" + std::string(trim(f[0])) + "' is not an integer number of nanoseconds in the int64 range");
     std::array<double, N> v{};
     for (std::size_t k = 0; k < N; ++k) {
       const auto d = parse_double(f[static_cast<std::size_t>(idx[k])]);

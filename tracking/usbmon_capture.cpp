@@ -25,6 +25,14 @@ namespace {
 }
 
 // The whole file, inflated if it is gzip (zlib reads other files through unchanged).
+// zlib's message without the "FILE: " it puts in front (the error names the file already).
+std::string gz_message(gzFile gz, const fs::path& file, int& err) {
+  std::string msg = gzerror(gz, &err);
+  if (const std::string prefix = file.string() + ": "; msg.compare(0, prefix.size(), prefix) == 0)
+    msg.erase(0, prefix.size());
+  return msg;
+}
+
 std::string read_maybe_gzip(const fs::path& file) {
   if (const std::string problem = regular_file_problem(file); !problem.empty())
     fail(file, fs::exists(file) ? problem : "no such capture file");
@@ -38,7 +46,7 @@ std::string read_maybe_gzip(const fs::path& file) {
     const int n = gzread(gz, buf, sizeof buf);
     if (n < 0) {
       int err = 0;
-      const std::string msg = gzerror(gz, &err);
+      const std::string msg = gz_message(gz, file, err);
       gzclose(gz);
       fail(file, "corrupt gzip stream after " + std::to_string(out.size()) + " inflated bytes: " + msg);
     }
@@ -50,7 +58,7 @@ std::string read_maybe_gzip(const fs::path& file) {
     }
   }
   int err = 0;
-  const std::string msg = gzerror(gz, &err);
+  const std::string msg = gz_message(gz, file, err);
   gzclose(gz);
   if (err != Z_OK) fail(file, "corrupt gzip stream: " + msg);
   return out;

@@ -136,7 +136,7 @@ TEST_CASE(
   for (const auto& f : fs::recursive_directory_iterator(corpus_dir())) {
     if (f.is_directory()) continue;
     const std::string rel = fs::relative(f.path(), corpus_dir()).generic_string();
-    if (rel == "expected.tsv") continue;
+    if (rel == "expected.tsv" || rel == "make_corpus.py") continue;  // the manifest and the generator
     bool listed = false;
     for (fs::path p = rel; !p.empty() && !listed; p = p.parent_path())
       listed = inputs.count(p.generic_string()) > 0;

@@ -208,6 +208,12 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
       m.fail("path", e.what());
     }
 
+    // A trace of one sample has no motion to replay (a lone JSON object, a single row): say so at the
+    // trace, not as a start_s problem.
+    if (trace.samples.size() < 2)
+      m.fail("path", path.string() + ": the trace holds " +
+                         (trace.samples.empty() ? std::string("no samples") : "a single sample") +
+                         ", too few to replay (at least 2)");
     // Run time 0 is trace time first + start_s; validation kept nothing after end_s.
     const TimePoint first = trace.samples.front().t, last = trace.samples.back().t;
     // Compared as seconds first: a start_s beyond the 64-bit ns range (1e10) cannot become a Duration.

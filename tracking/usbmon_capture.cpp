@@ -25,6 +25,14 @@ namespace {
 }
 
 // The whole file, inflated if it is gzip (zlib reads other files through unchanged).
+// zlib's message without the "FILE: " it puts in front (the error names the file already).
+std::string gz_message(gzFile gz, const fs::path& file, int& err) {
+  std::string msg = gzerror(gz, &err);
+  if (const std::string prefix = file.string() + ": "; msg.compare(0, prefix.size(), prefix) == 0)
+    msg.erase(0, prefix.size());
+  return msg;
+}
+
 std::string read_maybe_gzip(const fs::path& file) {
   if (const std::string problem = regular_file_problem(file); !problem.empty())
     fail(file, fs::exists(file) ? problem : "no such capture file");
@@ -38,7 +46,7 @@ std::string read_maybe_gzip(const fs::path& file) {
     const int n = gzread(gz, buf, sizeof buf);
     if (n < 0) {
       int err = 0;
-      const std::string msg = gzerror(gz, &err);
+      const std::string msg = gz_message(gz, file, err);
       gzclose(gz);
       fail(file, "corrupt gzip stream after " + std::to_string(out.size()) + " inflated bytes: " + msg);
     }
@@ -50,7 +58,7 @@ std::string read_maybe_gzip(const fs::path& file) {
     }
   }
   int err = 0;
-  const std::string msg = gzerror(gz, &err);
+  const std::string msg = gz_message(gz, file, err);
   gzclose(gz);
   if (err != Z_OK) fail(file, "corrupt gzip stream: " + msg);
   return out;
@@ -132,6 +140,11 @@ UsbmonCapture UsbmonCapture::load(const fs::path& file) {
     pk.number = n;
     pk.time = TimePoint::from_ns(static_cast<std::int64_t>(h->ts.tv_sec) * 1'000'000'000 +
                                  static_cast<std::int64_t>(h->ts.tv_usec) * 1000);
+    if (!cap.packets_.empty() && pk.time < cap.packets_.back().time) {
+      fail_packet(file, n,
+                  "time " + to_string(pk.time) + " goes backwards (packet " + std::to_string(n - 1) + " is at " +
+                      to_string(cap.packets_.back().time) + ")");
+    }
     pk.urb_id = load_le<std::uint64_t>(d);
     pk.type = static_cast<char>(d[8]);
     if (pk.type != 'S' && pk.type != 'C' && pk.type != 'E') {

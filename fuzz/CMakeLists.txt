@@ -22,5 +22,6 @@ mtpsim_fuzz_target(canonical_fuzz mtpsim::tracking)
 mtpsim_fuzz_target(usbmon_fuzz mtpsim::tracking)
 mtpsim_fuzz_target(vive_hid_fuzz mtpsim::tracking)
 mtpsim_fuzz_target(vive_config_fuzz mtpsim::tracking)
+mtpsim_fuzz_target(obj_fuzz mtpsim::render)
 
 add_custom_target(mtpsim_fuzzers DEPENDS ${mtpsim_fuzz_targets})

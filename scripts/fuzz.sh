@@ -19,7 +19,7 @@ case $secs in
   '' | *[!0-9]* | 0) echo "usage: scripts/fuzz.sh [SECONDS_PER_TARGET >= 1] [TARGET...]" >&2 && exit 2 ;;
 esac
 all=(experiment_toml_fuzz nasrabadi_fuzz generic_csv_fuzz generic_json_fuzz libsurvive_fuzz euroc_fuzz
-  canonical_fuzz usbmon_fuzz vive_hid_fuzz vive_config_fuzz)
+  canonical_fuzz usbmon_fuzz vive_hid_fuzz vive_config_fuzz obj_fuzz)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 

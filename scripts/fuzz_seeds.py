@@ -24,7 +24,7 @@ hid = os.path.join(src, 'tests', 'data', 'hid')
 regressions = os.path.join(src, 'tests', 'data', 'fuzz-regressions')
 TARGETS = ['experiment_toml_fuzz', 'nasrabadi_fuzz', 'generic_csv_fuzz', 'generic_json_fuzz',
            'libsurvive_fuzz', 'euroc_fuzz', 'canonical_fuzz', 'usbmon_fuzz', 'vive_hid_fuzz',
-           'vive_config_fuzz']
+           'vive_config_fuzz', 'obj_fuzz']
 count = {t: 0 for t in TARGETS}
 
 
@@ -175,6 +175,22 @@ if public:
 put('vive_hid_fuzz', 'synthetic', b''.join(vive_record(bytes([0x20]) + b''.join(
     struct.pack('<hhhhhhIB', 0, -8192, 0, 10, 0, 0, (1000 + 48000 * (i + k)) & 0xFFFFFFFF, (10 + i + k) & 0xFF)
     for k in range(3)), 1000) for i in range(8)))
+
+# OBJ meshes: a cube with normals and texture coordinates, polygons to triangulate, negative
+# (relative) indices, and a few malformed lines.
+cube = b"""# cube
+v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1
+vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1
+vn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 0 1 0\nvn -1 0 0\nvn 1 0 0
+f 1/1/1 4/4/1 3/3/1 2/2/1\nf 5/1/2 6/2/2 7/3/2 8/4/2\nf 1/1/3 2/2/3 6/3/3 5/4/3
+f 4/1/4 8/2/4 7/3/4 3/4/4\nf 1/1/5 5/2/5 8/3/5 4/4/5\nf 2/1/6 3/2/6 7/3/6 6/4/6
+"""
+put('obj_fuzz', 'cube.obj', cube)
+put('obj_fuzz', 'triangle.obj', b'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n')
+put('obj_fuzz', 'relative.obj', b'v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\ng part\nusemtl none\ns 1\n')
+put('obj_fuzz', 'bad_index.obj', b'v 0 0 0\nv 1 0 0\nf 1 2 3\n')
+put('obj_fuzz', 'nan.obj', b'v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n')
+copy('obj_fuzz', os.path.join(src, 'tests', 'data', '**', '*.obj'))
 
 for t in TARGETS:
     print('%-22s %3d seeds' % (t, count[t]))

@@ -63,6 +63,11 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
     }
     const auto t = parse_decimal_ns(f[0], 1'000'000'000);
     if (!t) in.fail("time field '" + std::string(f[0]) + "' is not a number of seconds");
+    // Host times are seconds since the recording (or the epoch) began; the IMU's times are built on
+    // them by adding tick counts, which must not leave the 64-bit ns range.
+    constexpr std::int64_t kMaxHostNs = std::int64_t{1} << 62;  // 146 years
+    if (*t > kMaxHostNs || *t < -kMaxHostNs)
+      in.fail("time field '" + std::string(f[0]) + "' is out of range (more than 146 years)");
     const std::string dev(f[1]);
     if (!opt.device.empty() && dev != opt.device) {
       devices.insert(dev);

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 
+#include "sim/core/int128.h"
 #include "tracking/trace_error.h"
 
 namespace mtp::tracking {
@@ -51,6 +53,18 @@ bool finite(const Vec3& v) {
 }
 
 constexpr Duration kSpeedWindow = Duration::ms(5);
+
+// later − earlier (earlier <= later), or a located error when the interval does not fit in 64-bit
+// nanoseconds (292 years): such times are not a recording's, and would wrap in the arithmetic.
+Duration interval(TimePoint earlier, TimePoint later, std::int64_t earlier_line, const std::filesystem::path& file,
+                  std::int64_t line) {
+  const int128 d = static_cast<int128>(later.ns_since_origin()) - earlier.ns_since_origin();
+  if (d > std::numeric_limits<std::int64_t>::max())
+    fail_at(file, line,
+            "the time jumps by more than 292 years after line " + std::to_string(earlier_line) +
+                " (timestamps in another unit, or corrupt?)");
+  return Duration::ns(static_cast<std::int64_t>(d));
+}
 
 TimePoint row_time(const RawPose& r) {
   return r.t;
@@ -166,7 +180,7 @@ void PoseValidator::add(const RawPose& row) {
       notes.add(4, located(file, row.line, "fixed: quaternion sign flip"));
       q = -q;
     }
-    const Duration dt = row.t - prev->t;
+    const Duration dt = interval(prev->t, row.t, prev->line, file, row.line);
     rep.longest_interval = std::max(rep.longest_interval, dt);
     if (pol.max_gap > Duration::zero() && dt > pol.max_gap) {
       const std::string what = "gap of " + to_string(dt) + " after line " + std::to_string(prev->line) +
@@ -251,7 +265,7 @@ void ImuValidator::add(const RawImu& row) {
   if (!check_time(row, finite(row.s.accel_m_s2) && finite(row.s.gyro_rad_s), prev, pol_, file_, rep, st_->notes))
     return;
   if (prev) {
-    const Duration dt = row.s.t - prev->s.t;
+    const Duration dt = interval(prev->s.t, row.s.t, prev->line, file_, row.line);
     rep.longest_interval = std::max(rep.longest_interval, dt);
     if (pol_.max_gap > Duration::zero() && dt > pol_.max_gap) {
       const std::string what = "gap of " + to_string(dt) + " after line " + std::to_string(prev->line) +

@@ -124,3 +124,12 @@ TEST_CASE("Canonical reader takes a gzip file, CRLF and a BOM", "[tracking]") {
   CHECK(t.samples[2].t == TimePoint::from_ns(1'400'000'000'020'000'001));
   CHECK(t.samples[1].pose.position.y == 1.75);
 }
+
+TEST_CASE("Timestamps more than 292 years apart are a located error, never wrapped arithmetic", "[tracking]") {
+  mtp::test::ScratchDir dir("canonical extremes");
+  const auto p = dir.path() / "extreme.csv";
+  mtp::test::write_text(p, std::string(kCanonicalPoseMagic) + "\n" + kCanonicalPoseHeader +
+                               "\n-9223372036854775808,1,0,0,0,0,0,0\n9223372036854775807,1,0,0,0,0,0,0\n");
+  CHECK_THROWS_WITH(read_canonical_poses(p, {}),
+                    Catch::Matchers::Contains("extreme.csv:4: the time jumps by more than 292 years after line 3"));
+}

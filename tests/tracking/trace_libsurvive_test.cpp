@@ -198,3 +198,11 @@ TEST_CASE("libsurvive lines of another shape are counted under one key, not one 
   CHECK(rec.skipped_lines.size() == 2);
   CHECK(rec.poses.samples.size() == 5);
 }
+
+TEST_CASE("A libsurvive host time beyond 146 years is a located error", "[tracking]") {
+  mtp::test::ScratchDir dir("libsurvive extreme");
+  const auto p = dir.path() / "far.rec";
+  mtp::test::write_text(p, "0.0 T20 POSE 0 0 0 1 0 0 0\n9.2e9 T20 i 0 1 0 0 0 0 0 0 0 0 0 1\n");
+  CHECK_THROWS_WITH(read_libsurvive(p, {}, {}, {}),
+                    Catch::Matchers::Contains("far.rec:2: time field '9.2e9' is out of range (more than 146 years)"));
+}

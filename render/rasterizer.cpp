@@ -1,7 +1,12 @@
 #include "render/rasterizer.h"
 
+#include <atomic>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <thread>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
@@ -312,17 +317,29 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
     bin_triangles(tris, bins);
     const Shader shader{object.material, scene.lighting, glm::vec3(camera.position()), options.shading,
                         verts};
-    for (int ty = 0; ty < bins.rows; ++ty)
-      for (int tx = 0; tx < bins.columns; ++tx) {
-        const auto& bin = bins.triangles[static_cast<std::size_t>(ty) * bins.columns + tx];
+    // Traverse and shade: tiles are handed out in order from one counter to `threads` workers.
+    const int tiles = bins.rows * bins.columns;
+    std::atomic<int> next{0};
+    const auto worker = [&](std::size_t& fragments) {
+      for (int k = next++; k < tiles; k = next++) {
+        const auto& bin = bins.triangles[static_cast<std::size_t>(k)];
         if (bin.empty()) continue;
-        const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+        const int x0 = (k % bins.columns) * kTileSize, y0 = (k / bins.columns) * kTileSize;
         const int x1 = std::min(W, x0 + kTileSize) - 1, y1 = std::min(H, y0 + kTileSize) - 1;
         if (fb.samples() == 1)
-          draw_tile<1>(tris, bin, x0, y0, x1, y1, shader, fb, stats.fragments);
+          draw_tile<1>(tris, bin, x0, y0, x1, y1, shader, fb, fragments);
         else
-          draw_tile<4>(tris, bin, x0, y0, x1, y1, shader, fb, stats.fragments);
+          draw_tile<4>(tris, bin, x0, y0, x1, y1, shader, fb, fragments);
       }
+    };
+    const int helpers = std::clamp(options.threads, 1, kMaxThreads) - 1;
+    std::vector<std::size_t> fragments(static_cast<std::size_t>(helpers) + 1, 0);
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(helpers));
+    for (int i = 0; i < helpers; ++i) pool.emplace_back(worker, std::ref(fragments[static_cast<std::size_t>(i) + 1]));
+    worker(fragments[0]);
+    for (std::thread& th : pool) th.join();
+    for (const std::size_t n : fragments) stats.fragments += n;
   }
   return stats;
 }

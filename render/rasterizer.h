@@ -38,6 +38,7 @@ namespace mtp::render {
 constexpr int kSubpixelBits = 8;  // vertex positions snap to 1/256 pixel
 constexpr std::int64_t kSubpixelScale = 1 << kSubpixelBits;
 constexpr int kTileSize = 64;              // pixels per tile side
+constexpr int kMaxThreads = 64;            // RasterOptions::threads is clamped to [1, this]
 constexpr double kGuardBandPixels = 4096;  // triangles within this margin are not clipped
 constexpr int kMaxClipVertices = 9;        // a triangle clipped by 6 planes
 
@@ -47,6 +48,9 @@ enum class ShadingFrequency { per_pixel, per_vertex };
 struct RasterOptions {
   CullMode cull = CullMode::back;
   ShadingFrequency shading = ShadingFrequency::per_pixel;
+  // Threads that traverse and shade tiles (tiles write disjoint pixels, and each tile draws its
+  // triangles in submission order, so the image is the same for every count). 1: the caller's thread.
+  int threads = 1;
 };
 
 // What the stages did, counted over a draw.

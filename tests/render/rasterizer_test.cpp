@@ -334,3 +334,23 @@ TEST_CASE("A floor crossing the near plane is clipped and drawn as the ray caste
   CHECK(count_differing(raster, ray, 1, &interior) == 0);
   CHECK(check_values(raster, s.clear_color).coverage > 0.3);
 }
+
+TEST_CASE("Any number of threads draws the same image, pixel for pixel, and counts the same work", "[render]") {
+  const int threads = GENERATE(2, 3, 8);
+  const bool textured = GENERATE(false, true);
+  const int samples = GENERATE(1, 4);
+  const Scene scene = spec_scene(50, textured);
+  const Camera camera = benchmark_camera(kWidth / 2, kHeight / 2);
+  RasterOptions one, many;
+  many.threads = threads;
+  Framebuffer a(kWidth / 2, kHeight / 2, samples), b(kWidth / 2, kHeight / 2, samples);
+  a.clear(scene.clear_color, 1.0f);
+  b.clear(scene.clear_color, 1.0f);
+  const RasterStats sa = draw(scene, camera, a, one), sb = draw(scene, camera, b, many);
+  INFO(threads << " threads, textured " << textured << ", " << samples << " samples");
+  CHECK(sa.fragments == sb.fragments);
+  CHECK(sa.fragments > 10000);
+  CHECK(sa.set_up == sb.set_up);
+  const ColorImage ia = a.resolve(), ib = b.resolve();
+  CHECK(count_differing(ia, ib, 0) == 0);
+}

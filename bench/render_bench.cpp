@@ -71,14 +71,11 @@ int main(int argc, char** argv) {
     int samples;
     int threads;  // tiles traversed and shaded on this many threads
   };
-  const Config configs[] = {{"raster 10k", 50, false, 1, 1},
-                            {"raster 10k textured", 50, true, 1, 1},
-                            {"raster 100k", 158, false, 1, 1},
-                            {"raster 100k, 2 threads", 158, false, 1, 2},
-                            {"raster 100k textured", 158, true, 1, 1},
-                            {"raster 100k textured, 2 threads", 158, true, 1, 2},
-                            {"raster 100k 4x MSAA", 158, false, 4, 1},
-                            {"raster 100k 4x MSAA, 2 threads", 158, false, 4, 2}};
+  const Config configs[] = {
+      {"raster 10k", 50, false, 1, 1},           {"raster 10k textured", 50, true, 1, 1},
+      {"raster 100k", 158, false, 1, 1},         {"raster 100k, 2 threads", 158, false, 1, 2},
+      {"raster 100k textured", 158, true, 1, 1}, {"raster 100k textured, 2 threads", 158, true, 1, 2},
+      {"raster 100k 4x MSAA", 158, false, 4, 1}, {"raster 100k 4x MSAA, 2 threads", 158, false, 4, 2}};
   for (const Config& c : configs) {
     const Scene scene = benchmark_scene(c.stacks, c.textured);
     Framebuffer fb(W, H, c.samples);

@@ -1,9 +1,7 @@
 #include "render/rasterizer.h"
 
-#include <atomic>
-#include <thread>
-
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <thread>
@@ -13,6 +11,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "render/culling.h"
 #include "render/normal_mapping.h"
 #include "render/texture.h"
 
@@ -271,6 +270,16 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
   std::vector<SetupTriangle> tris;
   TileBins bins = make_bins(W, H);
   for (const Object& object : scene.objects) {
+    ++stats.objects;
+    if (options.cull_view_volume) {
+      const CullResult c = cull_sphere(transformed(bounding_sphere(object.mesh), object.model), camera,
+                                       options.lens_cone_half_angle);
+      if (c != CullResult::visible) {
+        ++(c == CullResult::outside_frustum ? stats.objects_outside_frustum : stats.objects_outside_cone);
+        stats.triangles_skipped += object.mesh.triangle_count();
+        continue;
+      }
+    }
     std::vector<ClipVertex> verts = transform_vertices(object, camera, scene.lighting, options.shading);
     std::vector<unsigned> codes(verts.size());
     for (std::size_t i = 0; i < verts.size(); ++i) codes[i] = outcode(verts[i].clip, guard);
@@ -336,7 +345,8 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
     std::vector<std::size_t> fragments(static_cast<std::size_t>(helpers) + 1, 0);
     std::vector<std::thread> pool;
     pool.reserve(static_cast<std::size_t>(helpers));
-    for (int i = 0; i < helpers; ++i) pool.emplace_back(worker, std::ref(fragments[static_cast<std::size_t>(i) + 1]));
+    for (int i = 0; i < helpers; ++i)
+      pool.emplace_back(worker, std::ref(fragments[static_cast<std::size_t>(i) + 1]));
     worker(fragments[0]);
     for (std::thread& th : pool) th.join();
     for (const std::size_t n : fragments) stats.fragments += n;

@@ -23,6 +23,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -51,15 +52,23 @@ struct RasterOptions {
   // Threads that traverse and shade tiles (tiles write disjoint pixels, and each tile draws its
   // triangles in submission order, so the image is the same for every count). 1: the caller's thread.
   int threads = 1;
+  // Whole objects outside the view volume are skipped before any vertex work (render/culling.h); with
+  // a lens cone half-angle (radians), also those outside that cone about the view axis.
+  bool cull_view_volume = true;
+  std::optional<double> lens_cone_half_angle;
 };
 
 // What the stages did, counted over a draw.
 struct RasterStats {
-  std::size_t triangles = 0;  // submitted
-  std::size_t outside = 0;    // rejected: entirely outside a clip plane
-  std::size_t clipped = 0;    // cut by a clip plane
-  std::size_t culled = 0;     // back faces
-  std::size_t zero_area = 0;  // no area after snapping
+  std::size_t objects = 0;                  // submitted
+  std::size_t objects_outside_frustum = 0;  // skipped whole by the view-volume test
+  std::size_t objects_outside_cone = 0;     // skipped whole by the lens cone test
+  std::size_t triangles_skipped = 0;        // the triangles of the skipped objects: work saved
+  std::size_t triangles = 0;                // submitted (of the objects drawn)
+  std::size_t outside = 0;                  // rejected: entirely outside a clip plane
+  std::size_t clipped = 0;                  // cut by a clip plane
+  std::size_t culled = 0;                   // back faces
+  std::size_t zero_area = 0;                // no area after snapping
   std::size_t no_pixels = 0;  // inside the guard band but off the viewport, or between pixel centres
   std::size_t set_up = 0;     // reached the bins
   std::size_t fragments = 0;  // pixels shaded

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -54,6 +55,9 @@ void validate(const std::filesystem::path& path, std::istream& in) {
       const double v = std::strtod(str.c_str(), &end);
       if (end != str.c_str() + str.size()) fail(path, n, "'" + str + "' is not a number");
       if (!std::isfinite(v)) fail(path, n, "non-finite number '" + str + "'");
+      // Meshes are stored in float: a value beyond its range would become infinite there.
+      if (std::abs(v) > static_cast<double>(std::numeric_limits<float>::max()))
+        fail(path, n, "'" + str + "' is beyond the range of a float (3.4e38)");
       return v;
     };
     if (kind == "v" || kind == "vn" || kind == "vt") {

@@ -74,9 +74,16 @@ TEST_CASE("Bad OBJ input is an error naming the file, the line and the problem",
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3\n", ":5:", "mix index layouts"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", ":4:", "malformed face corner"},
       {"v 0 0 zero\n", ":1:", "not a number"},
+      {"v 0 0 0\nv 1e39 0 0\n", ":2:", "beyond the range of a float"},
   }));
   const auto p = write(dir.path(), "bad.obj", text);
   CHECK_THROWS_WITH(load_obj(p), Contains(p.string() + line) && Contains(problem));
+}
+
+TEST_CASE("A coordinate beyond a float's range is an error, not an infinite vertex", "[render]") {
+  // obj_fuzz found it: 1.67e97 passed the double check and became inf in the mesh's floats.
+  const auto p = mtp::test::source_dir() / "tests/data/fuzz-regressions/obj_fuzz/float_overflow.obj";
+  CHECK_THROWS_WITH(load_obj(p), Contains("float_overflow.obj:2: ") && Contains("beyond the range of a float"));
 }
 
 TEST_CASE("A missing OBJ file is an error naming it", "[render]") {

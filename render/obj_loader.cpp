@@ -44,6 +44,8 @@ void validate(const std::filesystem::path& path, std::istream& in) {
   long counts[3] = {0, 0, 0};  // v, vt, vn so far
   while (std::getline(in, line)) {
     ++n;
+    // tinyobjloader reads a line only up to a NUL, so it and this check would see different files.
+    if (line.find('\0') != std::string::npos) fail(path, n, "NUL byte in the line: binary data, not an OBJ file");
     std::string_view s(line);
     if (const auto hash = s.find('#'); hash != std::string_view::npos) s = s.substr(0, hash);
     const auto tok = split(s);
@@ -132,6 +134,15 @@ Mesh load_obj(const std::filesystem::path& path) {
       auto [it, inserted] = corner_vertex.try_emplace(key, static_cast<std::uint32_t>(mesh.vertices.size()));
       if (inserted) {
         Vertex v;
+        // What tinyobjloader produced must match what validate() checked; never index past it.
+        const auto in_range = [](int i, std::size_t n, std::size_t stride) {
+          return i >= 0 && stride * static_cast<std::size_t>(i) + stride <= n;
+        };
+        if (!in_range(idx.vertex_index, attrib.vertices.size(), 3) ||
+            (idx.normal_index >= 0 && !in_range(idx.normal_index, attrib.normals.size(), 3)) ||
+            (idx.texcoord_index >= 0 && !in_range(idx.texcoord_index, attrib.texcoords.size(), 2)))
+          throw std::runtime_error(path.string() + ": a face refers to a vertex, normal or texture coordinate "
+                                                   "the file does not define");
         const auto p = static_cast<std::size_t>(idx.vertex_index);
         v.position = {attrib.vertices[3 * p], attrib.vertices[3 * p + 1], attrib.vertices[3 * p + 2]};
         if (idx.normal_index >= 0) {

@@ -86,6 +86,13 @@ TEST_CASE("A coordinate beyond a float's range is an error, not an infinite vert
   CHECK_THROWS_WITH(load_obj(p), Contains("float_overflow.obj:2: ") && Contains("beyond the range of a float"));
 }
 
+TEST_CASE("An OBJ file with NUL bytes is refused as binary data", "[render]") {
+  // obj_fuzz found it: tinyobjloader stops a line at a NUL, the line check did not, and a face then
+  // indexed texture coordinates tinyobjloader never read.
+  const auto p = mtp::test::source_dir() / "tests/data/fuzz-regressions/obj_fuzz/nul_bytes.obj";
+  CHECK_THROWS_WITH(load_obj(p), Contains("nul_bytes.obj:") && Contains("NUL byte in the line"));
+}
+
 TEST_CASE("A missing OBJ file is an error naming it", "[render]") {
   CHECK_THROWS_WITH(load_obj("/nonexistent/dir/mesh.obj"),
                     Contains("/nonexistent/dir/mesh.obj") && Contains("cannot open"));

@@ -63,6 +63,7 @@ TEST_CASE("A folder holding a user's files is never replaced, and the refusal co
   const std::string before = test::snapshot(dir.path());
   CHECK_THROWS_WITH(ResultsDir(mine),
                     Contains("mydata' is a folder that mtpsim did not write") && Contains("notes.txt, sub"));
+  CHECK(test::snapshot(dir.path()) == before);  // the user's folder, byte for byte, and nothing beside it
   // A results folder of mtpsim's into which the user put a file of their own.
   {
     ResultsDir out(dir.path() / "res");
@@ -74,7 +75,6 @@ TEST_CASE("A folder holding a user's files is never replaced, and the refusal co
   CHECK_THROWS_WITH(ResultsDir(dir.path() / "res"),
                     Contains("also holds files mtpsim did not write: my_analysis.py"));
   CHECK(test::snapshot(dir.path()) == before_res);
-  CHECK(test::snapshot(dir.path() / "mydata") == test::snapshot(mine));
   CHECK_THAT(before, Contains("notes.txt = my notes"));
 }
 

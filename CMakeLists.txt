@@ -33,13 +33,13 @@ if(MTPSIM_FUZZ)
 endif()
 
 # Dependency graph: tracking, render and display stand on sim's core only;
-# sim's experiment layer (mtpsim::sim) and the mtpsim executable stand on all.
+# sim/pipeline, sim/config and sim/app (and the mtpsim executable) stand on all.
 add_subdirectory(sim/core)
 add_subdirectory(tracking)
 add_subdirectory(render)
 add_subdirectory(display)
 add_subdirectory(sim/metrics)
-add_subdirectory(sim)
+add_subdirectory(sim)  # pipeline, config, app
 
 if(MTPSIM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "sim/vwg_loop.h"
+#include "sim/pipeline/vwg_loop.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;

@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "sim/core/random.h"
-#include "tracking/canonical_trace.h"
-#include "tracking/pose_history.h"
+#include "tracking/traces/canonical_trace.h"
+#include "tracking/traces/pose_history.h"
 #include "tracking/synthetic_motion.h"
-#include "tracking/trace_nasrabadi.h"
+#include "tracking/traces/trace_nasrabadi.h"
 
 using namespace mtp;
 using namespace mtp::tracking;

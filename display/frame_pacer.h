@@ -6,7 +6,7 @@
 // targets the earliest refresh n after the previous target whose deadline (vblank n minus
 // `deadline_before_vblank`, the compositor margin when a compositor warps, minus a safety margin) the frame
 // can still make if started now. A frame makes its deadline only when it is done strictly before it: at
-// equal times the display latches and the compositor warps before the application presents (sim/phases.h),
+// equal times the display latches and the compositor warps before the application presents (sim/core/phases.h),
 // so a frame done exactly at a vblank (safety 0, no compositor) or at a warp's start misses it. The pacer
 // wakes the application at the deadline minus the render estimate minus 1 ns (not before now), so the
 // frame is rendered as late as is safe. The predicted display time is the photon time

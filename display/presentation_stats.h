@@ -13,6 +13,8 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <vector>
 
 #include "display/presenter.h"
@@ -34,6 +36,35 @@ struct PresentationStats {
   double display_periods_stddev = 0;  // judder
   int display_periods_max = 0;
   std::int64_t cadence_changes = 0;  // consecutive shown frames on screen for different counts
+};
+
+// The same counts, streamed: frames as they are presented, refreshes as they complete, in any
+// interleaving that respects time (a refresh added after every frame it shows). Holds only the frames
+// that may still be shown (those from the newest refresh's last band on), so memory is bounded by the
+// frames in flight, however long the run. finish() gives what presentation_stats() gives for the
+// same sequence.
+class PresentationCounter {
+ public:
+  void add_presented(std::int64_t frame_id);  // ids increasing
+  void add_refresh(const ScreenRefresh& r);
+  PresentationStats finish() const;
+
+ private:
+  struct Pending {
+    std::int64_t id;
+    int shown;
+  };
+  void settle(std::int64_t before);  // frames before `before` can no longer be shown
+  void judge(int shown, PresentationStats& s, int& previous, double& sum, double& sum2, std::int64_t& judged) const;
+  PresentationStats s_;
+  std::deque<Pending> pending_;
+  std::int64_t previous_last_ = -1;
+  // Settled frames: the newest shown one is held back (it may be the run's last shown frame, left
+  // out of the judder statistics).
+  std::optional<int> held_;
+  int previous_ = -1;
+  double sum_ = 0, sum2_ = 0;
+  std::int64_t judged_ = 0;
 };
 
 // `presented`: the ids of every frame presented, increasing. Refreshes in order.

@@ -1,6 +1,7 @@
 #include "display/presenter.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -68,7 +69,7 @@ void Presenter::count_shown(std::int64_t refresh, std::int64_t frame_id, int sig
 void Presenter::vblank(std::int64_t n) {
   bool latched = false;
   if (config_.mode != PresentMode::immediate && !queue_.empty()) {
-    const PresentedFrame& f = frames_[static_cast<std::size_t>(queue_.front())];
+    const PresentedFrame& f = frames_[static_cast<std::size_t>(queue_.front() - frames_base_)];
     queue_.pop_front();
     if (front_image_ >= 0) free_.push_back(front_image_);
     front_image_ = f.image;
@@ -83,6 +84,26 @@ void Presenter::vblank(std::int64_t n) {
   refreshes_.push_back(std::move(r));
 }
 
+std::vector<ScreenRefresh> Presenter::take_final_refreshes(bool all) {
+  std::vector<ScreenRefresh> out;
+  const std::size_t keep = all ? 0 : std::min<std::size_t>(1, refreshes_.size());
+  while (refreshes_.size() > keep) {
+    out.push_back(std::move(refreshes_.front()));
+    refreshes_.pop_front();
+  }
+  // Frames before the first one the newest refresh shows are never shown again (frames appear in id
+  // order, down the lines and over time), unless still queued.
+  std::int64_t oldest_needed = front_frame_;
+  if (!refreshes_.empty() && !refreshes_.front().bands.empty()) oldest_needed = refreshes_.front().bands.front().frame_id;
+  if (oldest_needed < 0) return out;
+  const std::int64_t oldest_queued = queue_.empty() ? INT64_MAX : queue_.front();
+  while (!frames_.empty() && frames_.front().frame_id < oldest_needed && frames_base_ < oldest_queued) {
+    frames_.pop_front();
+    ++frames_base_;
+  }
+  return out;
+}
+
 void Presenter::present(TimePoint t, int image, std::int64_t frame_id) {
   advance_to(t);
   if (image < 0 || image >= config_.image_count || image == front_image_ ||
@@ -91,7 +112,7 @@ void Presenter::present(TimePoint t, int image, std::int64_t frame_id) {
   if (!frames_.empty() && frame_id <= frames_.back().frame_id)
     throw std::logic_error("mtpsim: presenter: frame ids must increase");
   frames_.push_back({frame_id, image, t, false, -1, 0});
-  const int index = static_cast<int>(frames_.size()) - 1;
+  const std::int64_t index = frames_base_ + static_cast<std::int64_t>(frames_.size()) - 1;
 
   switch (config_.mode) {
     case PresentMode::fifo:
@@ -99,7 +120,7 @@ void Presenter::present(TimePoint t, int image, std::int64_t frame_id) {
       return;
     case PresentMode::mailbox:
       if (!queue_.empty()) {
-        PresentedFrame& old = frames_[static_cast<std::size_t>(queue_.front())];
+        PresentedFrame& old = frames_[static_cast<std::size_t>(queue_.front() - frames_base_)];
         old.replaced = true;
         free_.push_back(old.image);
         queue_.clear();

@@ -2,7 +2,7 @@
 //
 // Models the semantics of Vulkan's present modes on a panel (panel.h), driven by explicit, time-ordered
 // calls (acquire, present, advance_to); no event queue is needed, and at equal times the display acts
-// first (an image presented exactly at a vblank misses it, as in sim/phases.h):
+// first (an image presented exactly at a vblank misses it, as in sim/core/phases.h):
 //   fifo       vsync on: presented images wait in a queue; each vblank latches the oldest one, if any,
 //              and releases the image it replaces on screen. With 2 images (double buffering) the app
 //              waits for each vblank; with 3 (triple) it can run one frame ahead.
@@ -77,8 +77,14 @@ class Presenter {
   std::int64_t front_frame() const { return front_frame_; }
   // Every refresh whose vblank has passed. In immediate mode the last one's bands change until its
   // scanout ends; refresh counts in frames() include it.
-  const std::vector<ScreenRefresh>& refreshes() const { return refreshes_; }
-  const std::vector<PresentedFrame>& frames() const { return frames_; }
+  // The refreshes and frames still held: all of them, unless take_final_refreshes moved them out.
+  const std::deque<ScreenRefresh>& refreshes() const { return refreshes_; }
+  const std::deque<PresentedFrame>& frames() const { return frames_; }
+  // Streaming: moves out every refresh no later present can change (all but the newest; with
+  // `all`, every one, for the end of a run), oldest first, and forgets the presented frames no later
+  // refresh can show (those before the newest refresh's first band), so memory stays bounded however
+  // long the run.
+  std::vector<ScreenRefresh> take_final_refreshes(bool all = false);
   const PresentConfig& config() const { return config_; }
   const Panel& panel() const { return panel_; }
 
@@ -93,11 +99,12 @@ class Presenter {
   TimePoint now_ = TimePoint::min();
   std::int64_t next_refresh_ = 0;
   std::vector<int> free_;
-  std::deque<int> queue_;  // indices into frames_
+  std::deque<std::int64_t> queue_;  // absolute indices of frames_ entries (frames_base_ + position)
   int front_image_ = -1;
   std::int64_t front_frame_ = -1;
-  std::vector<ScreenRefresh> refreshes_;
-  std::vector<PresentedFrame> frames_;
+  std::deque<ScreenRefresh> refreshes_;
+  std::deque<PresentedFrame> frames_;
+  std::int64_t frames_base_ = 0;  // absolute index of frames_.front()
 };
 
 }  // namespace mtp::display

@@ -1,7 +1,7 @@
-// mtpsim's own trace format (tracking/canonical_trace.h): the kind from the first line, then both
+// mtpsim's own trace format (tracking/traces/canonical_trace.h): the kind from the first line, then both
 // readers (the one for the other kind must refuse cleanly).
 #include "fuzz_support.h"
-#include "tracking/canonical_trace.h"
+#include "tracking/traces/canonical_trace.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mtp;

@@ -1,6 +1,6 @@
-// EuRoC / ASL CSVs (tracking/trace_euroc.h): the bytes as the ground-truth file and as the IMU file.
+// EuRoC / ASL CSVs (tracking/traces/trace_euroc.h): the bytes as the ground-truth file and as the IMU file.
 #include "fuzz_support.h"
-#include "tracking/trace_euroc.h"
+#include "tracking/traces/trace_euroc.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mtp;

@@ -1,4 +1,4 @@
-// An experiment file (sim/experiment.h load_experiment: toml++ through sim/config.h, then every table's
+// An experiment file (sim/pipeline/experiment.h load_experiment: toml++ through sim/config/config.h, then every table's
 // reader, [motion], [tracker] and check_all_used). Written to a file in a scratch folder that also holds
 // a short valid trace of each format (nasrabadi.csv, generic.csv, mtpsim.csv, libsurvive.rec,
 // euroc.csv), so `path = "generic.csv"` in [motion] loads a trace and reaches the trace options.
@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "fuzz_support.h"
-#include "sim/experiment.h"
+#include "sim/config/experiment_config.h"
 
 namespace {
 // 30 samples, 10 ms apart, of a slow yaw turn, in every trace format [motion] reads.

@@ -23,8 +23,8 @@
 #include <string>
 #include <typeinfo>
 
-#include "tracking/trace_data.h"
-#include "tracking/trace_validation.h"
+#include "tracking/traces/trace_data.h"
+#include "tracking/traces/trace_validation.h"
 
 namespace mtp::fuzz {
 

@@ -1,7 +1,7 @@
-// The generic reader's JSON layout (tracking/trace_generic.h): a top-level array or JSON Lines with flat
+// The generic reader's JSON layout (tracking/traces/trace_generic.h): a top-level array or JSON Lines with flat
 // keys, and nested keys in an array under a records_key.
 #include "fuzz_support.h"
-#include "tracking/trace_generic.h"
+#include "tracking/traces/trace_generic.h"
 
 namespace {
 using mtp::tracking::GenericFormat;

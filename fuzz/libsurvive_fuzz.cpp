@@ -1,7 +1,7 @@
-// libsurvive .rec / .rec.gz (tracking/trace_libsurvive.h): strict and repairing policies, and every
+// libsurvive .rec / .rec.gz (tracking/traces/trace_libsurvive.h): strict and repairing policies, and every
 // IMU sample's time taken from the ticks and from the host.
 #include "fuzz_support.h"
-#include "tracking/trace_libsurvive.h"
+#include "tracking/traces/trace_libsurvive.h"
 
 namespace {
 void check(const mtp::tracking::LibsurviveRecording& r) {

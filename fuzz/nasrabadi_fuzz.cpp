@@ -1,6 +1,6 @@
-// Nasrabadi et al. CSV (tracking/trace_nasrabadi.h): the strict reader and the repairing one.
+// Nasrabadi et al. CSV (tracking/traces/trace_nasrabadi.h): the strict reader and the repairing one.
 #include "fuzz_support.h"
-#include "tracking/trace_nasrabadi.h"
+#include "tracking/traces/trace_nasrabadi.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mtp;

@@ -1,9 +1,9 @@
-// A usbmon pcap (tracking/usbmon_capture.h), then every device in it replayed (tracking/usbmon_replay.h):
+// A usbmon pcap (tracking/hid/usbmon_capture.h), then every device in it replayed (tracking/hid/usbmon_replay.h):
 // its input reports through the Vive IMU parser, and its feature reports as a Vive config readout.
 #include "fuzz_support.h"
-#include "tracking/usbmon_capture.h"
-#include "tracking/usbmon_replay.h"
-#include "tracking/vive_imu.h"
+#include "tracking/hid/usbmon_capture.h"
+#include "tracking/hid/usbmon_replay.h"
+#include "tracking/hid/vive_imu.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mtp;

@@ -1,8 +1,8 @@
-// The Vive configuration blob (tracking/vive_imu.h). An input starting with 0x11 is a readout: cut
+// The Vive configuration blob (tracking/hid/vive_imu.h). An input starting with 0x11 is a readout: cut
 // into 64-byte feature reports {0x11, len, data[len]...} whose data is a zlib stream of JSON, inflated
 // and parsed; any other input is the JSON itself.
 #include "fuzz_support.h"
-#include "tracking/vive_imu.h"
+#include "tracking/hid/vive_imu.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mtp;

@@ -1,10 +1,10 @@
-// A stream of HID input reports through the Vive IMU parser (tracking/vive_imu.h). The input is a
+// A stream of HID input reports through the Vive IMU parser (tracking/hid/vive_imu.h). The input is a
 // sequence of records {u8 length, u16 arrival delta in µs (little-endian), length bytes of report};
 // scripts/fuzz_seeds.py cuts the real capture's reports into this form.
 #include <cstring>
 
 #include "fuzz_support.h"
-#include "tracking/vive_imu.h"
+#include "tracking/hid/vive_imu.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mtp;

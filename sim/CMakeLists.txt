@@ -1,15 +1,30 @@
-# mtpsim::sim: the experiment layer (config, the VWG frame loop, metrics, results) and the mtpsim CLI.
-# The only place where tracking and display meet.
-file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(mtpsim_sim STATIC ${sim_sources})
-add_library(mtpsim::sim ALIAS mtpsim_sim)
-target_link_libraries(mtpsim_sim
-  PUBLIC mtpsim::core mtpsim::tracking mtpsim::display mtpsim::metrics nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus)
-target_compile_definitions(mtpsim_sim PUBLIC MTPSIM_VERSION="${PROJECT_VERSION}")
-mtpsim_warnings(mtpsim_sim)
+# sim/: the top of the graph, one library per folder (sim/core and sim/metrics have their own files):
+#   mtpsim::pipeline  the stages wired together: the VWG loop's arrangements and the experiment run
+#   mtpsim::config    experiments from strict TOML (toml++ stays inside)
+#   mtpsim::app       results folders and the CLI's commands; the mtpsim executable is main.cpp
+# The only place where tracking, display and render meet.
+file(GLOB pipeline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
+add_library(mtpsim_pipeline STATIC ${pipeline_sources})
+add_library(mtpsim::pipeline ALIAS mtpsim_pipeline)
+target_link_libraries(mtpsim_pipeline
+  PUBLIC mtpsim::core mtpsim::tracking mtpsim::display mtpsim::metrics nlohmann_json::nlohmann_json)
+target_compile_definitions(mtpsim_pipeline PUBLIC MTPSIM_VERSION="${PROJECT_VERSION}")
+mtpsim_warnings(mtpsim_pipeline)
+
+file(GLOB config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp)
+add_library(mtpsim_config STATIC ${config_sources})
+add_library(mtpsim::config ALIAS mtpsim_config)
+target_link_libraries(mtpsim_config
+  PUBLIC mtpsim::pipeline mtpsim::traces mtpsim::imu mtpsim::hid PRIVATE tomlplusplus::tomlplusplus)
+mtpsim_warnings(mtpsim_config)
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-add_executable(mtpsim ${app_sources})
-target_link_libraries(mtpsim PRIVATE mtpsim::sim CLI11::CLI11)
+list(FILTER app_sources EXCLUDE REGEX "/main\\.cpp$")
+add_library(mtpsim_app STATIC ${app_sources})
+add_library(mtpsim::app ALIAS mtpsim_app)
+target_link_libraries(mtpsim_app PUBLIC mtpsim::config mtpsim::pipeline CLI11::CLI11)
+mtpsim_warnings(mtpsim_app)
+
+add_executable(mtpsim ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
+target_link_libraries(mtpsim PRIVATE mtpsim::app CLI11::CLI11)
 mtpsim_warnings(mtpsim)

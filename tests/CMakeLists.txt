@@ -1,4 +1,4 @@
-# Catch2 2.13 tests, registered one test case per ctest test. Tags per folder: [core] [sim] [display]
+# Catch2 2.13 tests, registered one test case per ctest test. Tags per folder: [core] [pipeline] [config] [app] [display]
 # [tracking] [metrics] [render] [cli]. Tests that need ../shared find it through MTPSIM_SHARED_DIR or next
 # to the source tree.
 include(Catch)
@@ -37,8 +37,10 @@ function(mtpsim_test_folder folder)
 endfunction()
 
 mtpsim_test_folder(core mtpsim::core)
-mtpsim_test_folder(tracking mtpsim::tracking)
+mtpsim_test_folder(tracking mtpsim::traces mtpsim::imu mtpsim::hid)
 mtpsim_test_folder(display mtpsim::display)
 mtpsim_test_folder(metrics mtpsim::metrics)
 mtpsim_test_folder(render mtpsim::render)
-mtpsim_test_folder(sim mtpsim::sim)
+mtpsim_test_folder(pipeline mtpsim::app)
+mtpsim_test_folder(config mtpsim::app)
+mtpsim_test_folder(app mtpsim::app)

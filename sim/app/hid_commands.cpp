@@ -3,7 +3,7 @@
 // list: every HID device a backend sees (or the devices a capture names, with --replay).
 // record: reads a device's input reports for --duration-s seconds (or until Ctrl-C, or the end of a
 // --replay capture) and writes them as a usbmon pcap (link type 220, replayable by --replay and readable
-// by Wireshark) or, for an HTC Vive HMD (28de:2000), as the canonical IMU trace (tracking/canonical_trace.h)
+// by Wireshark) or, for an HTC Vive HMD (28de:2000), as the canonical IMU trace (tracking/traces/canonical_trace.h)
 // of its de-duplicated, calibrated samples. A device lost mid-run keeps everything recorded so far, and
 // the command ends with exit code 1 and a message saying so.
 #include <atomic>
@@ -14,12 +14,12 @@
 #include <memory>
 
 #include "sim/app/commands.h"
-#include "sim/output_paths.h"
-#include "tracking/canonical_trace.h"
-#include "tracking/hid_transport.h"
-#include "tracking/usbmon_capture.h"
-#include "tracking/usbmon_replay.h"
-#include "tracking/vive_imu.h"
+#include "sim/app/output_paths.h"
+#include "tracking/traces/canonical_trace.h"
+#include "tracking/hid/hid_transport.h"
+#include "tracking/hid/usbmon_capture.h"
+#include "tracking/hid/usbmon_replay.h"
+#include "tracking/hid/vive_imu.h"
 
 namespace mtp::app {
 

@@ -1,6 +1,6 @@
 // run_command.cpp: `mtpsim run CONFIG [-o DIR] [--seed N]`.
 //
-// The results folder is checked (sim/output_paths.h) and its staging folder made before the simulation
+// The results folder is checked (sim/app/output_paths.h) and its staging folder made before the simulation
 // starts, so a run never works for minutes only to find it may not write, and never replaces a folder
 // mtpsim did not write.
 #include <chrono>
@@ -10,8 +10,10 @@
 #include <optional>
 
 #include "sim/app/commands.h"
-#include "sim/experiment.h"
-#include "sim/results_dir.h"
+#include "sim/pipeline/experiment.h"
+#include "sim/app/results.h"
+#include "sim/app/results_dir.h"
+#include "sim/config/experiment_config.h"
 
 namespace mtp::app {
 
@@ -77,19 +79,19 @@ void add_run_command(CLI::App& app, int& exit_code) {
         std::fprintf(stderr, "\rmtpsim: %s: %s %3.0f%%", spec.name.c_str(), stage, 100.0 * done);
         if (done >= 1.0) std::fprintf(stderr, "\n");
       };
-      const sim::ExperimentResult result = sim::run_experiment(spec);
-      if (result.frames.empty() && !opt->allow_empty) {
+      const sim::ExperimentResult result = sim::run_into(spec, out);
+      if (result.measured == 0 && !opt->allow_empty) {
         std::cerr << "mtpsim: error: " << spec.name << ": nothing was measured: " << sim::why_nothing_measured(spec, result)
                   << "; no results written (--allow-empty writes them, with null statistics)\n";
         exit_code = 1;
         return;
       }
       if (shown) std::fprintf(stderr, "mtpsim: %s: writing results\n", spec.name.c_str());
-      sim::write_results(spec, result, out);
+      sim::finish_results(spec, result, out);
       const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!opt->quiet) {
         std::cout << sim::result_table(spec, result);
-        std::cout << "  results: " << dir.string() << "/ (summary.json, frames.csv"
+        std::cout << "  results: " << dir.string() << "/ (summary.json" << (spec.frames_csv ? ", frames.csv" : "")
                   << (spec.rows_csv ? ", rows.csv" : "") << (spec.bands_csv ? ", bands.csv" : "") << ")\n"
                   << std::flush;
       }

@@ -2,7 +2,7 @@
 //
 // Models: a queue of callbacks, each due at a TimePoint, run in the total order (time, phase, sequence):
 // earlier time first; at equal times the lower phase first (phases name pipeline stages, see
-// sim/phases.h); at equal time and phase, in the order they were scheduled (FIFO). The order is a pure
+// sim/core/phases.h); at equal time and phase, in the order they were scheduled (FIFO). The order is a pure
 // function of the calls made, so a run is bit-for-bit reproducible. Events can be cancelled; a cancelled
 // event is skipped lazily when it reaches the head of the heap. There is no global simulator: every
 // component gets the queue it runs on by reference. Ignores: real time, threads (one queue is driven by

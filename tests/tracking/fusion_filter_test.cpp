@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "tracking/fusion_filter.h"
-#include "tracking/fusion_tracker.h"
-#include "tracking/imu_model.h"
+#include "tracking/imu/fusion_filter.h"
+#include "tracking/imu/fusion_tracker.h"
+#include "tracking/imu/imu_model.h"
 #include "tracking/synthetic_motion.h"
 #include "tracking_test_support.h"
 
@@ -52,16 +52,21 @@ TEST_CASE("IMU model into gyro-only fusion reproduces a turn exactly at 10 Hz to
   const ConstantTurn turn(speed, glm::normalize(Vec3(0.2, 1, 0.1)), t0);
   FusionConfig fc;
   fc.filter = FusionFilterKind::gyro_only;
-  FusionTracker tracker(turn, ideal(rate_hz), fc, 1, t0, t0 + Duration::s(5));
+  FusionTracker tracker(turn, ideal(rate_hz), fc, 1, t0);
+  CHECK_FALSE(tracker.newest(t0 - Duration::s(1)).has_value());  // nothing before the calibrated start
+  // The newest report is the last estimate that arrived, stamped with its sample time.
+  const TimePoint mid = t0 + Duration::from_seconds(2.5 + 0.3 / rate_hz);
+  const TimePoint last_tick = t0 + Duration::from_seconds(std::floor(2.5 * rate_hz + 0.3 + 1e-9) / rate_hz);
+  const auto at_mid = tracker.newest(mid);
+  REQUIRE(at_mid.has_value());
+  CHECK(at_mid->sensor_time == last_tick);
+  CHECK(angle_between(at_mid->pose.orientation, turn.pose_at(last_tick).pose.orientation) < 1e-8);
+  REQUIRE(at_mid->gyro_rad_s.has_value());
+  tracker.newest(t0 + Duration::s(5));
   INFO(rate_hz << " Hz, " << speed << " deg/s: max error " << tracker.max_yaw_error() << " rad");
   CHECK(tracker.max_tilt_error() < 1e-9);
   CHECK(tracker.max_yaw_error() < 1e-9);
-  // pose_at holds the last estimate that arrived.
-  const TimePoint mid = t0 + Duration::from_seconds(2.5 + 0.3 / rate_hz);
-  const TimePoint last_tick = t0 + Duration::from_seconds(std::floor(2.5 * rate_hz + 0.3 + 1e-9) / rate_hz);
-  CHECK(angle_between(tracker.pose_at(mid).pose.orientation, turn.pose_at(last_tick).pose.orientation) <
-        1e-8);
-  CHECK(tracker.pose_at(t0 - Duration::s(1)).quality == PoseQuality::extrapolated);
+  CHECK_THROWS_AS(tracker.newest(mid), std::logic_error);  // time only moves forward
 }
 
 TEST_CASE("Tilt correction pulls a 10 degree tilt error back and leaves yaw alone", "[tracking]") {
@@ -98,12 +103,12 @@ TEST_CASE("With gyro noise, tilt error stays bounded while yaw drifts as a rando
   const double T = 40.0;
   double yaw2 = 0, yaw2_quarter = 0, worst_tilt = 0;
   for (int r = 0; r < runs; ++r) {
-    FusionTracker tr(motion, c, fc, 100 + static_cast<std::uint64_t>(r), TimePoint::origin(),
-                     TimePoint::from_seconds(T));
-    yaw2 += tr.final_yaw_error() * tr.final_yaw_error();
+    FusionTracker tr(motion, c, fc, 100 + static_cast<std::uint64_t>(r), TimePoint::origin());
     const TimePoint quarter = TimePoint::from_seconds(T / 4);  // on a sample tick (500 Hz, no latency)
     const double yq =
-        yaw_error(tr.pose_at(quarter).pose.orientation, motion.pose_at(quarter).pose.orientation);
+        yaw_error(tr.newest(quarter)->pose.orientation, motion.pose_at(quarter).pose.orientation);
+    tr.newest(TimePoint::from_seconds(T));
+    yaw2 += tr.final_yaw_error() * tr.final_yaw_error();
     yaw2_quarter += yq * yq;
     worst_tilt = std::max(worst_tilt, tr.max_tilt_error());
   }
@@ -184,8 +189,11 @@ TEST_CASE("The fusion tracker survives dropped samples and jittered timestamps",
   const ConstantTurn turn(90.0);
   FusionConfig fc;
   fc.filter = FusionFilterKind::gyro_only;
-  const FusionTracker tr(turn, c, fc, 5, TimePoint::origin(), TimePoint::from_seconds(10));
-  CHECK(tr.estimates() == tr.imu_stats().generated - tr.imu_stats().dropped);
+  FusionTracker tr(turn, c, fc, 5, TimePoint::origin());
+  tr.newest(TimePoint::from_seconds(10));
+  // Reports: the calibrated start plus every delivered sample; the model has generated one more (the
+  // next, not yet arrived), so the counts match.
+  CHECK(tr.reports() == tr.imu_stats().generated - tr.imu_stats().dropped);
   CHECK(tr.fusion_stats().non_increasing_time > 0);
   WARN("drops " << tr.imu_stats().dropped << ", non-increasing timestamps "
                 << tr.fusion_stats().non_increasing_time << ", max yaw error "

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "tracking/imu_model.h"
+#include "tracking/imu/imu_model.h"
 #include "tracking/synthetic_motion.h"
 #include "tracking_test_support.h"
 

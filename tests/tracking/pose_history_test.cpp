@@ -8,9 +8,9 @@
 
 #include "sim/core/random.h"
 #include "test_support.h"
-#include "tracking/pose_history.h"
+#include "tracking/traces/pose_history.h"
 #include "tracking/synthetic_motion.h"
-#include "tracking/trace_nasrabadi.h"
+#include "tracking/traces/trace_nasrabadi.h"
 
 using namespace mtp;
 using namespace mtp::tracking;

@@ -6,8 +6,8 @@
 
 #include "sim/core/random.h"
 #include "test_support.h"
-#include "tracking/canonical_trace.h"
-#include "tracking/trace_error.h"
+#include "tracking/traces/canonical_trace.h"
+#include "tracking/traces/trace_error.h"
 #include "tracking_test_support.h"
 
 using namespace mtp;

@@ -8,9 +8,9 @@
 #include <glm/matrix.hpp>
 
 #include "test_support.h"
-#include "tracking/pose_history.h"
-#include "tracking/trace_error.h"
-#include "tracking/trace_euroc.h"
+#include "tracking/traces/pose_history.h"
+#include "tracking/traces/trace_error.h"
+#include "tracking/traces/trace_euroc.h"
 #include "tracking_test_support.h"
 
 using namespace mtp;

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "test_support.h"
-#include "tracking/trace_error.h"
-#include "tracking/trace_generic.h"
-#include "tracking/trace_nasrabadi.h"
+#include "tracking/traces/trace_error.h"
+#include "tracking/traces/trace_generic.h"
+#include "tracking/traces/trace_nasrabadi.h"
 #include "tracking_test_support.h"
 
 using namespace mtp;

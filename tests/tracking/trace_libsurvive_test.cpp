@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "test_support.h"
-#include "tracking/trace_error.h"
-#include "tracking/trace_libsurvive.h"
+#include "tracking/traces/trace_error.h"
+#include "tracking/traces/trace_libsurvive.h"
 #include "tracking_test_support.h"
 
 using namespace mtp;

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "test_support.h"
-#include "tracking/trace_error.h"
-#include "tracking/trace_nasrabadi.h"
+#include "tracking/traces/trace_error.h"
+#include "tracking/traces/trace_nasrabadi.h"
 #include "tracking_test_support.h"
 
 using namespace mtp;

@@ -11,8 +11,8 @@
 #include <fstream>
 
 #include "test_support.h"
-#include "tracking/text_input.h"
-#include "tracking/trace_error.h"
+#include "tracking/traces/text_input.h"
+#include "tracking/traces/trace_error.h"
 
 using namespace mtp::tracking;
 using Catch::Matchers::Contains;

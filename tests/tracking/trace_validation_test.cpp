@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "tracking/pose_history.h"
-#include "tracking/trace_error.h"
-#include "tracking/trace_validation.h"
+#include "tracking/traces/pose_history.h"
+#include "tracking/traces/trace_error.h"
+#include "tracking/traces/trace_validation.h"
 
 using namespace mtp;
 using namespace mtp::tracking;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "test_support.h"
-#include "tracking/imu_model.h"
+#include "tracking/imu/imu_model.h"
 #include "tracking/motion_source.h"
 
 namespace mtp::tracking::test_support {

@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "test_support.h"
-#include "tracking/usbmon_replay.h"
-#include "tracking/vive_imu.h"
+#include "tracking/hid/usbmon_replay.h"
+#include "tracking/hid/vive_imu.h"
 
 using namespace mtp;
 using namespace mtp::tracking;

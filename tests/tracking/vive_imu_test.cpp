@@ -9,8 +9,8 @@
 #include <memory>
 
 #include "test_support.h"
-#include "tracking/usbmon_replay.h"
-#include "tracking/vive_imu.h"
+#include "tracking/hid/usbmon_replay.h"
+#include "tracking/hid/vive_imu.h"
 #include "tracking_test_support.h"
 
 using namespace mtp;

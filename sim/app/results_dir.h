@@ -1,0 +1,49 @@
+// results_dir.h: a results folder that appears whole or not at all, and never at the cost of a user's files.
+//
+// Models: the constructor checks, before any work, that the final path may receive results
+// (sim/app/output_paths.h: absent, or an mtpsim results folder holding nothing else; no input inside it),
+// removes the staging folders that killed runs left beside it, and creates this run's hidden staging
+// folder (".NAME.partial-PID", marked by a ".mtpsim-staging" file) — which proves the location writable
+// before the simulation starts. Files are written into the staging folder; commit() checks the final
+// path again, moves earlier mtpsim results aside (".NAME.old-PID"), renames the staging folder into
+// place in one rename(2), and then deletes only the files the earlier results listed. A crash, an
+// exception or a bad config before commit() leaves nothing at the final path; the destructor removes
+// the staging folder. Ignores: fsync durability across power loss.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mtp::sim {
+
+class ResultsDir {
+ public:
+  // Throws OutputError (sim/app/output_paths.h) when `final_dir` may not receive results or is not
+  // writable; `inputs` are the run's input files (config, traces), which may not lie inside it.
+  explicit ResultsDir(std::filesystem::path final_dir, const std::vector<std::filesystem::path>& inputs = {});
+  ~ResultsDir();
+  ResultsDir(const ResultsDir&) = delete;
+  ResultsDir& operator=(const ResultsDir&) = delete;
+
+  // The path to write `name` (a plain file name) to, inside the staging folder; recorded as written.
+  std::filesystem::path staged(const std::string& name);
+  // Writes `content` to staged(name); throws std::runtime_error naming the final file on failure.
+  void write(const std::string& name, const std::string& content);
+  // The names written so far, in order (summary.json lists them as the folder's marker).
+  const std::vector<std::string>& written() const { return written_; }
+  void commit();
+  // The final folder, as the user named it.
+  const std::filesystem::path& final_dir() const { return shown_; }
+
+ private:
+  std::filesystem::path shown_, final_, staging_;
+  std::vector<std::filesystem::path> inputs_;
+  std::vector<std::string> written_;
+  bool committed_ = false;
+};
+
+// The staging folder name of a run with process id `pid` for the final folder name `name`.
+std::string staging_name(const std::string& name, long pid);
+
+}  // namespace mtp::sim

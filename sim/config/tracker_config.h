@@ -1,0 +1,75 @@
+// tracker_config.h: the experiment's optional [tracker] table: how the application sees head motion.
+//
+// kind = "ideal" (the default) samples the ground truth at rate_hz with no noise (tracking/ideal_tracker.h):
+// the application sees the newest sample, so its pose is up to a sample period old; "trace" replays a
+// recorded trace's own samples at their own times (tracking/traces/trace_tracker.h; [motion] kind =
+// "trace"); "imu_fusion" puts a simulated IMU and a fusion filter in between (tracking/imu/
+// fusion_tracker.h), so that the pose the app renders with carries the IMU's noise, drift, quantization
+// and transport latency.
+//
+// Keys (name, type, default, meaning; units in the names):
+//   [tracker]
+//   kind                        string  "ideal"          ideal | imu_fusion | trace
+//   rate_hz                     number  1000             kind = "ideal": samples per second, (0, 1e6]
+//   latency_ms                  number  0                kind = "ideal" or "trace": sample to arrival, ms
+//   [tracker.imu]               (only with kind = "imu_fusion")
+//   rate_hz                     number  1000             sample rate, [1, 100000]
+//   gyro_noise_deg_s_rt_hz      number  0.007            gyro white noise density, deg/s/√Hz
+//   accel_noise_m_s2_rt_hz      number  0.0016           accel white noise density, m/s²/√Hz
+//   gyro_bias_deg_s             number  0                σ of each gyro axis's initial bias, deg/s
+//   accel_bias_m_s2             number  0                σ of each accel axis's initial bias, m/s²
+//   gyro_bias_walk_deg_s_rt_s   number  0                gyro bias random walk, deg/s/√s
+//   accel_bias_walk_m_s2_rt_s   number  0                accel bias random walk, m/s²/√s
+//   quantize                    bool    true             round to int16 counts and saturate
+//   gyro_full_scale_deg_s       number  2000             gyro range ±, deg/s (32768 counts)
+//   accel_full_scale_g          number  16               accel range ±, g
+//   jitter_ms                   number  0                σ of the sample timestamps' error, ms
+//   drop_probability            number  0                chance a sample never arrives, [0, 1)
+//   latency_ms                  number  1                sample to host arrival (USB polling), ms
+//   [tracker.fusion]            (only with kind = "imu_fusion")
+//   filter                      string  "complementary"  complementary | mahony | madgwick | gyro_only
+//   gain                        number  0.5 (madgwick 0.05)  tilt correction: 1/s (complementary rate,
+//                                                        Mahony kp), rad/s (Madgwick beta)
+//   integral_gain               number  0                Mahony ki, 1/s² (mahony only)
+//   accel_gate_g                number  0.1              skip correction when | |a| − 1 g | ≥ this, g
+//
+// The IMU's random streams derive from the experiment seed ("tracker/imu/..."); the filter starts aligned
+// with the truth at the start of the run.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "sim/config/config.h"
+#include <functional>
+
+#include <nlohmann/json.hpp>
+
+#include "tracking/ideal_tracker.h"
+#include "tracking/imu/fusion_filter.h"
+#include "tracking/tracker.h"
+#include "tracking/imu/imu_model.h"
+#include "tracking/motion_source.h"
+
+namespace mtp::sim {
+
+enum class TrackerKind { ideal, imu_fusion, trace };
+
+struct TrackerSettings {
+  TrackerKind kind = TrackerKind::ideal;
+  tracking::IdealTrackerConfig ideal;
+  Duration trace_latency = Duration::zero();
+  tracking::ImuModelConfig imu;
+  tracking::FusionConfig fusion;
+};
+
+TrackerSettings read_tracker_settings(const config::Table& root);
+
+using TrackerFactory = std::function<std::unique_ptr<tracking::Tracker>(const tracking::MotionSource& truth)>;
+// The tracker of each run, over `truth` (loaded). Config problems that need the truth (kind = "trace"
+// without a trace; an IMU config the model refuses) surface as ConfigError at their key.
+TrackerFactory make_tracker_factory(const TrackerSettings& settings, const config::Table& root,
+                                    const tracking::MotionSource& truth, std::uint64_t seed);
+nlohmann::json describe_tracker(const TrackerSettings& settings);
+
+}  // namespace mtp::sim

@@ -1,0 +1,39 @@
+#include "sim/metrics/mtp_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mtp::metrics {
+
+ErrorModel::ErrorModel(std::vector<EyeGeometry> eyes, double depth_m) : eyes_(std::move(eyes)), depth_(depth_m) {
+  if (eyes_.empty()) throw std::invalid_argument("error model: no eye");
+  if (!(depth_m > 0)) throw std::invalid_argument("error model: depth must be > 0");
+  ppd_ = eyes_.front().projection.centre_pixels_per_degree_x();
+}
+
+double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel) const {
+  const EyeGeometry& e = eyes_[eye];
+  const Vec3 dir_view = e.projection.direction(pixel);  // unit, z < 0
+  Vec3 seen_view;                                       // the point in the true eye's view space
+  if (std::isinf(depth_)) {
+    seen_view = glm::conjugate(truth.orientation) * (shown.orientation * dir_view);
+  } else {
+    const Vec3 eye_shown = shown.position + shown.orientation * e.offset;
+    const Vec3 eye_true = truth.position + truth.orientation * e.offset;
+    const Vec3 point = eye_shown + shown.orientation * (dir_view * (depth_ / -dir_view.z));
+    seen_view = glm::conjugate(truth.orientation) * (point - eye_true);
+  }
+  if (const auto px = e.projection.to_pixel(seen_view)) {
+    const double d = glm::length(*px - pixel);
+    if (std::isfinite(d)) return d;
+  }
+  const double c = glm::dot(glm::normalize(seen_view), dir_view);
+  return rad_to_deg(std::acos(std::clamp(c, -1.0, 1.0))) * ppd_;
+}
+
+double ErrorModel::angle_px(const Pose& shown, const Pose& truth) const {
+  return rad_to_deg(angle_between(shown.orientation, truth.orientation)) * ppd_;
+}
+
+}  // namespace mtp::metrics

@@ -1,0 +1,53 @@
+// mtp_error.h: the motion-to-photon error of a displayed pixel, in pixels, through each eye's projection.
+//
+// Models: a pixel at (x, y) of one eye shows the scene point that the renderer (or a warp) put there for
+// the pose it used: the point at `depth` (along the eye's view axis; infinite by default) on the ray
+// through that pixel from the eye's centre, the eye sitting at `offset` from the head's centre of rotation
+// (half the IPD sideways, a neck model forward and up) and looking where the head does. The error is the
+// distance in pixels between that pixel and where the same point projects with the true pose at the
+// pixel's photon time, through the eye's asymmetric projection (sim/core/projection.h, OpenXR's XrFovf).
+// So a yaw turn shifts every pixel by about ppd·angle (more towards the edge of a wide field of view, as
+// tangents grow), roll error grows away from the principal point and vanishes there, and at finite depth
+// a translation of the eyes (a head turning about the neck) counts too. A point that falls behind the
+// true eye (an error beyond 90°) is reported as its angle times the centre pixels per degree.
+// `angle_px` keeps the small-angle value, the angle between the two orientations times the centre pixels
+// per degree (the model notes' d·ω·ℓ for a constant turn), for comparison. Ignores: lens distortion
+// (a later issue adds it to the same projection), eye rotation in the head, vergence.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "sim/core/pose.h"
+#include "sim/core/projection.h"
+
+namespace mtp::metrics {
+
+struct EyeGeometry {
+  Projection projection;
+  Vec3 offset{0, 0, 0};  // the eye's centre in the head frame (m; +X right, +Y up, -Z forward)
+};
+
+class ErrorModel {
+ public:
+  // depth_m: distance of the scene points along the view axis, > 0 (infinity: directions only).
+  ErrorModel(std::vector<EyeGeometry> eyes, double depth_m = std::numeric_limits<double>::infinity());
+  const std::vector<EyeGeometry>& eyes() const { return eyes_; }
+  double depth_m() const { return depth_; }
+  // The error in pixels at pixel coordinates `pixel` (y up, sim/core/projection.h) of eye `eye`, shown for
+  // pose `shown` and seen at pose `truth`.
+  double error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel) const;
+  // The small-angle value: angle between the orientations (deg) times the centre pixels per degree of
+  // eye 0.
+  double angle_px(const Pose& shown, const Pose& truth) const;
+  double centre_pixels_per_degree() const { return ppd_; }
+
+ private:
+  std::vector<EyeGeometry> eyes_;
+  double depth_;
+  double ppd_ = 0;
+};
+
+}  // namespace mtp::metrics

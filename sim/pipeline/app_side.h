@@ -1,0 +1,104 @@
+// app_side.h: what the three arrangements share (internal to sim/pipeline): the application's pose read
+// through tracker and predictor, and the streaming of finished refreshes to the sink.
+//
+// Models: PoseReader, the application asking "the pose for target t" at time now: the tracker hands the
+// predictor what arrived by now (every report, or the newest where the predictor needs no more), then
+// the predictor answers for t. Emitter: the frames in flight (a window trimmed as refreshes complete),
+// and for each finished refresh its repeat flag, the presentation counts, the pacer's prediction error,
+// then the sink. Ignores: nothing beyond the arrangements' own documentation (vwg_loop.h).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+
+#include "display/panel.h"
+#include "display/presentation_stats.h"
+#include "display/frame_pacer.h"
+#include "sim/core/event_queue.h"
+#include "sim/core/phases.h"
+#include "sim/pipeline/vwg_loop.h"
+
+namespace mtp::sim::detail {
+
+class PoseReader {
+ public:
+  explicit PoseReader(Stages& stages) : stages_(stages) {}
+  // The pose at `target`, asked at `now` (times asked never decrease).
+  ShownPose read(TimePoint now, TimePoint target);
+
+ private:
+  Stages& stages_;
+  std::optional<std::uint64_t> last_seq_;
+};
+
+class Emitter {
+ public:
+  Emitter(const display::Panel& panel, const LoopConfig& config, RefreshSink& sink, PresentationReport& report);
+  FrameRecord& add_frame(FrameRecord f);  // ids 0, 1, 2, ... in order
+  const FrameRecord& frame(std::int64_t id) const;
+  std::int64_t frames() const { return next_id_; }
+  // A finished refresh (vblank before the end), in order.
+  void emit(RefreshRecord r);
+  void finish();  // the presentation counts and pacer statistics into the report
+
+ private:
+  const display::Panel& panel_;
+  const LoopConfig& cfg_;
+  RefreshSink& sink_;
+  PresentationReport& report_;
+  std::deque<FrameRecord> window_;
+  std::int64_t base_ = 0, next_id_ = 0;
+  display::PresentationCounter counter_;
+  std::int64_t previous_last_ = -2;  // the frame the previous refresh ended with (-2: none yet)
+  std::int64_t mid_seen_ = -1;        // newest frame whose middle line was shown
+  double prediction_sum_ = 0;
+};
+
+// The application side of the direct and compositor arrangements: pacing, the pose read, the render.
+struct App {
+  const display::Panel& panel;
+  const LoopConfig& cfg;
+  Stages& stages;
+  EventQueue& q;
+  Emitter& out;
+  PoseReader reader;
+  display::FramePacer pacer;
+  std::optional<display::FrameTiming> timing;  // the pacer's answer for the frame about to start
+
+  App(const display::Panel& p, const LoopConfig& c, Stages& s, EventQueue& queue, Emitter& o,
+      display::PacerConfig pc)
+      : panel(p), cfg(c), stages(s), q(queue), out(o), reader(s), pacer(p, pc) {}
+
+  // Asks the pacer (if any) when to start the next frame; returns false when the frame would start too
+  // late (at or after the end) or later (then `begin` is scheduled), true to begin now.
+  template <class Begin>
+  bool pace(Begin begin) {
+    if (q.now() >= cfg.end) return false;
+    if (cfg.pacer.enabled && !timing) {
+      timing = pacer.wait_frame(q.now());
+      if (timing->wake > q.now()) {
+        if (timing->wake < cfg.end) q.schedule(timing->wake, phase::app, begin);
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Starts a frame now: the pose for its display time, and its render time from the render cost.
+  const FrameRecord& start_frame();
+};
+
+// Runs q to config.end, in a hundred steps of simulated time when progress is wanted (the events and
+// their order are the same either way).
+void run_queue(EventQueue& q, const LoopConfig& config);
+
+// The arrangements.
+void run_direct(const display::Panel& panel, const LoopConfig& config, Stages& stages, Emitter& out,
+                LoopSummary& summary);
+void run_compositor(const display::Panel& panel, const LoopConfig& config, Stages& stages, Emitter& out,
+                    LoopSummary& summary);
+void run_beam_racing(const display::Panel& panel, const LoopConfig& config, Stages& stages, Emitter& out,
+                     LoopSummary& summary);
+
+}  // namespace mtp::sim::detail

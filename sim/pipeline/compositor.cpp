@@ -1,0 +1,129 @@
+// The compositor arrangement: app -> (newest finished frame) -> warp -> presenter -> panel (vwg_loop.h).
+#include <deque>
+#include <optional>
+
+#include "display/compositor_timing.h"
+#include "display/presenter.h"
+#include "sim/pipeline/app_side.h"
+
+namespace mtp::sim::detail {
+
+namespace {
+
+struct Composited {
+  struct WarpRecord {
+    std::int64_t app_frame;
+    ShownPose pose;
+  };
+  const display::Panel& panel;
+  const LoopConfig& cfg;
+  Stages& stages;
+  Emitter& out;
+  PresentationReport& report;
+  EventQueue q;
+  display::Presenter pres;
+  App app;
+  std::int64_t newest_done = -1;
+  std::deque<WarpRecord> warps;  // the warps that may still be shown, from warp id warps_base
+  std::int64_t warps_base = 0, warps_made = 0;
+
+  Composited(const display::Panel& p, const LoopConfig& c, Stages& s, Emitter& o, PresentationReport& r)
+      : panel(p), cfg(c), stages(s), out(o), report(r), q(p.vblank_start(0)),
+        pres(p, {c.present_mode, c.image_count}), app(p, c, s, q, o, [&] {
+          display::PacerConfig pc = c.pacer;
+          pc.deadline_before_vblank = c.compositor.margin;
+          pc.compositor = true;
+          return pc;
+        }()) {}
+
+  void next_frame() {
+    if (app.pace([this] { begin(); })) begin();
+  }
+  void begin() {
+    if (q.now() >= cfg.end) return;
+    const FrameRecord& f = app.start_frame();
+    q.schedule(f.render_done, phase::app, [this, id = f.frame_id, render = f.render_done - f.start] {
+      newest_done = id;
+      app.pacer.report_render(render);
+      next_frame();
+    });
+  }
+  void warp(std::int64_t n) {
+    const TimePoint next = display::warp_start(panel, cfg.compositor, n + 1);
+    if (next < cfg.end) q.schedule(next, phase::compositor, [this, n] { warp(n + 1); });
+    if (newest_done < 0) return;
+    const FrameRecord& f = out.frame(newest_done);
+    ShownPose rendered;
+    rendered.first = rendered.last = f.render_pose;
+    rendered.use = f.use;
+    const TimePoint now = q.now();
+    ShownPose shown = stages.warp.warp(
+        rendered, [this, now](TimePoint target) { return app.reader.read(now, target); }, panel, n);
+    const TimePoint done = now + cfg.compositor.warp_time;
+    if (stages.warp.kind() != WarpKind::none) shown.use.done = done;
+    const std::int64_t id = warps_made++;
+    warps.push_back({newest_done, shown});
+    q.schedule(done, phase::compositor, [this, id, n] {
+      const std::optional<int> image = pres.acquire(q.now());
+      if (!image) {  // every compositor image is queued or on screen: this warp is lost
+        ++report.lost_warps;
+        return;
+      }
+      pres.present(q.now(), *image, id);
+      app.pacer.report_compositor(cfg.compositor.warp_time);
+      ++report.warps;
+      if (q.now() >= panel.vblank_start(n)) ++report.late_warps;
+      drain(false);
+    });
+  }
+  void drain(bool all) {
+    for (display::ScreenRefresh& r : pres.take_final_refreshes(all)) {
+      const TimePoint vblank = panel.vblank_start(r.refresh);
+      if (vblank >= cfg.end) continue;
+      RefreshRecord rr;
+      rr.refresh = r.refresh;
+      rr.vblank = vblank;
+      rr.tear_lines = std::move(r.tear_lines);
+      std::int64_t oldest_warp = -1;
+      for (const display::ScreenBand& b : r.bands) {
+        ShownBand s;
+        s.line_begin = b.line_begin;
+        s.line_end = b.line_end;
+        if (b.frame_id >= 0) {
+          const WarpRecord& w = warps[static_cast<std::size_t>(b.frame_id - warps_base)];
+          if (oldest_warp < 0) oldest_warp = b.frame_id;
+          s.frame_id = w.app_frame;
+          s.shown = w.pose;
+          s.pose = w.pose.first;
+          s.pose_time = w.pose.use.read;
+          s.warped = stages.warp.kind() != WarpKind::none;
+        }
+        rr.bands.push_back(std::move(s));
+      }
+      out.emit(std::move(rr));
+      while (oldest_warp >= 0 && warps_base < oldest_warp && !warps.empty()) {
+        warps.pop_front();
+        ++warps_base;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+void run_compositor(const display::Panel& panel, const LoopConfig& config, Stages& stages, Emitter& out,
+                    LoopSummary& summary) {
+  Composited c(panel, config, stages, out, summary.presentation);
+  c.q.schedule(panel.vblank_start(0), phase::app, [&c] { c.next_frame(); });
+  const std::int64_t n = panel.refresh_at_or_after(panel.vblank_start(0) + config.compositor.margin);
+  const TimePoint first = display::warp_start(panel, config.compositor, n);
+  if (first < config.end) c.q.schedule(first, phase::compositor, [&c, n] { c.warp(n); });
+  run_queue(c.q, config);
+  c.pres.advance_to(config.end);
+  c.drain(true);
+  summary.events = c.q.executed();
+  summary.presentation.arrangement = "compositor";
+  summary.presentation.present_mode = display::to_string(config.present_mode);
+}
+
+}  // namespace mtp::sim::detail

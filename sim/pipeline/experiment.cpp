@@ -1,0 +1,410 @@
+#include "sim/pipeline/experiment.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <sstream>
+
+#include <charconv>
+#include <map>
+
+#include "sim/metrics/streaming_stats.h"
+
+namespace mtp::sim {
+
+namespace {
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+}  // namespace
+
+
+namespace {
+
+// The points measured on one line: (eye, pixel coordinates with y up).
+struct LinePoints {
+  int line = 0;
+  std::vector<std::pair<std::size_t, glm::dvec2>> points;
+};
+
+LinePoints points_of(const display::Panel& panel, const MetricSpec& m, int line) {
+  LinePoints lp;
+  lp.line = line;
+  const metrics::ErrorModel& model = *m.model;
+  const int physical = panel.physical_index(line);
+  const display::Eye eye = panel.eye_of_line(line);
+  const bool columns_scanned = panel.config().order == display::ScanoutOrder::left_to_right;
+  std::vector<std::size_t> eyes;
+  if (eye == display::Eye::right && model.eyes().size() > 1) eyes = {1};
+  else if (eye == display::Eye::both && m.both_eyes && model.eyes().size() > 1) eyes = {0, 1};
+  else eyes = {0};
+  for (std::size_t e : eyes) {
+    const Projection& proj = model.eyes()[e].projection;
+    for (int c = 0; c < m.columns; ++c) {
+      const double along = (2.0 * c + 1.0) / (2.0 * m.columns);
+      glm::dvec2 px;
+      if (columns_scanned) {
+        const int x = physical % proj.width();
+        px = {x + 0.5, along * proj.height()};
+      } else {
+        px = {along * proj.width(), proj.height() - physical - 0.5};  // row 0 is the top, y counts up
+      }
+      lp.points.emplace_back(e, px);
+    }
+  }
+  return lp;
+}
+
+class Measurer final : public RefreshSink {
+ public:
+  Measurer(const ExperimentSpec& spec, const display::Panel& panel, ExperimentOutput& out, ExperimentResult& r)
+      : spec_(spec), panel_(panel), truth_(*spec.motion.truth), out_(out), r_(r),
+        measure_from_(TimePoint::origin() + spec.warmup), ref_(points_of(panel, spec.metric, panel.lines() / 2)) {
+    const int n_lines = panel.lines();
+    const int want = spec.metric.lines;
+    if (want == 0 || want >= n_lines) {
+      for (int l = 0; l < n_lines; ++l) lines_.push_back(points_of(panel, spec.metric, l));
+    } else {
+      for (int i = 0; i < want; ++i)
+        lines_.push_back(points_of(
+            panel, spec.metric, static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{want}))));
+    }
+    line_err_.resize(lines_.size());
+    line_lat_.resize(lines_.size());
+  }
+
+  void refresh(const RefreshRecord& rr) override {
+    if (rr.vblank < measure_from_) return;
+    if (spec_.bands_csv)
+      for (const ShownBand& b : rr.bands)
+        out_.band({rr.refresh, b.line_begin, b.line_end, b.frame_id, b.pose_time, b.warped, b.stale});
+    const ShownBand& ref = band_of(rr, ref_.line);
+    if (ref.frame_id < 0 || !ref.shown.use.tracked) return;
+    const metrics::ErrorModel& model = *spec_.metric.model;
+    const int lines = panel_.lines();
+    DisplayedFrame d;
+    d.refresh = rr.refresh;
+    d.frame_id = ref.frame_id;
+    d.repeat = rr.repeat;
+    d.vblank = rr.vblank;
+    d.pose_time = ref.pose_time;
+    d.photon_time = panel_.photon_time(rr.refresh, ref_.line);
+    d.bands = static_cast<int>(rr.bands.size());
+    d.tear_lines = static_cast<int>(rr.tear_lines.size());
+    d.warped = ref.warped;
+    d.stale = ref.stale;
+    if (const auto it = predicted_.find(ref.frame_id); it != predicted_.end()) d.predicted_display = it->second;
+    const PoseUse& u = ref.shown.use;
+    d.sensor_time = u.sensor;
+    d.latency_ms = (d.photon_time - u.sensor).millis();
+    const TimePoint written = panel_.line_write_time(rr.refresh, ref_.line);
+    const TimePoint app_end = std::max(u.done, u.read);
+    d.tracking_ms = (u.arrival - u.sensor).millis();
+    d.staleness_ms = (u.read - u.arrival).millis();
+    d.app_ms = (app_end - u.read).millis();
+    d.wait_ms = (written - app_end).millis();
+    d.display_ms = (d.photon_time - written).millis();
+    d.horizon_ms = u.horizon.millis();
+    const Pose true_pose = truth_.pose_at(d.photon_time).pose;
+    const Pose shown = ref.shown.at(ref_.line, lines);
+    d.error_deg = rad_to_deg(angle_between(shown.orientation, true_pose.orientation));
+    d.error_angle_px = model.angle_px(shown, true_pose);
+    for (const auto& [e, px] : ref_.points) d.error_px = std::max(d.error_px, model.error_px(shown, true_pose, e, px));
+    all_err_.add(d.error_px);
+    all_angle_.add(d.error_angle_px);
+    all_lat_.add(d.latency_ms);
+    tracking_.add(d.tracking_ms);
+    staleness_.add(d.staleness_ms);
+    app_.add(d.app_ms);
+    wait_.add(d.wait_ms);
+    display_.add(d.display_ms);
+    horizon_.add(d.horizon_ms);
+    ++r_.measured;
+    out_.frame(d);
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      const ShownBand& b = band_of(rr, lines_[i].line);
+      if (b.frame_id < 0 || !b.shown.use.tracked) continue;
+      const TimePoint photon = panel_.photon_time(rr.refresh, lines_[i].line);
+      const Pose truth = truth_.pose_at(photon).pose;
+      const Pose p = b.shown.at(lines_[i].line, lines);
+      for (const auto& [e, px] : lines_[i].points) line_err_[i].add(model.error_px(p, truth, e, px));
+      line_lat_[i].add((photon - b.shown.use.sensor).millis());
+    }
+  }
+  void frame(const FrameRecord& f) override {
+    // The pacer's prediction per frame, for frames.csv (a bounded map: frames in flight).
+    if (f.target_refresh >= 0 && !spec_.loop.beam_racing) {
+      predicted_[f.frame_id] = f.predicted_display;
+      while (predicted_.size() > 64) predicted_.erase(predicted_.begin());
+    }
+  }
+
+  void finish() {
+    r_.error_px = all_err_.summary();
+    r_.error_angle_px = all_angle_.summary();
+    r_.latency_ms = all_lat_.summary();
+    r_.tracking_ms = tracking_.summary();
+    r_.staleness_ms = staleness_.summary();
+    r_.app_ms = app_.summary();
+    r_.wait_ms = wait_.summary();
+    r_.display_ms = display_.summary();
+    r_.horizon_ms = horizon_.summary();
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      const int l = lines_[i].line;
+      r_.lines.push_back({l, panel_.physical_index(l), display::to_string(panel_.eye_of_line(l)),
+                          line_err_[i].summary(), line_lat_[i].summary()});
+    }
+  }
+
+ private:
+  // The band showing a line: bands are in line order, so a binary search (a refresh torn at every line
+  // has as many bands as lines).
+  static const ShownBand& band_of(const RefreshRecord& rr, int line) {
+    const auto it = std::upper_bound(rr.bands.begin(), rr.bands.end(), line,
+                                     [](int l, const ShownBand& b) { return l < b.line_end; });
+    return it != rr.bands.end() ? *it : rr.bands.back();
+  }
+
+  const ExperimentSpec& spec_;
+  const display::Panel& panel_;
+  const tracking::MotionSource& truth_;
+  ExperimentOutput& out_;
+  ExperimentResult& r_;
+  TimePoint measure_from_;
+  LinePoints ref_;
+  std::vector<LinePoints> lines_;
+  std::vector<StreamingStats> line_err_, line_lat_;
+  StreamingStats all_err_, all_angle_, all_lat_, tracking_, staleness_, app_, wait_, display_, horizon_;
+  std::map<std::int64_t, TimePoint> predicted_;
+};
+
+// Keeps what it is given.
+class Keeper final : public ExperimentOutput {
+ public:
+  explicit Keeper(ExperimentResult& r) : r_(r) {}
+  void frame(const DisplayedFrame& d) override { r_.frames.push_back(d); }
+  void band(const BandRow& b) override { r_.bands.push_back(b); }
+
+ private:
+  ExperimentResult& r_;
+};
+
+}  // namespace
+
+ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& out) {
+  const display::Panel panel(spec.panel);
+  const tracking::MotionSource& truth = *spec.motion.truth;
+  const std::unique_ptr<tracking::Tracker> tracker = spec.stages.tracker(truth);
+  const std::unique_ptr<tracking::Predictor> predictor = spec.stages.predictor();
+  const std::unique_ptr<RenderCost> cost = spec.stages.render_cost(spec.seed);
+  const std::unique_ptr<Warp> warp = make_warp(spec.stages.warp);
+  LoopConfig loop_config = spec.loop;
+  if (spec.progress) loop_config.progress = [&spec](double done) { spec.progress("simulating", done); };
+  ExperimentResult r;
+  r.reference_line = panel.lines() / 2;
+  Measurer m(spec, panel, out, r);
+  const LoopSummary loop = run_pipeline(panel, loop_config, Stages{*tracker, *predictor, *cost, *warp}, m);
+  m.finish();
+  r.events = loop.events;
+  r.presentation = loop.presentation;
+  r.tracker_reports = tracker->reports();
+  return r;
+}
+
+ExperimentResult run_experiment(const ExperimentSpec& spec) {
+  ExperimentResult r;
+  Keeper keep(r);
+  ExperimentResult run = run_experiment(spec, keep);
+  run.frames = std::move(r.frames);
+  run.bands = std::move(r.bands);
+  return run;
+}
+
+nlohmann::json to_json(const PresentationReport& r) {
+  const display::PresentationStats& s = r.stats;
+  nlohmann::json j = {{"arrangement", r.arrangement},
+                      {"present_mode", r.present_mode},
+                      {"refreshes", s.refreshes},
+                      {"refreshes_with_frame", s.refreshes_with_frame},
+                      {"repeated_refreshes", s.repeated_refreshes},
+                      {"torn_refreshes", s.torn_refreshes},
+                      {"tear_lines", s.tear_lines},
+                      {"frames_presented", s.frames_presented},
+                      {"frames_shown", s.frames_shown},
+                      {"frames_dropped", s.frames_dropped},
+                      {"frames_pending", s.frames_pending},
+                      {"judder",
+                       {{"display_periods_mean", s.display_periods_mean},
+                        {"display_periods_stddev", s.display_periods_stddev},
+                        {"display_periods_max", s.display_periods_max},
+                        {"cadence_changes", s.cadence_changes}}}};
+  if (r.arrangement == "compositor")
+    j["compositor"] = {{"warps", r.warps}, {"late_warps", r.late_warps}, {"lost_warps", r.lost_warps}};
+  if (r.arrangement == "beam_racing")
+    j["beam_racing"] = {{"slices", r.slices},
+                        {"late_slices", r.late_slices},
+                        {"dropped_slices", r.dropped_slices},
+                        {"stale_lines", r.stale_lines}};
+  if (r.paced_frames_shown > 0)
+    j["pacer"] = {{"frames_shown", r.paced_frames_shown},
+                  {"prediction_error_ms_mean", r.prediction_error_ms_mean},
+                  {"prediction_error_ms_max_abs", r.prediction_error_ms_max_abs}};
+  return j;
+}
+
+nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& r) {
+  nlohmann::json j;
+  j["program"] = "mtpsim";
+  j["version"] = MTPSIM_VERSION;
+  j["schema_version"] = kSummarySchemaVersion;
+  j["experiment"] = spec.name;
+  j["seed"] = spec.seed;
+  j["config"] = spec.config_as_read;
+  j["motion"] = spec.motion.report;
+  j["stages"] = spec.stages.report;
+  j["stages"]["tracker"]["reports"] = r.tracker_reports;
+  j["measured_refreshes"] = r.measured;
+  if (r.measured == 0) j["no_statistics"] = why_nothing_measured(spec, r);
+  j["presentation"] = to_json(r.presentation);
+  j["reference_line"] = r.reference_line;
+  j["error_px"] = to_json(r.error_px);
+  j["error_angle_px"] = to_json(r.error_angle_px);
+  j["latency_ms"] = to_json(r.latency_ms);
+  j["latency_spans_ms"] = {{"tracking", to_json(r.tracking_ms)}, {"staleness", to_json(r.staleness_ms)},
+                           {"app", to_json(r.app_ms)},           {"wait", to_json(r.wait_ms)},
+                           {"display", to_json(r.display_ms)}};
+  j["prediction_horizon_ms"] = to_json(r.horizon_ms);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const LineStats& l : r.lines)
+    rows.push_back({{"line", l.line},
+                    {"physical", l.physical},
+                    {"eye", l.eye},
+                    {"error_px", to_json(l.error_px)},
+                    {"latency_ms", to_json(l.latency_ms)}});
+  j["rows"] = std::move(rows);
+  j["events"] = r.events;
+  return j;
+}
+
+namespace {
+void put(std::string& out, std::int64_t v) {
+  char buf[24];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+// Shortest round-trip representation (std::to_chars), so a reader gets the double back exactly.
+void put(std::string& out, double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+void put(std::string& out, bool v) { out += v ? '1' : '0'; }
+}  // namespace
+
+const char* const kFramesCsvHeader =
+    "refresh,frame_id,repeat,bands,tear_lines,warped,stale,vblank_ns,sensor_time_ns,pose_time_ns,photon_time_ns,"
+    "predicted_display_ns,latency_ms,tracking_ms,staleness_ms,app_ms,wait_ms,display_ms,horizon_ms,error_deg,"
+    "error_px,error_angle_px\n";
+const char* const kBandsCsvHeader = "refresh,line_begin,line_end,frame_id,pose_time_ns,warped,stale\n";
+
+void append_csv(std::string& o, const DisplayedFrame& d) {
+  put(o, d.refresh), o += ',', put(o, d.frame_id), o += ',', put(o, d.repeat), o += ',';
+  put(o, std::int64_t{d.bands}), o += ',', put(o, std::int64_t{d.tear_lines}), o += ',';
+  put(o, d.warped), o += ',', put(o, d.stale), o += ',';
+  put(o, d.vblank.ns_since_origin()), o += ',', put(o, d.sensor_time.ns_since_origin()), o += ',';
+  put(o, d.pose_time.ns_since_origin()), o += ',', put(o, d.photon_time.ns_since_origin()), o += ',';
+  if (d.predicted_display) put(o, d.predicted_display->ns_since_origin());
+  for (double v : {d.latency_ms, d.tracking_ms, d.staleness_ms, d.app_ms, d.wait_ms, d.display_ms, d.horizon_ms,
+                   d.error_deg, d.error_px, d.error_angle_px})
+    o += ',', put(o, v);
+  o += '\n';
+}
+
+void append_csv(std::string& o, const BandRow& b) {
+  put(o, b.refresh), o += ',', put(o, std::int64_t{b.line_begin}), o += ',', put(o, std::int64_t{b.line_end});
+  o += ',', put(o, b.frame_id), o += ',';
+  if (b.frame_id >= 0) put(o, b.pose_time.ns_since_origin());
+  o += ',', put(o, b.warped), o += ',', put(o, b.stale), o += '\n';
+}
+
+std::string frames_csv(const ExperimentResult& r) {
+  std::string out = kFramesCsvHeader;
+  for (const DisplayedFrame& d : r.frames) append_csv(out, d);
+  return out;
+}
+
+std::string bands_csv(const ExperimentResult& r) {
+  std::string out = kBandsCsvHeader;
+  for (const BandRow& b : r.bands) append_csv(out, b);
+  return out;
+}
+
+std::string rows_csv(const ExperimentResult& r) {
+  std::string out =
+      "line,physical,eye,count,error_px_mean,error_px_p50,error_px_p95,error_px_p99,error_px_max,latency_ms_mean,"
+      "latency_ms_max\n";
+  char buf[256];
+  for (const LineStats& l : r.lines) {
+    if (l.error_px.count == 0) {  // no statistics, not zeros
+      std::snprintf(buf, sizeof buf, "%d,%d,%s,0,,,,,,,\n", l.line, l.physical, l.eye.c_str());
+      out += buf;
+      continue;
+    }
+    std::snprintf(buf, sizeof buf, "%d,%d,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f\n", l.line, l.physical,
+                  l.eye.c_str(), l.error_px.count, l.error_px.mean, l.error_px.p50, l.error_px.p95, l.error_px.p99,
+                  l.error_px.max, l.latency_ms.mean, l.latency_ms.max);
+    out += buf;
+  }
+  return out;
+}
+
+std::string why_nothing_measured(const ExperimentSpec& spec, const ExperimentResult& r) {
+  if (r.measured > 0) return {};
+  const display::PresentationStats& ps = r.presentation.stats;
+  const std::string run = "the run lasts " + fmt("%g s", spec.duration.seconds()) + " with a warm-up of " +
+                          fmt("%g s", spec.warmup.seconds());
+  if (ps.frames_shown == 0)
+    return "no frame reached the display: " + run + ", and the application's render time is " +
+           fmt("%g ms", spec.loop.render_time.millis()) + " (" + std::to_string(ps.frames_presented) +
+           " frames presented, none shown)";
+  return "no refresh after the warm-up showed a frame on the reference line: " + run;
+}
+
+std::string result_table(const ExperimentSpec& spec, const ExperimentResult& r) {
+  std::ostringstream o;
+  o << "mtpsim " << MTPSIM_VERSION << "  experiment '" << spec.name << "'  seed " << spec.seed << "\n";
+  o << "  motion: " << spec.motion.report.value("source", std::string("?")) << "\n";
+  const display::PresentationStats& ps = r.presentation.stats;
+  o << "  display: " << display::describe(spec.panel) << "; " << spec.metric.pixels_per_degree << " px/deg at the centre\n";
+  o << "  pipeline: " << r.presentation.arrangement << ", present " << r.presentation.present_mode << ", render "
+    << spec.loop.render_time.millis() << " ms, " << spec.loop.image_count << " images\n";
+  o << "  stages: tracker " << spec.stages.report.value("tracker", nlohmann::json::object()).value("describe", std::string("?"))
+    << "; predictor " << spec.stages.report.value("predictor", nlohmann::json::object()).value("describe", std::string("?"))
+    << "; render cost " << spec.stages.report.value("render_cost", nlohmann::json::object()).value("describe", std::string("?"))
+    << "\n";
+  o << "  measured refreshes: " << r.measured << "  (app frames " << ps.frames_presented << ", shown "
+    << ps.frames_shown << ", dropped " << ps.frames_dropped << ", repeated refreshes " << ps.repeated_refreshes
+    << ", torn " << ps.torn_refreshes << ")\n";
+  o << "                    mean       p50       p95       p99       max\n";
+  if (r.measured == 0) {
+    o << "  no statistics: " << why_nothing_measured(spec, r) << "\n";
+    return o.str();
+  }
+  auto row = [&](const char* label, const Distribution& d) {
+    o << label << fmt("%10.3f", d.mean) << fmt("%10.3f", d.p50) << fmt("%10.3f", d.p95) << fmt("%10.3f", d.p99)
+      << fmt("%10.3f", d.max) << "\n";
+  };
+  row("  latency [ms]  ", r.latency_ms);
+  row("    tracking    ", r.tracking_ms);
+  row("    staleness   ", r.staleness_ms);
+  row("    app [ms]    ", r.app_ms);
+  row("    wait [ms]   ", r.wait_ms);
+  row("    display [ms]", r.display_ms);
+  row("  MTP error [px]", r.error_px);
+  row("    small-angle ", r.error_angle_px);
+  return o.str();
+}
+
+}  // namespace mtp::sim

@@ -1,0 +1,166 @@
+// experiment.h: an MTP-latency experiment, from its stages to its results.
+//
+// Models: one run of the pipeline (true motion -> tracker -> predictor -> VWG frame loop with its render
+// cost and warp -> panel) over a simulated span, and the number it exists for: the MTP error of displayed
+// pixels (sim/metrics/mtp_error.h: where a scene point is drawn, with the pose it was rendered or warped
+// for, against where it should be, with the true pose at that pixel's photon time, through each eye's
+// projection), in pixels, beside the small-angle value (angle × centre pixels per degree). Per displayed
+// refresh it is measured on the reference line (the panel's middle line, the view centre): the largest
+// error over that line's points; per line on an evenly spaced subset of lines ([metrics] lines) at
+// `columns` points each. Refreshes are measured as they complete and streamed to the outputs; the
+// statistics come from streaming accumulators (sim/metrics/streaming_stats.h), so memory is constant in
+// the run's length. Refreshes before the warm-up time, or showing no frame yet, are not measured.
+// Latency runs from the sensor sample behind the shown pose to the photon, in named spans: tracking
+// (sensor -> arrival), staleness (arrival -> pose read), app (read -> render or warp done), wait (-> the
+// line's scanout write) and display (-> photon: switching and persistence). Deterministic: the same file
+// and seed give byte-identical results. Keys: README.md, or `mtpsim keys`.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "display/panel.h"
+#include "sim/metrics/distribution.h"
+#include "sim/metrics/mtp_error.h"
+#include "sim/pipeline/motion_setup.h"
+#include "sim/pipeline/render_cost.h"
+#include "sim/pipeline/vwg_loop.h"
+#include "sim/pipeline/warp.h"
+#include "tracking/predictor.h"
+#include "tracking/tracker.h"
+
+namespace mtp::sim {
+
+// The layout of summary.json, raised whenever a key changes meaning or moves, so scripts can tell
+// formats apart. 1: summary.json lists its "files"; absent statistics are null. 2: the stages
+// ("stages"), the projected pixel error beside the small-angle one, latency from the sensor sample with
+// its tracking and staleness spans.
+inline constexpr int kSummarySchemaVersion = 2;
+
+// Builds the stateful stages of one run (each run steps its own).
+struct StageFactory {
+  std::function<std::unique_ptr<tracking::Tracker>(const tracking::MotionSource& truth)> tracker;
+  std::function<std::unique_ptr<tracking::Predictor>()> predictor;
+  std::function<std::unique_ptr<RenderCost>(std::uint64_t seed)> render_cost;
+  WarpKind warp = WarpKind::orientation;  // compositor only
+  nlohmann::json report = nlohmann::json::object();  // what each stage is, for summary.json
+};
+
+// Where the metric looks: the eyes' projections and offsets, the depth of the scene points, and the
+// points per measured line.
+struct MetricSpec {
+  double pixels_per_degree = 15.0;  // centre value of eye 0 (derived from the FOV when that is given)
+  int lines = 32;                   // measured lines per refresh, 0 = every line
+  int columns = 1;                  // points per measured line
+  std::shared_ptr<const metrics::ErrorModel> model;  // the eyes (set by the loader)
+  bool both_eyes = false;  // a line shared by both eyes is measured in each (they differ: IPD or FOV)
+};
+
+struct ExperimentSpec {
+  std::filesystem::path file;
+  std::string name;
+  std::uint64_t seed = 1;
+  Duration duration = Duration::s(10);
+  Duration warmup = Duration::ms(200);
+  MetricSpec metric;
+  bool frames_csv = true;
+  bool rows_csv = true;
+  bool bands_csv = true;
+  display::PanelConfig panel;
+  LoopConfig loop;
+  MotionSetup motion;
+  StageFactory stages;
+  nlohmann::json config_as_read;
+  std::vector<std::filesystem::path> inputs;  // the config and every file it reads (outputs may not hold them)
+  // Progress of a run: (stage, fraction done), stage "simulating" then "measuring". Optional.
+  std::function<void(const char* stage, double done)> progress;
+};
+
+// One measured refresh.
+struct DisplayedFrame {
+  std::int64_t refresh = 0;
+  std::int64_t frame_id = 0;  // the frame shown on the reference line
+  bool repeat = false;
+  int bands = 1, tear_lines = 0;      // bands of lines showing different frames; tears (vsync off)
+  bool warped = false, stale = false;  // the reference line's band: late-warped; a late beam-racing slice
+  TimePoint vblank, pose_time, photon_time;
+  std::optional<TimePoint> predicted_display;  // the pacer's prediction for the frame, if it ran
+  TimePoint sensor_time;  // the sample behind the shown pose
+  double latency_ms = 0;  // sensor -> photon
+  // The latency in named spans, which add up to latency_ms: sensor -> arrival (tracking), -> pose read
+  // (staleness), -> render (or warp) done (app), -> the reference line's write time (wait: queue and
+  // scanout above the line), -> photon time (display: pixel switching and persistence).
+  double tracking_ms = 0, staleness_ms = 0, app_ms = 0, wait_ms = 0, display_ms = 0;
+  double horizon_ms = 0;  // the prediction target minus the sensor time
+  double error_deg = 0;   // angle between shown and true orientation at the reference line
+  double error_px = 0;    // projected: the largest over the reference line's points
+  double error_angle_px = 0;  // small-angle: error_deg × centre pixels per degree
+};
+
+// One band of lines of one refresh showing one frame (vsync off: the tear lines are band boundaries).
+struct BandRow {
+  std::int64_t refresh = 0;
+  int line_begin = 0, line_end = 0;  // [begin, end), in scanout order
+  std::int64_t frame_id = -1;        // -1: nothing presented yet
+  TimePoint pose_time;
+  bool warped = false, stale = false;
+};
+
+struct LineStats {
+  int line = 0;      // in scanout order
+  int physical = 0;  // its row (column for a sideways panel)
+  std::string eye;   // left, right or both
+  Distribution error_px;
+  Distribution latency_ms;
+};
+
+// Receives measured refreshes as the run goes (frames.csv, bands.csv).
+class ExperimentOutput {
+ public:
+  virtual ~ExperimentOutput() = default;
+  virtual void frame(const DisplayedFrame&) {}
+  virtual void band(const BandRow&) {}
+};
+
+struct ExperimentResult {
+  std::vector<DisplayedFrame> frames;  // kept only by run_experiment(spec) without an output
+  std::vector<LineStats> lines;
+  std::vector<BandRow> bands;  // ditto, every band of every refresh after the warm-up (when bands_csv)
+  std::int64_t measured = 0;   // refreshes measured
+  Distribution error_px, error_angle_px, latency_ms;
+  Distribution tracking_ms, staleness_ms, app_ms, wait_ms, display_ms, horizon_ms;
+  std::uint64_t tracker_reports = 0;
+  PresentationReport presentation;  // repeated/dropped frames, tears, judder, warps, slices, pacer
+  int reference_line = 0;           // the line per-refresh metrics are measured on (the middle line)
+  std::uint64_t events = 0;         // the simulation steps that ran: LoopResult::events (sim/pipeline/vwg_loop.h)
+};
+
+// Streams measured refreshes to `out` (frames and bands not kept in the result).
+ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& out);
+// Keeps every measured frame and band in the result (tests, small runs).
+ExperimentResult run_experiment(const ExperimentSpec& spec);
+
+nlohmann::json to_json(const PresentationReport& r);
+nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& result);
+// CSV layouts: the header, and one row (appended to `out`, with std::to_chars).
+extern const char* const kFramesCsvHeader;
+extern const char* const kBandsCsvHeader;
+void append_csv(std::string& out, const DisplayedFrame& d);
+void append_csv(std::string& out, const BandRow& b);
+std::string frames_csv(const ExperimentResult& result);
+std::string rows_csv(const ExperimentResult& result);
+std::string bands_csv(const ExperimentResult& result);
+// Why a run measured no refresh (empty when it measured some): the run is too short for its render
+// time, or ends within the warm-up.
+std::string why_nothing_measured(const ExperimentSpec& spec, const ExperimentResult& result);
+// A short human-readable table of the result.
+std::string result_table(const ExperimentSpec& spec, const ExperimentResult& result);
+
+}  // namespace mtp::sim

@@ -1,0 +1,28 @@
+// motion_setup.h: the true head motion of an experiment, with what was loaded and from where.
+//
+// Models: ground truth as a MotionSource, the report of how it was built (for summary.json), and the
+// files it reads; the file reading itself deferred until every key of the config is known to be valid
+// (sim/config/motion_config.h fills it). Ignores: what the tracker makes of it (tracker stages).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tracking/motion_source.h"
+
+namespace mtp::sim {
+
+struct MotionSetup {
+  std::unique_ptr<tracking::MotionSource> truth;     // ground truth head motion (after load_motion)
+  nlohmann::json report = nlohmann::json::object();  // what was loaded or repaired, for summary.json
+  std::vector<std::filesystem::path> inputs;         // files it reads (a trace)
+  // The file reading still to do (a trace), run by load_motion once every key of the config is known
+  // to be valid, so that a misspelt key is reported before a long load.
+  std::function<void(MotionSetup&)> load;
+};
+
+}  // namespace mtp::sim

@@ -1,0 +1,129 @@
+#include "sim/pipeline/render_cost.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/core/input_file.h"
+
+namespace mtp::sim {
+
+namespace {
+std::string ms(Duration d) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%g ms", d.millis());
+  return buf;
+}
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
+  std::size_t i = 0;
+  while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+  return s.substr(i);
+}
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(trim(cell));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+}  // namespace
+
+std::string FixedRenderCost::describe() const { return "fixed " + ms(t_); }
+
+RandomRenderCost::RandomRenderCost(RenderCostDistribution kind, Duration mean, Duration sd, Duration min,
+                                   RandomStream stream)
+    : kind_(kind), mean_(mean), sd_(sd), min_(min), stream_(stream) {
+  if (min < kMinRenderTime) throw std::invalid_argument("render cost: min must be at least 1 µs");
+  if (mean <= min) throw std::invalid_argument("render cost: the mean must be above min");
+  if (sd < Duration::zero()) throw std::invalid_argument("render cost: the standard deviation must be >= 0");
+  if (kind == RenderCostDistribution::log_normal) {
+    const double m = mean.seconds(), s = sd.seconds();
+    sigma_ = std::sqrt(std::log1p((s * s) / (m * m)));
+    mu_ = std::log(m) - 0.5 * sigma_ * sigma_;
+  }
+}
+
+Duration RandomRenderCost::frame_time(std::int64_t) {
+  for (int i = 0; i < 64; ++i) {
+    const double z = stream_.normal();
+    const double s = kind_ == RenderCostDistribution::normal ? mean_.seconds() + sd_.seconds() * z
+                                                             : std::exp(mu_ + sigma_ * z);
+    if (s >= min_.seconds() && s < 1e6) return Duration::from_seconds(s);
+  }
+  return min_;
+}
+
+std::string RandomRenderCost::describe() const {
+  return std::string(kind_ == RenderCostDistribution::normal ? "normal" : "log-normal") + ", mean " + ms(mean_) +
+         ", sd " + ms(sd_) + ", at least " + ms(min_);
+}
+
+EmpiricalFrameTimes read_frame_times(const std::filesystem::path& file, const std::string& column) {
+  if (const std::string why = regular_file_problem(file); !why.empty())
+    throw std::runtime_error(file.string() + ": " + why);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open the file");
+  EmpiricalFrameTimes out;
+  out.file = file;
+  std::string line;
+  int line_no = 0;
+  int col = column.empty() ? 0 : -1;
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.size() > 65536) fail("a line longer than 64 KiB");
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> cells = split(line);
+    if (col < 0) {  // the header
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i] == column) col = static_cast<int>(i);
+      if (col < 0) fail("the header has no column '" + column + "' (it has: " + line + ")");
+      continue;
+    }
+    if (static_cast<std::size_t>(col) >= cells.size()) fail("no field " + std::to_string(col + 1));
+    const std::string& c = cells[static_cast<std::size_t>(col)];
+    double v = 0;
+    const auto [p, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
+    if (ec != std::errc() || p != c.data() + c.size()) {
+      if (out.times.empty() && column.empty())
+        fail("'" + c + "' is not a frame time in ms (a file with a header needs [render_cost] column)");
+      fail("'" + c + "' is not a frame time in ms");
+    }
+    if (!(v >= 1e-3 && v <= 1e6)) fail("frame time " + c + " ms is outside [0.001, 1e6] ms");
+    if (out.times.size() >= 10'000'000) fail("more than 10 million frame times");
+    out.times.push_back(Duration::from_seconds(v * 1e-3));
+  }
+  if (in.bad()) throw std::runtime_error(file.string() + ": read error");
+  if (out.times.empty()) throw std::runtime_error(file.string() + ": no frame times in the file");
+  return out;
+}
+
+EmpiricalRenderCost::EmpiricalRenderCost(EmpiricalFrameTimes times, bool sequence, RandomStream stream)
+    : data_(std::move(times)), sequence_(sequence), stream_(stream) {
+  if (data_.times.empty()) throw std::invalid_argument("render cost: no frame times");
+  long double sum = 0;
+  for (Duration d : data_.times) sum += static_cast<long double>(d.count_ns());
+  mean_ = Duration::ns(static_cast<std::int64_t>(std::llround(static_cast<double>(sum / data_.times.size()))));
+}
+
+Duration EmpiricalRenderCost::frame_time(std::int64_t frame) {
+  const std::size_t n = data_.times.size();
+  if (sequence_) return data_.times[static_cast<std::size_t>(frame) % n];
+  return data_.times[static_cast<std::size_t>(stream_.below(n))];
+}
+
+std::string EmpiricalRenderCost::describe() const {
+  return std::string(sequence_ ? "replayed in order" : "drawn with replacement") + " from " +
+         std::to_string(data_.times.size()) + " frame times in " + data_.file.filename().string() + " (mean " +
+         ms(mean_) + ")";
+}
+
+}  // namespace mtp::sim

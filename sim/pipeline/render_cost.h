@@ -1,0 +1,91 @@
+// render_cost.h: how long the application takes to render a frame, as the pipeline's render-cost stage.
+//
+// Models: the CPU+GPU time of each application frame (or beam-racing slice), drawn per frame: fixed;
+// seeded distributions (normal and log-normal, each truncated below at `min`, so a draw never goes
+// non-positive); an empirical distribution of real frame times read from a CSV, sampled with replacement
+// or replayed in order (cycling); and the interface a rasterizer cost model implements (a function of
+// the frame's scene and features), so that experiments needing timing but no pixels draw nothing. Every
+// draw comes from the experiment's "render_cost" random stream, so a run is reproducible from its seed.
+// Ignores: correlation between consecutive frames (except in replayed sequences), GPU contention.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/core/random.h"
+#include "sim/core/time.h"
+
+namespace mtp::sim {
+
+class RenderCost {
+ public:
+  virtual ~RenderCost() = default;
+  // The render time of application frame `frame` (0, 1, 2, ... in start order); always >= 1 µs.
+  virtual Duration frame_time(std::int64_t frame) = 0;
+  // The mean render time (for the pacer's first estimate and for reports).
+  virtual Duration mean() const = 0;
+  virtual std::string describe() const = 0;
+};
+
+inline constexpr Duration kMinRenderTime = Duration::us(1);
+
+class FixedRenderCost final : public RenderCost {
+ public:
+  explicit FixedRenderCost(Duration t) : t_(t) {}
+  Duration frame_time(std::int64_t) override { return t_; }
+  Duration mean() const override { return t_; }
+  std::string describe() const override;
+
+ private:
+  Duration t_;
+};
+
+enum class RenderCostDistribution { normal, log_normal };
+
+// Normal with the given mean and standard deviation, or log-normal with that mean and standard deviation
+// (of the time itself, not of its logarithm); draws below `min` are redrawn (truncation, not clamping,
+// so no probability mass piles up at the bound; at most 64 tries, then `min`).
+class RandomRenderCost final : public RenderCost {
+ public:
+  // Throws std::invalid_argument unless mean > min >= 1 µs and sd >= 0.
+  RandomRenderCost(RenderCostDistribution kind, Duration mean, Duration sd, Duration min, RandomStream stream);
+  Duration frame_time(std::int64_t frame) override;
+  Duration mean() const override { return mean_; }
+  std::string describe() const override;
+
+ private:
+  RenderCostDistribution kind_;
+  Duration mean_, sd_, min_;
+  double mu_ = 0, sigma_ = 0;  // of the logarithm (log-normal)
+  RandomStream stream_;
+};
+
+// Frame times read from a file: one number per line in milliseconds, or a CSV whose header names the
+// column (`column`); '#' comments and blank lines are skipped.
+struct EmpiricalFrameTimes {
+  std::vector<Duration> times;
+  std::filesystem::path file;
+};
+// Throws std::runtime_error naming the file, the line and the problem (not a number, not positive,
+// no rows, the column absent).
+EmpiricalFrameTimes read_frame_times(const std::filesystem::path& file, const std::string& column);
+
+class EmpiricalRenderCost final : public RenderCost {
+ public:
+  // sequence: replay in order, cycling; otherwise draw with replacement.
+  EmpiricalRenderCost(EmpiricalFrameTimes times, bool sequence, RandomStream stream);
+  Duration frame_time(std::int64_t frame) override;
+  Duration mean() const override { return mean_; }
+  std::string describe() const override;
+
+ private:
+  EmpiricalFrameTimes data_;
+  bool sequence_;
+  Duration mean_;
+  RandomStream stream_;
+};
+
+}  // namespace mtp::sim

@@ -1,0 +1,66 @@
+// warp.h: the compositor's warp stage, the pose each line of a refresh is shown for.
+//
+// Models: between the application's frame and the panel, the compositor may re-orient the frame for a
+// newer pose, asked of the application's predictor at the warp's start (never ground truth):
+//   none          the frame as rendered (its render pose on every line);
+//   orientation   one orientation for the whole refresh, predicted for the photon time of its middle
+//                 line; the position stays the frame's (model notes §7.4, orientation-only timewarp);
+//   scanout_blend the orientation predicted for the photon times of the first and the last line of the
+//                 scanout, blended per line (slerp by the line's position in scanout order), as shipped
+//                 runtimes correct a rolling scanout cheaply.
+// The result is a ShownPose: a pose at the first and the last line, per line between them. Image
+// warps (re-projecting pixels, positional warps with depth) are a later stage behind the same seam.
+// Ignores: the warp's image cost (warp_time in [compositor] stands for it), lens distortion.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "display/panel.h"
+#include "sim/core/pose.h"
+#include "tracking/predictor.h"
+
+namespace mtp::sim {
+
+// How a shown pose was obtained: the tracker report behind it, when it was read and when the work
+// using it (the frame, or the warp) was done.
+struct PoseUse {
+  TimePoint sensor;   // the report's sample time
+  TimePoint arrival;  // when the report reached the host
+  TimePoint read;     // when the application (or the compositor) asked for the pose
+  TimePoint done;     // when the frame (or the warp) using it was done
+  Duration horizon;   // prediction target - sensor (0 without a target)
+  bool tracked = false;  // false: no report had arrived yet (the identity pose was used)
+};
+
+// The pose each line of a band shows: `first` at line 0 of the scanout, `last` at the last line, slerped
+// between (one pose when per_line is false).
+struct ShownPose {
+  Pose first, last;
+  bool per_line = false;
+  PoseUse use;
+  Pose at(int line, int lines) const;
+};
+
+enum class WarpKind { none, orientation, scanout_blend };
+const char* to_string(WarpKind k);
+std::optional<WarpKind> parse_warp_kind(const std::string& s);
+inline constexpr const char* kWarpKindNames = "none | orientation | scanout_blend";
+
+// What the warp can ask: the application's pose for a target time (the predictor behind it).
+using PoseQuery = std::function<ShownPose(TimePoint target)>;
+
+class Warp {
+ public:
+  virtual ~Warp() = default;
+  // The shown pose for a frame rendered at `rendered`, warped for refresh n of the panel.
+  virtual ShownPose warp(const ShownPose& rendered, const PoseQuery& query, const display::Panel& panel,
+                         std::int64_t n) const = 0;
+  virtual WarpKind kind() const = 0;
+};
+
+std::unique_ptr<Warp> make_warp(WarpKind kind);
+
+}  // namespace mtp::sim

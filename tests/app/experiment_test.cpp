@@ -1,0 +1,213 @@
+#include <catch2/catch.hpp>
+#include <zlib.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "sim/config/config.h"
+#include "sim/app/results.h"
+#include "sim/config/experiment_config.h"
+#include "sim/pipeline/experiment.h"
+#include "test_support.h"
+
+using namespace mtp;
+using namespace mtp::sim;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+std::filesystem::path write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p;
+}
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string turn_experiment(double speed, const std::string& scanout, double render_ms) {
+  return "[experiment]\nduration_s = 2\nwarmup_s = 0.1\n[motion]\nkind = \"constant_turn\"\nspeed_deg_s = " +
+         std::to_string(speed) + "\n[display]\nrefresh_hz = 90\nvblank_ms = 1\nrows = 1200\nscanout = \"" + scanout +
+         "\"\n[app]\nrender_time_ms = " + std::to_string(render_ms) +
+         "\n[metrics]\npixels_per_degree = 20\nlines = 0\n";
+}
+}  // namespace
+
+TEST_CASE("For a constant-speed turn the MTP error equals pixels per degree x speed x latency", "[sim]") {
+  test::ScratchDir dir("mtp_relation");
+  const double speed = GENERATE(1e-3, 50.0, 300.0, 1000.0);
+  const std::string scanout = GENERATE(std::string("rolling"), std::string("global"));
+  const double render_ms = GENERATE(3.0, 8.0, 14.0);
+  const auto file = write_file(dir.path() / "turn.toml", turn_experiment(speed, scanout, render_ms));
+  const ExperimentSpec spec = load_experiment(file);
+  const ExperimentResult r = run_experiment(spec);
+  REQUIRE(r.frames.size() > 100);
+  const double f_px = 20.0 * 180.0 / 3.14159265358979323846;  // focal length in pixels at 20 px/deg
+  for (const DisplayedFrame& f : r.frames) {
+    // The latency runs from the sensor sample behind the shown pose (1 kHz ideal tracker) to the photon.
+    const double latency_s = (f.photon_time - f.sensor_time).seconds();
+    REQUIRE(latency_s > 0);
+    // Model notes §7.4: d·ω·ℓ, the small-angle value (the angle grows linearly while under 180 degrees).
+    const double expect = 20.0 * speed * latency_s;
+    if (speed * latency_s < 180.0)
+      REQUIRE_THAT(f.error_angle_px, WithinRel(expect, 1e-9) || WithinAbs(expect, 1e-9));
+    // Projected: a yaw by θ moves the centre pixel by f·tan θ sideways, and a pixel t = 0.5/f (row 600's
+    // centre, half a pixel from the principal point) by t·(sec θ − 1) vertically.
+    const double theta = speed * latency_s * 3.14159265358979323846 / 180.0;
+    const double exact = f_px * std::hypot(std::tan(theta), 0.5 / f_px * (1.0 / std::cos(theta) - 1.0));
+    if (speed * latency_s < 80.0) REQUIRE_THAT(f.error_px, WithinRel(exact, 1e-9) || WithinAbs(exact, 1e-9));
+  }
+  // Per line too: every line's error is the same relation applied to that line's latency (within 2 %:
+  // off the centre row a yaw also moves the pixel vertically, by f·tan(row angle)·(sec θ − 1)).
+  for (const LineStats& l : r.lines)
+    if (speed * l.latency_ms.max * 1e-3 < 10.0) {
+      const double theta = speed * l.latency_ms.mean * 1e-3 * 3.14159265358979323846 / 180.0;
+      REQUIRE_THAT(l.error_px.mean, WithinRel(f_px * std::tan(theta), 0.02) || WithinAbs(f_px * std::tan(theta), 1e-9));
+    }
+}
+
+TEST_CASE("With rolling scanout and no warp the error grows down the panel at the scanout rate", "[sim]") {
+  test::ScratchDir dir("rolling_growth");
+  const auto file = write_file(dir.path() / "turn.toml", turn_experiment(100.0, "rolling", 8.0));
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  REQUIRE(r.lines.size() == 1200);
+  // Lines are written one active-interval/rows apart: (1/90 s - 1 ms) / 1200 per line.
+  const double per_line_s = (1.0 / 90.0 - 1e-3) / 1200.0;
+  CHECK_THAT(r.lines.back().latency_ms.mean - r.lines.front().latency_ms.mean, WithinRel(per_line_s * 1199e3, 1e-6));
+  // Projected at the centre column of row y: a yaw by θ moves the pixel to (f·tan θ, y·sec θ) from the
+  // principal point, so the error is f·sqrt(tan²θ + t²(sec θ − 1)²), t the row's tangent.
+  const double f_px = 20.0 * 180.0 / kPi;
+  auto expect = [&](const LineStats& l) {
+    const double theta = deg_to_rad(100.0 * l.latency_ms.mean * 1e-3);
+    const double t = (1200.0 / 2 - l.physical - 0.5) / f_px;
+    return f_px * std::hypot(std::tan(theta), t * (1.0 / std::cos(theta) - 1.0));
+  };
+  const double growth = r.lines.back().error_px.mean - r.lines.front().error_px.mean;
+  CHECK_THAT(growth, WithinRel(expect(r.lines.back()) - expect(r.lines.front()), 1e-4));
+  for (std::size_t i = 1; i < r.lines.size(); ++i) REQUIRE(r.lines[i].error_px.mean > r.lines[i - 1].error_px.mean);
+}
+
+TEST_CASE("The same config and seed give byte-identical results files", "[sim]") {
+  test::ScratchDir dir("determinism");
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(120.0, "rolling", 9.5));
+  for (const char* out : {"a", "b"}) {
+    const ExperimentSpec spec = load_experiment(file, 77);
+    write_results(spec, run_experiment(spec), dir.path() / out);
+  }
+  for (const char* name : {"summary.json", "frames.csv", "rows.csv"}) {
+    const std::string a = read_file(dir.path() / "a" / name), b = read_file(dir.path() / "b" / name);
+    CHECK(!a.empty());
+    CHECK(a == b);
+  }
+  CHECK_THAT(read_file(dir.path() / "a" / "summary.json"), Contains("\"seed\": 77"));
+}
+
+TEST_CASE("A bad config stops the run before any work and leaves no results", "[sim]") {
+  test::ScratchDir dir("bad_config");
+  const auto file = write_file(dir.path() / "bad.toml", "[display]\nrefresh_hz = 90\nvblank_ms = 20\n");
+  CHECK_THROWS_WITH(load_experiment(file), Contains("bad.toml:3:13: key 'display.vblank_ms'"));
+  const auto file2 = write_file(dir.path() / "bad2.toml", "[app]\nrender_time_ms = 8\nrender_tiem_ms = 9\n");
+  CHECK_THROWS_WITH(load_experiment(file2), Contains("bad2.toml:3:1: key 'app.render_tiem_ms': unknown key"));
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "results"));
+}
+
+TEST_CASE("The named latency spans add up to the latency of every measured refresh", "[sim]") {
+  test::ScratchDir dir("spans");
+  const double render_ms = GENERATE(4.0, 12.0, 20.0);
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", render_ms));
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  REQUIRE_FALSE(r.frames.empty());
+  for (const DisplayedFrame& f : r.frames) {
+    REQUIRE_THAT(f.tracking_ms + f.staleness_ms + f.app_ms + f.wait_ms + f.display_ms, WithinAbs(f.latency_ms, 1e-9));
+    // The ideal tracker: no transport delay, and the newest 1 kHz sample is under 1 ms old.
+    REQUIRE(f.tracking_ms == 0);
+    REQUIRE(f.staleness_ms >= 0);
+    REQUIRE(f.staleness_ms < 1.0);
+    REQUIRE(f.wait_ms >= 0);
+    REQUIRE(f.display_ms >= 0);
+    // Without a late warp the application span is the render time.
+    REQUIRE_THAT(f.app_ms, WithinAbs(render_ms, 1e-6));
+  }
+}
+
+TEST_CASE("For a sinusoid the MTP error is the angle travelled between pose sample and photon", "[sim]") {
+  test::ScratchDir dir("sinusoid");
+  const double amp = 30.0, f = GENERATE(0.25, 1.0, 4.0);
+  const auto file = write_file(dir.path() / "s.toml",
+                               "[experiment]\nduration_s = 3\n[motion]\nkind = \"sinusoid\"\namplitude_deg = 30\n"
+                               "frequency_hz = " + std::to_string(f) + "\n[metrics]\npixels_per_degree = 10\n");
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  REQUIRE(r.frames.size() > 200);
+  for (const DisplayedFrame& d : r.frames) {
+    const double w = 2 * kPi * f;
+    const double expect = 10.0 * amp * std::abs(std::sin(w * d.photon_time.seconds()) - std::sin(w * d.sensor_time.seconds()));
+    REQUIRE_THAT(d.error_angle_px, WithinAbs(expect, 1e-7));
+    // Projected at the view centre (half a pixel above the principal point): f·tan of the same angle
+    // sideways, t·(sec θ − 1) vertically.
+    const double theta = deg_to_rad(expect / 10.0), fp = 10.0 * 180.0 / kPi;
+    REQUIRE_THAT(d.error_px, WithinAbs(fp * std::hypot(std::tan(theta), 0.5 / fp * (1 / std::cos(theta) - 1)), 1e-7));
+  }
+  // The peak error is near the peak speed (2π f A) times the latency.
+  const double peak_speed = 2 * kPi * f * amp;
+  CHECK(r.error_angle_px.max <= 10.0 * peak_speed * r.latency_ms.max * 1e-3 * (1 + 1e-9));
+  CHECK(r.error_angle_px.max >= 0.98 * 10.0 * peak_speed * r.latency_ms.min * 1e-3 * std::cos(2 * kPi * f / 90.0));
+}
+
+TEST_CASE("Double-buffered FIFO with a render time under one period has the closed-form latency", "[sim]") {
+  test::ScratchDir dir("fifo_closed_form");
+  const double render_ms = GENERATE(1.0, 8.0, 11.0);
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", render_ms));
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  // The frame starts at vblank n when the latch frees its image, presents before vblank n+1 and is
+  // latched there. Line 600 of 1200 is read at (2·600+1)/2400 of the active scanout after the vblank,
+  // and its photon time is the centre of its hold-type emission: + (switch + period) / 2.
+  const double period = 1e3 / 90.0, vblank = 1.0, active = period - vblank, sw = 0.1;
+  const double expect = period + vblank + active * 1201.0 / 2400.0 + (sw + period) / 2.0;
+  REQUIRE(r.frames.size() > 150);
+  // From the pose read; the 1 kHz tracker's sample adds its age (the staleness span) before that.
+  for (const DisplayedFrame& f : r.frames) {
+    REQUIRE_THAT(f.latency_ms - f.staleness_ms - f.tracking_ms, WithinAbs(expect, 3e-6));
+    REQUIRE_THAT((f.pose_time - f.sensor_time).millis(), WithinAbs(f.staleness_ms, 1e-9));
+  }
+  CHECK(r.presentation.stats.frames_dropped == 0);
+  CHECK(r.presentation.stats.repeated_refreshes == 0);
+}
+
+TEST_CASE("bands.csv lists every band of every measured refresh", "[sim]") {
+  test::ScratchDir dir("bands");
+  const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", 8.0));
+  const ExperimentSpec spec = load_experiment(file);
+  const ExperimentResult r = run_experiment(spec);
+  REQUIRE_FALSE(r.bands.empty());
+  // One band per refresh here (vsync), covering all 1200 lines.
+  for (const BandRow& b : r.bands) {
+    REQUIRE(b.line_begin == 0);
+    REQUIRE(b.line_end == 1200);
+  }
+  const std::string csv = bands_csv(r);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == static_cast<long>(r.bands.size()) + 1);
+}
+
+TEST_CASE("Every key is checked before a trace is read, and a bad trace fails at its first bad row", "[sim]") {
+  test::ScratchDir dir("keys_first");
+  // A misspelt key beside a trace that does not exist: the key is reported, the file never opened.
+  const auto file = write_file(dir.path() / "e.toml",
+                               "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"missing.csv\"\n"
+                               "interpolaton = \"squad\"\n");
+  CHECK_THROWS_WITH(load_experiment(file), Contains("e.toml:5:1: key 'motion.interpolaton': unknown key"));
+  // A bad first row, then a gzip stream that ends early: the row is reported, so the reader stopped there.
+  std::string rows = "0.000,0.5,0,0,0.5,0,0,1\n";  // |q| = 0.707
+  for (int i = 1; i < 100000; ++i) rows += std::to_string(i * 0.01) + ",0,0,0,1,0,0,1\n";
+  const auto gz = dir.path() / "bad.csv.gz";
+  {
+    gzFile g = gzopen(gz.c_str(), "wb");
+    gzwrite(g, rows.data(), static_cast<unsigned>(rows.size()));
+    gzclose(g);
+  }
+  std::filesystem::resize_file(gz, std::filesystem::file_size(gz) - 200);
+  const auto file2 = write_file(dir.path() / "e2.toml",
+                                "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"bad.csv.gz\"\n");
+  CHECK_THROWS_WITH(load_experiment(file2), Contains("bad.csv.gz:1: quaternion norm 0.707107 is not 1"));
+}

@@ -1,0 +1,117 @@
+// vive_imu.h: the HTC Vive HMD's IMU input reports and its factory calibration.
+//
+// Models: input report 0x20 (52 bytes: the ID, then three slots of {int16 accel[3], int16 gyro[3],
+// uint32 ticks, uint8 seq}, little-endian) in the layout OpenHMD, ouvrt and Monado decode. The slots form
+// a ring written round-robin, so a report usually carries one new sample and two already seen:
+// samples are taken in sequence order and only those newer than the last one emitted are kept (a
+// sequence gap counts lost samples). `ticks` is a 48 MHz counter, unwrapped to 64 bits and mapped to
+// the host clock by an offset that follows the lower envelope of (arrival − tick time): it starts at
+// the first report and steps down whenever a sample would otherwise seem to arrive before it was taken,
+// so sample_time <= arrival_time always holds and the offset converges on the lowest transport
+// latency seen (a causal clock sync; the public capture's device clock matches the host's to < 0.1 ms
+// over 22 s, so no rate is estimated). The first report's ring holds two samples taken before the
+// host started reading (history, whose arrival time is unknown): only its newest sample is kept and the
+// other two are counted as stale. Scaling follows Monado's vive driver: accel m/s² = acc_scale ·
+// raw · (range_g · 9.80665 / 32768) − acc_bias, gyro rad/s = gyro_scale · raw · (range_deg_s · π/180 /
+// 32768) − gyro_bias, with ±4 g and ±500 °/s (libsurvive's HMD defaults; 8192 counts per g). The
+// calibration comes from feature report 0x11: chunks {0x11, len, data[len]} that concatenate to a
+// zlib stream of JSON (acc_bias, acc_scale, gyro_bias, gyro_scale, ...), after a 0x10 report that
+// restarts the readout. IMU axes map to head axes as OpenHMD's vive driver does: (x, y, z) -> (-x, -y, z).
+// Ignores: the IMU range report 0x01 (absent from the public capture), the lighthouse reports (0x25),
+// the IMU's mounting offset from the head centre (trackref_from_imu).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tracking/hid/hid_transport.h"
+#include "tracking/imu/imu_sample.h"
+
+namespace mtp::tracking {
+
+class ViveError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+constexpr std::uint8_t kViveImuReportId = 0x20;
+constexpr std::size_t kViveImuReportSize = 52;
+constexpr double kViveTickHz = 48e6;
+
+struct ViveImuConfig {
+  Vec3 acc_bias{0, 0, 0};  // m/s², subtracted after scaling
+  Vec3 acc_scale{1, 1, 1};
+  Vec3 gyro_bias{0, 0, 0};  // rad/s
+  Vec3 gyro_scale{1, 1, 1};
+  std::string serial, model;
+  std::string json;  // the inflated document
+};
+
+// Concatenates 0x11 chunks and inflates them (throws ViveError on a malformed chunk or zlib stream).
+std::string inflate_vive_config(const std::vector<std::vector<std::uint8_t>>& chunks);
+// Parses the JSON; `source` names it in errors ("device 1:62", a file name).
+ViveImuConfig parse_vive_config(std::string json, const std::string& source);
+// Reads 0x10, then 0x11 until an empty chunk, from a live device or a replay.
+ViveImuConfig read_vive_config(HidTransport& t);
+
+struct ViveRawSample {
+  std::array<std::int16_t, 3> accel{}, gyro{};
+  std::uint32_t ticks = 0;
+  std::uint8_t seq = 0;
+};
+// The three slots of a report 0x20 (throws ViveError unless it is 52 bytes with ID 0x20).
+std::array<ViveRawSample, 3> decode_vive_imu_report(const std::vector<std::uint8_t>& report);
+
+struct ViveImuStats {
+  std::uint64_t imu_reports = 0;    // reports 0x20 decoded
+  std::uint64_t other_reports = 0;  // other report IDs on other endpoints (light data), ignored
+  std::uint64_t unexpected_reports = 0;  // other report IDs on the IMU's endpoint: corrupt, counted
+  std::uint64_t first_unexpected = 0;    // the first one's index among the reports decoded (1-based)
+  std::uint64_t samples = 0;        // samples emitted
+  std::uint64_t repeated = 0;       // ring slots already emitted (or older)
+  std::uint64_t stale = 0;          // the first report's history slots, dropped
+  std::uint64_t lost = 0;           // missing sequence numbers
+  std::uint64_t tick_wraps = 0;     // 32-bit tick counter wraps
+  std::uint64_t clock_steps = 0;    // times the tick-to-host offset stepped down
+  Duration clock_step_total;        // by how much in all
+};
+
+struct ViveImuScale {
+  double accel_range_g = 4.0;
+  double gyro_range_deg_s = 500.0;
+};
+
+class ViveImuParser {
+ public:
+  explicit ViveImuParser(ViveImuConfig cfg = {}, ViveImuScale scale = {}, bool head_axes = true);
+  // Decodes one report; appends its new samples, oldest first, and returns how many. Reports of other IDs
+  // are counted and skipped; a malformed 0x20 report throws ViveError.
+  std::size_t decode(const HidReport& r, std::vector<ImuSample>& out);
+  // One raw sample, scaled and calibrated (sample_time and arrival_time left at zero).
+  ImuSample scale(const ViveRawSample& s) const;
+  const ViveImuStats& stats() const { return stats_; }
+  const ViveImuConfig& config() const { return cfg_; }
+  // Unwrapped tick of the last emitted sample.
+  std::int64_t last_tick() const { return tick_; }
+
+ private:
+  ViveImuConfig cfg_;
+  ViveImuScale scale_;
+  bool head_axes_;
+  ViveImuStats stats_;
+  std::uint64_t reports_seen_ = 0;
+  std::optional<std::uint8_t> imu_endpoint_;  // where the first 0x20 report came from
+  bool started_ = false;
+  std::uint8_t last_seq_ = 0;
+  std::uint32_t last_tick32_ = 0;
+  std::int64_t tick_ = 0;       // unwrapped
+  std::int64_t tick0_ = 0;      // unwrapped tick of the time origin
+  TimePoint host0_;             // host time of tick0_
+  std::uint64_t sequence_ = 0;  // unwrapped sample number
+};
+
+}  // namespace mtp::tracking

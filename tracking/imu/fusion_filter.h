@@ -1,0 +1,75 @@
+// fusion_filter.h: head orientation from IMU samples: gyro integration with gravity tilt correction.
+//
+// Models: the orientation q (head to world) propagated by the body rate over each interval between
+// sample timestamps with the quaternion exponential map, q ← q ⊗ exp(ω·dt/2) (exact for a rate constant
+// over the interval, stable for |ω|·dt from 1e-12 to beyond π; renormalized every step so hours-long runs
+// stay unit), then pulled towards the accelerometer's "up" (specific force, +Y in the world) by one of:
+//   complementary: a rotation in the world frame taking the measured up to +Y, by the fraction
+//                  min(1, gain·dt) of its angle (a first-order low-pass on tilt with time constant 1/gain);
+//   mahony:        ω += kp·e + ki·∫e dt with e = â × û (measured × predicted up, body frame), Mahony et
+//                  al., "Nonlinear complementary filters on the special orthogonal group", IEEE TAC 2008;
+//   madgwick:      a normalized gradient-descent step of size gain·dt on |R(q)ᵀŷ − â|², Madgwick, "An
+//                  efficient orientation filter for inertial and inertial/magnetic sensor arrays", 2010
+//                  (his IMU variant, rewritten for +Y up);
+//   gyro_only:     no correction (dead reckoning).
+// Gravity says nothing about yaw, so every variant leaves yaw to the gyro: yaw drifts as the integral of
+// the gyro's noise and bias (a random walk), while tilt stays bounded. Samples whose |a| is off 1 g by
+// more than accel_gate_g (linear acceleration) are not used for correction. A timestamp not after the
+// previous one (jitter) integrates nothing and is counted. Ignores: magnetometers, gyro bias estimation
+// beyond Mahony's integral term, prediction (see the predictor), translation.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "sim/core/pose.h"
+#include "tracking/imu/imu_sample.h"
+
+namespace mtp::tracking {
+
+enum class FusionFilterKind { gyro_only, complementary, mahony, madgwick };
+const char* to_string(FusionFilterKind k);
+// "gyro_only" | "complementary" | "mahony" | "madgwick"; throws std::invalid_argument otherwise.
+FusionFilterKind parse_fusion_filter(std::string_view name);
+
+struct FusionConfig {
+  FusionFilterKind filter = FusionFilterKind::complementary;
+  double gain = 0.5;           // 1/s: complementary rate, Mahony kp, Madgwick beta (rad/s)
+  double integral_gain = 0.0;  // 1/s², Mahony ki
+  double accel_gate_g = 0.1;   // correct only when | |a| − g | < accel_gate_g · g
+};
+
+struct FusionStats {
+  std::uint64_t samples = 0, corrections = 0, accel_rejected = 0, non_increasing_time = 0;
+};
+
+// q ⊗ exp(ω·dt/2) for a body rate ω (rad/s) over dt seconds, normalized.
+Quat integrate_body_rate(const Quat& q, const Vec3& omega_body_rad_s, double dt_s);
+
+class OrientationFilter {
+ public:
+  // Starts at `initial` (an aligned start), at the time of the first sample.
+  explicit OrientationFilter(const FusionConfig& cfg, const Quat& initial = Quat(1, 0, 0, 0));
+  void update(const ImuSample& s);
+  const Quat& orientation() const { return q_; }
+  // The last sample's rate, in the world frame.
+  Vec3 angular_velocity_world() const { return q_ * omega_body_; }
+  TimePoint time() const { return t_; }
+  const FusionStats& stats() const { return stats_; }
+
+ private:
+  FusionConfig cfg_;
+  Quat q_;
+  Vec3 omega_body_{0, 0, 0};
+  Vec3 integral_{0, 0, 0};
+  TimePoint t_;
+  bool started_ = false;
+  FusionStats stats_;
+};
+
+// Tilt error: the angle between the estimated and true up directions in the head frame (rad).
+double tilt_error(const Quat& estimate, const Quat& truth);
+// Yaw error: the rotation about world +Y of estimate ⊗ truth⁻¹ (swing-twist), in (−π, π] rad.
+double yaw_error(const Quat& estimate, const Quat& truth);
+
+}  // namespace mtp::tracking

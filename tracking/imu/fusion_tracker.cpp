@@ -1,0 +1,76 @@
+#include "tracking/imu/fusion_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mtp::tracking {
+
+namespace {
+Quat start_orientation(const MotionSource& truth, TimePoint begin) { return truth.pose_at(begin).pose.orientation; }
+}  // namespace
+
+FusionTracker::FusionTracker(const MotionSource& truth, const ImuModelConfig& imu, const FusionConfig& fusion,
+                             std::uint64_t seed, TimePoint begin)
+    : truth_(truth),
+      imu_cfg_(imu),
+      fusion_cfg_(fusion),
+      model_(truth, imu, seed, begin, "tracker/imu"),
+      filter_(fusion, start_orientation(truth, begin)) {
+  const Quat initial = start_orientation(truth, begin);
+  // The filter's clock starts at `begin`, aligned with the truth there.
+  ImuSample start;
+  start.sample_time = start.arrival_time = begin;
+  start.accel_m_s2 = glm::conjugate(initial) * Vec3(0, kStandardGravity, 0);
+  filter_.update(start);
+  newest_.sensor_time = newest_.arrival = begin;
+  newest_.pose = truth.pose_at(begin).pose;
+  newest_.pose.orientation = initial;
+  newest_.angular_velocity_rad_s = Vec3(0, 0, 0);
+  pending_ = model_.next();
+}
+
+void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
+  if (t < asked_) throw std::logic_error("fusion tracker: asked for an earlier time than before");
+  asked_ = t;
+  while (pending_.arrival_time <= t) {
+    const ImuSample s = pending_;
+    filter_.update(s);
+    TrackerReport r;
+    r.sensor_time = s.sample_time;
+    r.arrival = std::max(s.arrival_time, newest_.arrival);  // FIFO: never before the previous one
+    r.pose = Pose{filter_.orientation(), truth_.pose_at(s.sample_time).pose.position};
+    r.angular_velocity_rad_s = filter_.angular_velocity_world();
+    r.gyro_rad_s = s.gyro_rad_s;
+    r.accel_m_s2 = s.accel_m_s2;
+    r.sequence = reports_++;
+    newest_ = r;
+    const Quat qt = truth_.pose_at(s.sample_time).pose.orientation;
+    max_tilt_ = std::max(max_tilt_, tilt_error(filter_.orientation(), qt));
+    final_yaw_ = yaw_error(filter_.orientation(), qt);
+    max_yaw_ = std::max(max_yaw_, std::abs(final_yaw_));
+    if (to) to->observe(r);
+    pending_ = model_.next();
+  }
+}
+
+std::optional<TrackerReport> FusionTracker::newest(TimePoint t) {
+  step_to(t, nullptr);
+  if (t < newest_.arrival) return std::nullopt;
+  return newest_;
+}
+
+void FusionTracker::deliver(TimePoint t, ReportObserver& to) {
+  if (reports_ == 1 && asked_ == TimePoint::min() && t >= newest_.arrival) to.observe(newest_);
+  step_to(t, &to);
+}
+
+std::string FusionTracker::describe() const {
+  char buf[192];
+  std::snprintf(buf, sizeof buf, "IMU fusion (%s, gain %g) at %g Hz over %s", to_string(fusion_cfg_.filter),
+                fusion_cfg_.gain, imu_cfg_.rate_hz, truth_.describe().c_str());
+  return buf;
+}
+
+}  // namespace mtp::tracking

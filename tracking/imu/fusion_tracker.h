@@ -1,0 +1,56 @@
+// fusion_tracker.h: a head tracker that sees the motion only through a simulated IMU and a fusion filter.
+//
+// Models: ground truth -> ImuModel (imu_model.h) -> OrientationFilter (fusion_filter.h), stepped one IMU
+// sample at a time as the application asks: a report is the filter's estimate after a sample, arriving
+// when the sample does (sample time + transport latency and jitter, in sample order: a FIFO transport).
+// The filter starts aligned with the truth's orientation at `begin` (a calibrated start), and the first
+// report is that start. Only the next sample and the newest report are held, so memory is constant in
+// the run's length. Position is passed through from the truth at the sample time (this tracker estimates
+// orientation only; has_position says so). Ignores: positional tracking, re-alignment after a reset.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "tracking/imu/fusion_filter.h"
+#include "tracking/imu/imu_model.h"
+#include "tracking/motion_source.h"
+#include "tracking/tracker.h"
+
+namespace mtp::tracking {
+
+class FusionTracker final : public Tracker {
+ public:
+  // `truth` must outlive the tracker. Throws std::invalid_argument for an invalid IMU or filter config.
+  FusionTracker(const MotionSource& truth, const ImuModelConfig& imu, const FusionConfig& fusion,
+                std::uint64_t seed, TimePoint begin);
+  std::optional<TrackerReport> newest(TimePoint t) override;
+  void deliver(TimePoint t, ReportObserver& to) override;
+  std::uint64_t reports() const override { return reports_; }
+  std::string describe() const override;
+
+  const ImuModelStats& imu_stats() const { return model_.stats(); }
+  const FusionStats& fusion_stats() const { return filter_.stats(); }
+  // Largest tilt and yaw errors against the truth at the sample times so far (rad), and the latest yaw
+  // error: diagnostics of the filter, never seen by the application.
+  double max_tilt_error() const { return max_tilt_; }
+  double max_yaw_error() const { return max_yaw_; }
+  double final_yaw_error() const { return final_yaw_; }
+
+ private:
+  // Steps every sample that arrived by t through the filter; `to` (if any) observes each report.
+  void step_to(TimePoint t, ReportObserver* to);
+
+  const MotionSource& truth_;
+  ImuModelConfig imu_cfg_;
+  FusionConfig fusion_cfg_;
+  ImuModel model_;
+  OrientationFilter filter_;
+  ImuSample pending_;  // the next sample, not yet arrived
+  TrackerReport newest_;
+  std::uint64_t reports_ = 1;  // the calibrated start counts as the first report
+  TimePoint asked_ = TimePoint::min();
+  double max_tilt_ = 0, max_yaw_ = 0, final_yaw_ = 0;
+};
+
+}  // namespace mtp::tracking

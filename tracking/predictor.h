@@ -1,0 +1,52 @@
+// predictor.h: head-pose prediction, the application's answer to "where will the head be at t".
+//
+// Models: a stateful filter fed every tracker report as it arrives (observe) and asked, without changing
+// its state, for the pose at a target time (predict): the photon time of the frame being rendered or of
+// the line being warped. It says how it answered (quality) and how far ahead it reached (horizon = target
+// minus the sensor time of the newest report it used). It sees only what the tracker delivered: never
+// ground truth. This header holds the interface and `none` (the newest report, held); the predictors
+// users compare (constant velocity, filters) implement the same interface. Ignores: position prediction
+// beyond what a predictor states.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "tracking/motion_source.h"
+#include "tracking/tracker.h"
+
+namespace mtp::tracking {
+
+struct Prediction {
+  Pose pose;
+  PoseQuality quality = PoseQuality::exact;
+  Duration horizon;        // target - sensor time of the newest report used (how far it reached)
+  TimePoint report_time;   // sensor time of that report
+  TimePoint report_arrival;
+};
+
+class Predictor : public ReportObserver {
+ public:
+  // The pose at `target`, from the reports observed so far; nullopt before the first.
+  virtual std::optional<Prediction> predict(TimePoint target) const = 0;
+  // False when the predictor uses only the newest report: the pipeline then hands it just that one
+  // (observe is still called with it), not every report.
+  virtual bool needs_every_report() const { return true; }
+  virtual std::string describe() const = 0;
+};
+
+// `none`: the newest report, held (horizon 0 in the sense that nothing is extrapolated; Prediction::horizon
+// still says how old the report is at the target).
+class HoldPredictor final : public Predictor {
+ public:
+  void observe(const TrackerReport& report) override { newest_ = report; }
+  std::optional<Prediction> predict(TimePoint target) const override;
+  bool needs_every_report() const override { return false; }
+  std::string describe() const override { return "none (the newest report, held)"; }
+
+ private:
+  std::optional<TrackerReport> newest_;
+};
+
+}  // namespace mtp::tracking

@@ -1,0 +1,64 @@
+#include "tracking/traces/trace_axes.h"
+
+#include <stdexcept>
+
+namespace mtp::tracking {
+
+AxisMap AxisMap::parse(const std::vector<std::string>& names) {
+  if (names.size() != 3)
+    throw std::invalid_argument("an axis mapping names 3 axes (like [\"x\", \"-z\", \"y\"]), got " +
+                                std::to_string(names.size()));
+  AxisMap m;
+  bool used[3] = {false, false, false};
+  for (int i = 0; i < 3; ++i) {
+    std::string_view n = names[static_cast<std::size_t>(i)];
+    int sign = 1;
+    if (!n.empty() && (n.front() == '-' || n.front() == '+')) {
+      sign = n.front() == '-' ? -1 : 1;
+      n.remove_prefix(1);
+    }
+    if (n.size() != 1 || (n[0] | 0x20) < 'x' || (n[0] | 0x20) > 'z')
+      throw std::invalid_argument("axis name '" + names[static_cast<std::size_t>(i)] +
+                                  "' is not one of x, y, z with an optional sign");
+    const int a = (n[0] | 0x20) - 'x';
+    if (used[a]) throw std::invalid_argument(std::string("source axis ") + char('x' + a) + " is used twice");
+    used[a] = true;
+    m.source[static_cast<std::size_t>(i)] = a;
+    m.sign[static_cast<std::size_t>(i)] = sign;
+  }
+  return m;
+}
+
+int AxisMap::det() const {
+  // The permutation's parity times the product of signs.
+  int inversions = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      inversions += source[static_cast<std::size_t>(i)] > source[static_cast<std::size_t>(j)];
+  return (inversions % 2 ? -1 : 1) * sign[0] * sign[1] * sign[2];
+}
+
+Vec3 AxisMap::apply(const Vec3& v) const {
+  return {sign[0] * v[source[0]], sign[1] * v[source[1]], sign[2] * v[source[2]]};
+}
+
+Vec3 AxisMap::apply_axial(const Vec3& v) const {
+  return static_cast<double>(det()) * apply(v);
+}
+
+Quat AxisMap::apply(const Quat& q) const {
+  const Vec3 v = static_cast<double>(det()) * apply(Vec3(q.x, q.y, q.z));
+  return Quat(q.w, v.x, v.y, v.z);
+}
+
+std::string AxisMap::describe() const {
+  std::string s = "[";
+  for (int i = 0; i < 3; ++i) {
+    if (i) s += ", ";
+    if (sign[static_cast<std::size_t>(i)] < 0) s += '-';
+    s += static_cast<char>('x' + source[static_cast<std::size_t>(i)]);
+  }
+  return s + "]";
+}
+
+}  // namespace mtp::tracking

@@ -1,0 +1,194 @@
+#include "tracking/traces/trace_libsurvive.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include <cmath>
+#include <set>
+
+#include "tracking/traces/text_input.h"
+#include "tracking/traces/trace_error.h"
+
+namespace mtp::tracking {
+
+namespace {
+
+constexpr double kStandardGravityG0 = 9.80665;
+
+double number(TextInput& in, std::string_view f, const char* what) {
+  const auto d = parse_double(f);
+  if (!d) in.fail(std::string(what) + " '" + std::string(f) + "' is not a number");
+  return *d;
+}
+
+struct PendingPose {
+  RawPose raw;
+  std::string device;
+};
+
+}  // namespace
+
+LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const ValidationPolicy& pose_policy,
+                                    const ValidationPolicy& imu_policy, const LibsurviveOptions& opt) {
+  TextInput in(file);
+  LibsurviveRecording rec;
+  std::vector<PendingPose> poses;
+  std::vector<std::pair<LibsurviveImuRaw, std::string>> imus;
+  std::vector<std::pair<LibsurviveVelocity, std::string>> vels;
+  std::set<std::string> devices;
+  std::vector<std::string_view> f;
+  std::string_view line;
+  while (in.next(line)) {
+    split_fields(line, ' ', f);
+    if (f.empty()) continue;
+    if (f.size() < 3) {
+      if (f.size() == 2 && (f[1] == "OPTION" || f[1] == "INFO"))
+        in.fail("truncated " + std::string(f[1]) + " line");
+      ++rec.skipped_lines[f.size() == 2 ? std::string(f[1]) : "(short)"];
+      continue;
+    }
+    const std::string_view type = f[2];
+    if (f[1] == "OPTION" || f[1] == "INFO") {
+      ++rec.skipped_lines[std::string(f[1])];
+      continue;
+    }
+    if (type != "POSE" && type != "i" && type != "VELOCITY") {
+      // Record types are words (POSE, LH_POSE, B, W...). A number or a codename in the type's place is a
+      // line of another shape (no device field): counted under one key, not one key per value.
+      const bool word = std::all_of(type.begin(), type.end(), [](char c) {
+        return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+      });
+      ++rec.skipped_lines[word ? std::string(type) : std::string("(lines of another shape)")];
+      continue;
+    }
+    const auto t = parse_decimal_ns(f[0], 1'000'000'000);
+    if (!t) in.fail("time field '" + std::string(f[0]) + "' is not a number of seconds");
+    // Host times are seconds since the recording (or the epoch) began; the IMU's times are built on
+    // them by adding tick counts, which must not leave the 64-bit ns range.
+    constexpr std::int64_t kMaxHostNs = std::int64_t{1} << 62;  // 146 years
+    if (*t > kMaxHostNs || *t < -kMaxHostNs)
+      in.fail("time field '" + std::string(f[0]) + "' is out of range (more than 146 years)");
+    const std::string dev(f[1]);
+    if (!opt.device.empty() && dev != opt.device) {
+      devices.insert(dev);
+      ++rec.skipped_lines[std::string(type) + " (device " + dev + ")"];
+      continue;
+    }
+    devices.insert(dev);
+    if (type == "VELOCITY") {
+      if (f.size() != 9)
+        in.fail("VELOCITY line has " + std::to_string(f.size() - 3) +
+                " values, expected 6 (vx vy vz wx wy wz)");
+      LibsurviveVelocity v;
+      v.t = TimePoint::from_ns(*t);
+      static const char* const names[] = {"VELOCITY vx", "VELOCITY vy", "VELOCITY vz",
+                                          "VELOCITY wx", "VELOCITY wy", "VELOCITY wz"};
+      double x[6];
+      for (std::size_t k = 0; k < 6; ++k) x[k] = number(in, f[3 + k], names[k]);
+      v.linear_m_s = opt.world_axes.apply(Vec3(x[0], x[1], x[2]));
+      v.angular_rad_s = opt.world_axes.apply_axial(Vec3(x[3], x[4], x[5]));
+      v.line = in.line_number();
+      vels.emplace_back(v, dev);
+    } else if (type == "POSE") {
+      if (f.size() != 10)
+        in.fail("POSE line has " + std::to_string(f.size() - 3) + " values, expected 7 (x y z qw qx qy qz)");
+      PendingPose p;
+      p.raw.t = TimePoint::from_ns(*t);
+      const double x = number(in, f[3], "POSE x"), y = number(in, f[4], "POSE y"),
+                   z = number(in, f[5], "POSE z");
+      const double qw = number(in, f[6], "POSE qw"), qx = number(in, f[7], "POSE qx");
+      const double qy = number(in, f[8], "POSE qy"), qz = number(in, f[9], "POSE qz");
+      p.raw.p = opt.world_axes.apply(Vec3(x, y, z));
+      p.raw.q = opt.world_axes.apply(Quat(qw, qx, qy, qz));
+      p.raw.line = in.line_number();
+      p.device = dev;
+      poses.push_back(p);
+    } else {
+      if (f.size() != 15)
+        in.fail("IMU line 'i' has " + std::to_string(f.size() - 3) +
+                " values, expected 12 (mask ticks ax ay az gx gy gz mx my mz seq)");
+      LibsurviveImuRaw r;
+      r.host_time = TimePoint::from_ns(*t);
+      const auto mask = parse_int(f[3]);
+      const auto ticks = parse_int(f[4]);
+      const auto seq = parse_int(f[14]);
+      if (!mask) in.fail("IMU mask '" + std::string(f[3]) + "' is not an integer");
+      if (!ticks || *ticks < 0 || *ticks > 0xFFFFFFFFLL)
+        in.fail("IMU ticks '" + std::string(f[4]) + "' is not a 32-bit unsigned integer");
+      if (!seq) in.fail("IMU sequence '" + std::string(f[14]) + "' is not an integer");
+      r.mask = static_cast<int>(*mask);
+      r.ticks = static_cast<std::uint32_t>(*ticks);
+      r.seq = static_cast<int>(*seq);
+      static const char* const names[] = {"ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"};
+      for (int k = 0; k < 3; ++k) {
+        r.accel[static_cast<std::size_t>(k)] = number(in, f[5 + static_cast<std::size_t>(k)], names[k]);
+        r.gyro[static_cast<std::size_t>(k)] = number(in, f[8 + static_cast<std::size_t>(k)], names[3 + k]);
+        r.mag[static_cast<std::size_t>(k)] = number(in, f[11 + static_cast<std::size_t>(k)], names[6 + k]);
+      }
+      r.line = in.line_number();
+      imus.emplace_back(r, dev);
+    }
+  }
+
+  // Which device.
+  if (opt.device.empty()) {
+    std::set<std::string> with_data;
+    for (const auto& p : poses) with_data.insert(p.device);
+    for (const auto& i : imus) with_data.insert(i.second);
+    if (with_data.empty())
+      fail_at(file, 0, "no POSE or IMU ('i') lines: not a libsurvive recording with motion");
+    if (with_data.size() > 1) {
+      std::string list;
+      for (const auto& d : with_data) list += (list.empty() ? "" : ", ") + d;
+      fail_at(file, 0, "several devices have motion data (" + list + "): choose one with device = \"...\"");
+    }
+    rec.device = *with_data.begin();
+  } else {
+    rec.device = opt.device;
+    if (poses.empty() && imus.empty()) {
+      std::string list;
+      for (const auto& d : devices) list += (list.empty() ? "" : ", ") + d;
+      fail_at(file, 0,
+              "device '" + opt.device +
+                  "' has no POSE or IMU lines (devices with data: " + (list.empty() ? "none" : list) + ")");
+    }
+  }
+
+  for (const auto& [v, dev] : vels)
+    if (dev == rec.device) rec.velocities.push_back(v);
+  std::vector<RawPose> raw_poses;
+  for (const auto& p : poses)
+    if (p.device == rec.device) raw_poses.push_back(p.raw);
+  if (!raw_poses.empty()) rec.poses = validate_poses(raw_poses, pose_policy, file, "libsurvive");
+
+  std::vector<RawImu> raw_imu;
+  std::int64_t unwrapped = 0;
+  std::uint32_t last_ticks = 0;
+  TimePoint anchor;
+  const double gyro_scale = deg_to_rad(opt.gyro_full_scale_deg_s) / 32768.0;
+  const double accel_scale = kStandardGravityG0 / opt.accel_counts_per_g;
+  for (const auto& [r, dev] : imus) {
+    if (dev != rec.device) continue;
+    if (rec.imu_raw.empty()) {
+      anchor = r.host_time;
+    } else {
+      unwrapped += static_cast<std::uint32_t>(r.ticks - last_ticks);  // modulo 2^32: one wrap per 89 s
+    }
+    last_ticks = r.ticks;
+    rec.imu_raw.push_back(r);
+    RawImu s;
+    s.line = r.line;
+    s.s.t = opt.imu_time_from_ticks
+                ? anchor + Duration::from_seconds(static_cast<double>(unwrapped) / opt.tick_hz)
+                : r.host_time;
+    s.s.accel_m_s2 = Vec3(r.accel[0], r.accel[1], r.accel[2]) * accel_scale;
+    s.s.gyro_rad_s = Vec3(r.gyro[0], r.gyro[1], r.gyro[2]) * gyro_scale;
+    if (std::abs(r.gyro[0]) >= 32767 || std::abs(r.gyro[1]) >= 32767 || std::abs(r.gyro[2]) >= 32767)
+      ++rec.gyro_saturated;
+    raw_imu.push_back(s);
+  }
+  if (!raw_imu.empty()) rec.imu = validate_imu(raw_imu, imu_policy, file, "libsurvive");
+  return rec;
+}
+
+}  // namespace mtp::tracking

@@ -1,0 +1,73 @@
+// trace_libsurvive.h: reader for libsurvive's text recordings (.rec / .rec.gz).
+//
+// Models: the line-oriented log libsurvive writes with --record: "<seconds> <device> <TYPE> fields...",
+// header lines (OPTION, INFO) ending in LF, data lines in CRLF. Two line types are read, for one device:
+//  - POSE x y z qw qx qy qz: the fused pose, metres, quaternion w FIRST (libsurvive's LinmathQuat is
+//    wxyz). libsurvive's world is its lighthouse frame (z up); mapped to ours by `world_axes` (see
+//    trace_axes.h), identity by default since the pose is used for relative motion here.
+//  - i mask ticks ax ay az gx gy gz mx my mz seq: raw IMU counts. `ticks` is the device's 48 MHz
+//    32-bit counter, unwrapped; IMU time is taken from it by default (host timestamps repeat when two
+//    samples arrive in one USB read), anchored at the first sample's host time. Scaled like libsurvive
+//    for an HMD: gyro raw × full_scale/32768 °/s (500 °/s), accel raw / 8192 g. A gyro axis at ±32767
+//    is counted as saturated.
+//  - VELOCITY vx vy vz wx wy wz: the fused state's velocity (m/s) and angular velocity (rad/s), world
+//    frame; kept for cross-checks (the poses' own rate matches it, which pins the quaternion order).
+// Other line types (W, B, Y light and sync events, CONFIG, LH_POSE, OPTION, INFO) are counted by type
+// and skipped. Time on POSE lines is the host time, which repeats: the strict policy rejects
+// that, on_time_repeat = "drop" keeps the first of each. Ignores: lighthouse data, the CONFIG JSON.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tracking/traces/trace_axes.h"
+#include "tracking/traces/trace_data.h"
+#include "tracking/traces/trace_validation.h"
+
+namespace mtp::tracking {
+
+struct LibsurviveOptions {
+  std::string device;                  // codename ("T20"); empty: the only device that has POSE or i lines
+  double gyro_full_scale_deg_s = 500;  // raw × this / 32768
+  double accel_counts_per_g = 8192;
+  bool imu_time_from_ticks = true;  // else the host time of each line
+  double tick_hz = 48e6;
+  AxisMap world_axes;  // applied to POSE lines (identity by default)
+};
+
+struct LibsurviveImuRaw {
+  TimePoint host_time;
+  std::uint32_t ticks = 0;
+  std::array<double, 3> accel{}, gyro{}, mag{};
+  int mask = 0, seq = 0;
+  std::int64_t line = 0;
+};
+
+struct LibsurviveVelocity {
+  TimePoint t;
+  Vec3 linear_m_s{0, 0, 0}, angular_rad_s{0, 0, 0};  // world frame, after world_axes
+  std::int64_t line = 0;
+};
+
+struct LibsurviveRecording {
+  std::string device;
+  PoseTrace poses;                                    // empty samples when the device has no POSE line
+  ImuTrace imu;                                       // empty samples when it has no i line
+  std::vector<LibsurviveImuRaw> imu_raw;              // as written, in file order
+  std::vector<LibsurviveVelocity> velocities;         // VELOCITY lines, as written, in file order
+  std::int64_t gyro_saturated = 0;                    // IMU samples with a gyro axis at ±32767
+  std::map<std::string, std::int64_t> skipped_lines;  // by type
+};
+
+// Throws TraceError for a malformed POSE or i line, an unknown or ambiguous device, or a file with
+// neither POSE nor i lines for it.
+LibsurviveRecording read_libsurvive(const std::filesystem::path& file,
+                                    const ValidationPolicy& pose_policy = {},
+                                    const ValidationPolicy& imu_policy = {},
+                                    const LibsurviveOptions& options = {});
+
+}  // namespace mtp::tracking

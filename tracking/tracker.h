@@ -1,0 +1,55 @@
+// tracker.h: a head tracker as the application sees it, a stream of reports delivered over time.
+//
+// Models: what a tracking system hands the host: reports, each sampled by the sensor at one time and
+// arriving at the host later, carrying an orientation (a position where the system tracks one), an
+// angular velocity where known, and the raw gyro and accelerometer readings where the source has an IMU.
+// A consumer asks for the newest report that has arrived by a time (`newest`), or for every report in
+// arrival order (`deliver`, for stateful predictors). Time only moves forward: a tracker is stepped
+// as it is asked, one sample at a time, and holds only the window its consumers can still ask for
+// (the newest report), so memory is constant in the length of a run. Nothing the application side
+// learns comes from ground truth after the time it asks at. Ignores: tracking loss and re-localisation.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "sim/core/pose.h"
+#include "sim/core/time.h"
+
+namespace mtp::tracking {
+
+struct TrackerReport {
+  TimePoint sensor_time;  // when the sensor sampled
+  TimePoint arrival;      // when the host had it (>= sensor_time)
+  Pose pose;              // orientation; position where has_position
+  bool has_position = false;
+  // The angular velocity in the world frame, where the source estimates one (a gyro or a filter).
+  std::optional<Vec3> angular_velocity_rad_s;
+  // Raw IMU readings in the body frame, where the source has them (none for an optical trace).
+  std::optional<Vec3> gyro_rad_s, accel_m_s2;
+  std::uint64_t sequence = 0;  // 0, 1, 2, ... in arrival order
+};
+
+// Receives reports in arrival order (a predictor's observe).
+class ReportObserver {
+ public:
+  virtual ~ReportObserver() = default;
+  virtual void observe(const TrackerReport& report) = 0;
+};
+
+class Tracker {
+ public:
+  virtual ~Tracker() = default;
+  // The newest report that arrived at or before t; nullopt before the first. Times asked must not
+  // decrease (throws std::logic_error otherwise).
+  virtual std::optional<TrackerReport> newest(TimePoint t) = 0;
+  // Hands `to` every report that arrived in (the last time delivered, t], in arrival order; then
+  // newest(t) is the last of them. Same rule on t.
+  virtual void deliver(TimePoint t, ReportObserver& to) = 0;
+  // Reports produced so far (arrived by the latest time asked).
+  virtual std::uint64_t reports() const = 0;
+  virtual std::string describe() const = 0;
+};
+
+}  // namespace mtp::tracking

@@ -1,0 +1,179 @@
+// The pipeline's stages: the application never sees ground truth after the time it asks, the streamed
+// presentation counts equal the batch ones, and the render cost stage draws what it states.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "display/presentation_stats.h"
+#include "sim/pipeline/render_cost.h"
+#include "sim/pipeline/vwg_loop.h"
+#include "test_support.h"
+#include "tracking/ideal_tracker.h"
+#include "tracking/synthetic_motion.h"
+
+using namespace mtp;
+using namespace mtp::sim;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+display::PanelConfig panel_90hz() {
+  display::PanelConfig c;
+  c.refresh_hz = 90;
+  c.vblank = Duration::ms(1);
+  c.rows = 1200;
+  return c;
+}
+
+// The truth until `cut`, garbage (a wild spin) after it.
+class CutTruth final : public tracking::MotionSource {
+ public:
+  CutTruth(const tracking::MotionSource& real, TimePoint cut) : real_(real), cut_(cut) {}
+  tracking::PoseSample pose_at(TimePoint t) const override {
+    if (t <= cut_) return real_.pose_at(t);
+    tracking::PoseSample s;
+    s.pose.orientation = quat_from_axis_angle({1, 0, 0}, 1e3 * t.seconds());
+    s.pose.position = {1e3, -1e3, 7};
+    return s;
+  }
+  std::string describe() const override { return "cut"; }
+
+ private:
+  const tracking::MotionSource& real_;
+  TimePoint cut_;
+};
+
+LoopResult run_with(const tracking::MotionSource& truth, const LoopConfig& cfg, WarpKind warp_kind) {
+  const display::Panel panel(panel_90hz());
+  tracking::IdealTracker tracker(truth, {});
+  tracking::HoldPredictor none;
+  FixedRenderCost cost(cfg.render_time);
+  const auto warp = make_warp(warp_kind);
+  return run_vwg_loop(panel, cfg, Stages{tracker, none, cost, *warp});
+}
+
+}  // namespace
+
+TEST_CASE("No stage on the application side sees ground truth after the time it asks", "[pipeline]") {
+  const bool compositor = GENERATE(false, true);
+  const WarpKind warp = GENERATE(WarpKind::orientation, WarpKind::scanout_blend);
+  const tracking::ConstantTurn turn(120.0);
+  const TimePoint cut = TimePoint::from_seconds(0.5);
+  const CutTruth garbage(turn, cut);
+  LoopConfig cfg;
+  cfg.end = TimePoint::from_seconds(1.0);
+  cfg.compositor.enabled = compositor;
+  cfg.pacer.enabled = true;
+  const LoopResult a = run_with(turn, cfg, warp), b = run_with(garbage, cfg, warp);
+  REQUIRE(a.frames.size() == b.frames.size());
+  REQUIRE(a.refreshes.size() == b.refreshes.size());
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < a.frames.size(); ++i) {
+    if (a.frames[i].pose_sample > cut) break;
+    // Predicted for a display time after the cut, yet identical: only reports sampled by now were used.
+    REQUIRE(a.frames[i].render_pose.orientation == b.frames[i].render_pose.orientation);
+    REQUIRE(a.frames[i].use.sensor == b.frames[i].use.sensor);
+    ++compared;
+  }
+  CHECK(compared > 30);
+  for (std::size_t i = 0; i < a.refreshes.size(); ++i)
+    for (std::size_t k = 0; k < a.refreshes[i].bands.size(); ++k) {
+      const ShownBand& x = a.refreshes[i].bands[k];
+      if (x.frame_id < 0 || x.pose_time > cut) continue;
+      REQUIRE(x.shown.first.orientation == b.refreshes[i].bands[k].shown.first.orientation);
+      REQUIRE(x.shown.last.orientation == b.refreshes[i].bands[k].shown.last.orientation);
+    }
+  // And the garbage does show after the cut (the check above could not pass by accident).
+  CHECK(a.frames.back().render_pose.orientation != b.frames.back().render_pose.orientation);
+}
+
+TEST_CASE("Streamed presentation counts equal the batch counts over the same refreshes", "[pipeline]") {
+  const display::PresentMode mode =
+      GENERATE(display::PresentMode::fifo, display::PresentMode::mailbox, display::PresentMode::immediate);
+  const double mean_ms = GENERATE(3.0, 9.0, 13.0, 25.0);
+  const display::Panel panel(panel_90hz());
+  const tracking::ConstantTurn turn(50.0);
+  tracking::IdealTracker tracker(turn, {});
+  tracking::HoldPredictor none;
+  RandomRenderCost cost(RenderCostDistribution::log_normal, Duration::from_seconds(mean_ms * 1e-3),
+                        Duration::from_seconds(mean_ms * 0.4e-3), Duration::us(100), RandomStream(7));
+  const auto warp = make_warp(WarpKind::none);
+  LoopConfig cfg;
+  cfg.end = TimePoint::from_seconds(3);
+  cfg.present_mode = mode;
+  cfg.image_count = 3;
+  const LoopResult r = run_vwg_loop(panel, cfg, Stages{tracker, none, cost, *warp});
+  std::vector<display::ScreenRefresh> screen;
+  for (const RefreshRecord& rr : r.refreshes) {
+    display::ScreenRefresh s;
+    s.refresh = rr.refresh;
+    s.tear_lines = rr.tear_lines;
+    for (const ShownBand& b : rr.bands) s.bands.push_back({b.line_begin, b.line_end, b.frame_id});
+    screen.push_back(s);
+  }
+  std::vector<std::int64_t> ids;
+  for (const FrameRecord& f : r.frames) ids.push_back(f.frame_id);
+  const display::PresentationStats batch = display::presentation_stats(screen, ids);
+  const display::PresentationStats& streamed = r.presentation.stats;
+  CHECK(streamed.refreshes == batch.refreshes);
+  CHECK(streamed.repeated_refreshes == batch.repeated_refreshes);
+  CHECK(streamed.torn_refreshes == batch.torn_refreshes);
+  CHECK(streamed.tear_lines == batch.tear_lines);
+  CHECK(streamed.frames_presented == batch.frames_presented);
+  CHECK(streamed.frames_shown == batch.frames_shown);
+  CHECK(streamed.frames_dropped == batch.frames_dropped);
+  CHECK(streamed.frames_pending == batch.frames_pending);
+  CHECK(streamed.display_periods_max == batch.display_periods_max);
+  CHECK(streamed.cadence_changes == batch.cadence_changes);
+  CHECK_THAT(streamed.display_periods_mean, WithinAbs(batch.display_periods_mean, 1e-12));
+  CHECK_THAT(streamed.display_periods_stddev, WithinAbs(batch.display_periods_stddev, 1e-9));
+  // Variable render times reach the presentation: some frames miss (repeats or drops) at these means.
+  if (mean_ms > 10.0) CHECK(batch.repeated_refreshes + batch.frames_dropped > 0);
+}
+
+TEST_CASE("Normal and log-normal render costs have the stated mean and spread and never go below min", "[pipeline]") {
+  const auto kind = GENERATE(RenderCostDistribution::normal, RenderCostDistribution::log_normal);
+  const Duration mean = Duration::ms(8), sd = Duration::ms(2), min = Duration::ms(1);
+  RandomRenderCost cost(kind, mean, sd, min, RandomStream(42));
+  const int n = 200000;
+  double sum = 0, sum2 = 0, lowest = 1e9;
+  for (int i = 0; i < n; ++i) {
+    const double v = cost.frame_time(i).millis();
+    sum += v;
+    sum2 += v * v;
+    lowest = std::min(lowest, v);
+  }
+  const double m = sum / n, s = std::sqrt(sum2 / n - m * m);
+  // The truncation at 1 ms (3.5 sd below the mean) moves the normal's moments by under 0.1 %.
+  CHECK_THAT(m, WithinRel(8.0, 0.01));
+  CHECK_THAT(s, WithinRel(2.0, 0.02));
+  CHECK(lowest >= 1.0);
+  CHECK_THROWS_AS(RandomRenderCost(kind, Duration::ms(1), sd, Duration::ms(1), RandomStream(1)), std::invalid_argument);
+}
+
+TEST_CASE("An empirical render cost replays its file in order or draws from it", "[pipeline]") {
+  test::ScratchDir dir("render_cost");
+  const auto file = dir.path() / "times.csv";
+  std::ofstream(file) << "# measured\nframe,gpu_ms\n0,5.5\n1,7.25\n2,11\n";
+  const EmpiricalFrameTimes t = read_frame_times(file, "gpu_ms");
+  REQUIRE(t.times.size() == 3);
+  EmpiricalRenderCost seq(t, true, RandomStream(1));
+  CHECK(seq.frame_time(0) == Duration::us(5500));
+  CHECK(seq.frame_time(1) == Duration::us(7250));
+  CHECK(seq.frame_time(5) == Duration::ms(11));
+  CHECK(seq.mean() == Duration::ns(7'916'667));
+  EmpiricalRenderCost drawn(t, false, RandomStream(1));
+  int counts[3] = {0, 0, 0};
+  for (int i = 0; i < 3000; ++i) {
+    const Duration d = drawn.frame_time(i);
+    counts[d == Duration::us(5500) ? 0 : d == Duration::us(7250) ? 1 : 2]++;
+  }
+  for (int c : counts) CHECK(c > 850);
+  std::ofstream(dir.path() / "bad.csv") << "5\n-2\n";
+  CHECK_THROWS_WITH(read_frame_times(dir.path() / "bad.csv", ""), Contains("bad.csv:2:") && Contains("outside"));
+  CHECK_THROWS_WITH(read_frame_times(file, "cpu_ms"), Contains("no column 'cpu_ms'"));
+  CHECK_THROWS_WITH(read_frame_times(file, ""), Contains("[render_cost] column"));
+}

@@ -4,8 +4,9 @@
 // record: reads a device's input reports for --duration-s seconds (or until Ctrl-C, or the end of a
 // --replay capture) and writes them as a usbmon pcap (link type 220, replayable by --replay and readable
 // by Wireshark) or, for an HTC Vive HMD (28de:2000), as the canonical IMU trace (tracking/traces/canonical_trace.h)
-// of its de-duplicated, calibrated samples. A device lost mid-run keeps everything recorded so far, and
-// the command ends with exit code 1 and a message saying so.
+// of its de-duplicated, calibrated samples; the summary line gives their count, span and mean rate. A
+// device lost mid-run keeps everything recorded so far, and the command ends with exit code 1 and a
+// message saying so.
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -168,6 +169,14 @@ int record(const RecordOptions& o) {
   const Duration limit = o.duration_s ? Duration::from_seconds(*o.duration_s)
                                       : (o.replay.empty() ? Duration::s(10) : Duration::max());
   std::string lost;
+  std::optional<TimePoint> first_sample, last_sample;  // the kept samples' span
+  const auto keep = [&](const std::vector<ImuSample>& kept) {
+    for (const auto& s : kept) {
+      if (csv) csv->write(ImuTraceSample{s.sample_time, s.accel_m_s2, s.gyro_rad_s});
+      if (!first_sample) first_sample = s.sample_time;
+      last_sample = s.sample_time;
+    }
+  };
   try {
     while (!g_interrupted) {
       if (o.replay.empty() && host_now() - start_host >= limit) break;
@@ -197,14 +206,17 @@ int record(const RecordOptions& o) {
           parser.reset();
           continue;
         }
-        if (csv) {
-          for (const auto& s : samples) csv->write(ImuTraceSample{s.sample_time, s.accel_m_s2, s.gyro_rad_s});
-        }
+        keep(samples);
       }
       if (pcap && reports % 256 == 0) pcap->flush();
     }
   } catch (const DeviceLost& e) {
     lost = e.what();
+  }
+  if (parser) {  // the first report's samples, if no later report came to judge them
+    samples.clear();
+    parser->finish(samples);
+    keep(samples);
   }
   if (pcap) pcap->flush();
   if (csv) csv->close();
@@ -226,6 +238,13 @@ int record(const RecordOptions& o) {
       const auto& st = parser->stats();
       std::cout << "; Vive IMU: " << st.samples << " samples, " << st.lost << " lost, " << st.stale
                 << " stale";
+      if (st.samples >= 2) {
+        const double span_s = (*last_sample - *first_sample).seconds();
+        char buf[96];
+        std::snprintf(buf, sizeof buf, ", span %.3f s, rate %.1f Hz", span_s,
+                      static_cast<double>(st.samples - 1) / span_s);
+        std::cout << buf;
+      }
       if (st.unexpected_reports) std::cout << ", " << st.unexpected_reports << " corrupt reports";
     }
     if (sk.total()) std::cout << "; " << sk.total() << " transfers skipped";

@@ -1,6 +1,7 @@
 // End-to-end tests of `mtpsim hid list` and `mtpsim hid record` through replay (no device needed).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <memory>
 
@@ -19,7 +20,7 @@ std::string q(const std::filesystem::path& p) { return test::quoted(p); }
 const char* kVive = "traces/public/libsurvive-extras-data/tests/vive_cal.pcap.gz";
 }  // namespace
 
-TEST_CASE("hid record --replay --format trace writes the Vive capture's 22 073 calibrated samples", "[cli]") {
+TEST_CASE("hid record --replay --format trace writes the Vive capture's 22 075 calibrated samples", "[cli]") {
   const auto cap = test::shared_file(kVive);
   if (!cap) return;
   test::ScratchDir dir("hid_cli_trace");
@@ -27,9 +28,14 @@ TEST_CASE("hid record --replay --format trace writes the Vive capture's 22 073 c
   const Run r = mtpsim("hid record --replay " + q(*cap) + " --format trace -o " + q(out));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.output, Contains("22073 samples, 171 lost, 2 stale"));
+  // Every unique sample (README: 22 075), none stale; their span and mean rate, from the trace below.
+  CHECK_THAT(r.output, Contains("22075 samples, 171 lost, 0 stale, span 22.356 s, rate 987.4 Hz"));
   const tracking::ImuTrace t = tracking::read_canonical_imu(out);
-  REQUIRE(t.samples.size() == 22073);
+  REQUIRE(t.samples.size() == 22075);
+  const double span_s = (t.samples.back().t - t.samples.front().t).seconds();
+  CHECK(std::abs(span_s - 22.356) < 0.0005);
+  CHECK(std::abs(22074 / span_s - 987.4) < 0.05);
+  for (std::size_t i = 1; i < t.samples.size(); ++i) REQUIRE(t.samples[i].t > t.samples[i - 1].t);
   Vec3 mean(0);
   for (const auto& s : t.samples) mean += s.accel_m_s2;
   mean /= static_cast<double>(t.samples.size());

@@ -83,8 +83,8 @@ TEST_CASE("Replay picks the device by its GET_DESCRIPTOR answer and reports an u
       REQUIRE(r);
       parser.decode(*r, samples);
     }
-    CHECK(samples.size() == 3);  // 12 (first report, newest), 13, 14
-    CHECK(samples.back().sequence == 2);
+    CHECK(samples.size() == 5);  // 10, 11, 12 (the first report's ring), 13, 14
+    CHECK(samples.back().sequence == 4);
     CHECK_THROWS_MATCHES(
         t->read(Duration::ms(1)), DeviceLost,
         Catch::Matchers::Message(data(name).string() +

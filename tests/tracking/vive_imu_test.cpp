@@ -92,9 +92,10 @@ TEST_CASE("The Vive capture yields 22 075 unique IMU samples from 20 569 reports
   const Parsed p = parse_all(cap, true);
   CHECK(p.stats.imu_reports == 20569);
   CHECK(p.stats.other_reports == 1);  // a 1-byte report of ID 0 at the start
-  // README: 22 075 unique (ticks, seq) pairs; the first report's two history slots are counted as stale.
-  CHECK(p.stats.samples + p.stats.stale == 22075);
-  CHECK(p.stats.stale == 2);
+  // README: 22 075 unique (ticks, seq) pairs. The first report's ring holds seq 169 and 170, 1 and 2 ms
+  // before its newest: history, not stale; nothing in the capture is far older than the stream.
+  CHECK(p.stats.samples == 22075);
+  CHECK(p.stats.stale == 0);
   CHECK(p.samples.size() == p.stats.samples);
   // Every report carries 3 slots: each is emitted, repeated, or stale.
   CHECK(p.stats.samples + p.stats.repeated + p.stats.stale == 3 * p.stats.imu_reports);
@@ -111,8 +112,9 @@ TEST_CASE("The Vive capture yields 22 075 unique IMU samples from 20 569 reports
   // Sequence numbers (unwrapped) account for every sample, emitted or lost.
   CHECK(p.samples.back().sequence - p.samples.front().sequence + 1 == p.stats.samples + p.stats.lost);
   const double span_s = (p.samples.back().sample_time - p.samples.front().sample_time).seconds();
-  // Ticks 1 781 385 250 (seq 171, the first kept) to the last, less the clock offset's steps.
-  const double tick_span_s = (1781289284.0 + 22.3562860625 * 48e6 - 1781385250.0) / 48e6;
+  // Ticks 1 781 289 284 (seq 169, the first report's oldest) to 2 854 391 015 (the last), less the clock
+  // offset's steps.
+  const double tick_span_s = (2854391015.0 - 1781289284.0) / 48e6;
   CHECK_THAT(span_s, WithinAbs(tick_span_s - p.stats.clock_step_total.seconds(), 2e-9));
   // Mean interval over consecutive sequence numbers, apart from one stall: at seq 81 -> 82 the device's
   // ticks jump 120 ms (5 758 011 ticks) without a sequence gap.
@@ -137,6 +139,76 @@ TEST_CASE("The Vive capture yields 22 075 unique IMU samples from 20 569 reports
   // Arrival never precedes the sample, and the offset converged within the first report's latency.
   for (const auto& s : p.samples) REQUIRE(s.arrival_time >= s.sample_time);
   CHECK(p.stats.clock_step_total < Duration::ms(1));
+}
+
+TEST_CASE("Every Vive sample's time step is its tick step, less the clock offset's steps", "[tracking]") {
+  // The truth from the raw reports alone: the unique (ticks, seq) slots in tick order, one per sample.
+  const auto cap = vive_capture();
+  if (!cap) return;
+  const Parsed p = parse_all(cap, true);
+  std::vector<std::uint32_t> ticks;
+  {
+    auto t = open_usbmon_replay(cap, DeviceSelector::parse("28de:2000"), {0x81});
+    read_vive_config(*t);
+    std::vector<std::pair<std::uint32_t, std::uint8_t>> seen;
+    while (auto r = t->read(Duration::ms(100))) {
+      if (r->data.size() != kViveImuReportSize || r->data[0] != kViveImuReportId) continue;
+      for (const ViveRawSample& s : decode_vive_imu_report(r->data)) seen.emplace_back(s.ticks, s.seq);
+    }
+    std::sort(seen.begin(), seen.end());  // no tick wrap in the capture
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    for (const auto& [tick, seq] : seen) ticks.push_back(tick);
+  }
+  REQUIRE(ticks.size() == p.samples.size());
+  // dt = tick dt (rounded to the ns) less a clock step where the report changes: never more, and the
+  // shortfalls add up to the steps.
+  std::int64_t shortfall = 0, stepped = 0;
+  for (std::size_t i = 1; i < ticks.size(); ++i) {
+    const std::int64_t tick_ns = static_cast<std::int64_t>(std::llround((ticks[i] - ticks[i - 1]) / 0.048));
+    const std::int64_t dt = (p.samples[i].sample_time - p.samples[i - 1].sample_time).count_ns();
+    REQUIRE(dt > 0);
+    REQUIRE(dt <= tick_ns + 1);
+    if (dt < tick_ns - 1) {
+      shortfall += tick_ns - dt;
+      ++stepped;
+      REQUIRE(p.samples[i].arrival_time != p.samples[i - 1].arrival_time);  // a step starts a report
+    }
+  }
+  CHECK(stepped == static_cast<std::int64_t>(p.stats.clock_steps));
+  CHECK(std::abs(shortfall - p.stats.clock_step_total.count_ns()) <= 2 * stepped);
+}
+
+TEST_CASE("A first report of three samples far older than the stream drops all three as stale", "[tracking]") {
+  // The ring held seq 40..42 from 3 s before the stream began (144 000 000 ticks at 48 MHz); the device
+  // then writes seq 7, 8, 9, ... round-robin into slots 0, 1, 2, one per millisecond (48 000 ticks).
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  const std::uint32_t s0 = 500'000'000, old = s0 - 144'000'000;
+  const auto tick = [&](int k) { return s0 + 48'000u * static_cast<std::uint32_t>(k); };
+  CHECK(p.decode(at(100, report({{old - 96'000, 40}, {old - 48'000, 41}, {old, 42}})), out) == 0);
+  CHECK(p.decode(at(101, report({{tick(0), 7}, {old - 48'000, 41}, {old, 42}})), out) == 1);
+  CHECK(p.decode(at(102, report({{tick(0), 7}, {tick(1), 8}, {old, 42}})), out) == 1);
+  CHECK(p.decode(at(103, report({{tick(0), 7}, {tick(1), 8}, {tick(2), 9}})), out) == 1);
+  // Three new at once, arrived 0.5 ms before the newest one's tick says: the offset steps 0.5 ms once.
+  HidReport late = at(0, report({{tick(3), 10}, {tick(4), 11}, {tick(5), 12}}));
+  late.host_time = TimePoint::from_ns(105'500'000);
+  CHECK(p.decode(late, out) == 3);
+  CHECK(p.stats().stale == 3);
+  CHECK(p.stats().lost == 0);  // the stale samples' sequence numbers say nothing of the stream's
+  CHECK(p.stats().samples == 6);
+  REQUIRE(out.size() == 6);
+  CHECK(p.stats().samples + p.stats().repeated + p.stats().stale == 3 * p.stats().imu_reports);
+  // Seq 7 taken at its arrival; each later one a tick step on, until the 0.5 ms step before seq 10.
+  CHECK(out[0].sample_time == TimePoint::from_ns(101'000'000));
+  for (int k = 1; k < 6; ++k) {
+    CAPTURE(k);
+    CHECK(out[k].sequence == static_cast<std::uint64_t>(k));
+    CHECK(out[k].sample_time - out[k - 1].sample_time == (k == 3 ? 500_us : 1_ms));
+    CHECK(out[k].sample_time <= out[k].arrival_time);
+  }
+  CHECK(out[5].sample_time == late.host_time);
+  CHECK(p.stats().clock_steps == 1);
+  CHECK(p.stats().clock_step_total == 500_us);
 }
 
 TEST_CASE("At rest the Vive accelerometer reads 1 g, closer to it with the factory calibration",
@@ -186,18 +258,33 @@ TEST_CASE("The Vive's resting gyro reads its bias, within 0.5 deg/s of the facto
   CHECK(glm::length(bias - cfg) < glm::length(bias));  // subtracting the factory bias helps
 }
 
-TEST_CASE("The first report keeps only its newest sample and counts the two history slots as stale",
+TEST_CASE("The first report's ring history is kept once a newer report shows it is not stale",
           "[tracking]") {
   ViveImuParser p;
   std::vector<ImuSample> out;
-  // Ring order is round-robin: the newest (seq 12) sits in slot 1.
-  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 1);
-  CHECK(p.stats().stale == 2);
-  CHECK(out[0].sample_time == TimePoint::from_ns(100'000'000));
-  // Next report: slot 2 now carries seq 13, 48 000 ticks (1 ms) later.
-  CHECK(p.decode(at(101, report({{3000, 11}, {51000, 12}, {99000, 13}})), out) == 1);
-  CHECK(out[1].sample_time - out[0].sample_time == Duration::ms(1));
+  // Ring order is round-robin: the newest (seq 12) sits in slot 1. Judged by the next report's samples.
+  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 0);
+  // Next report: slot 2 now carries seq 13, 48 000 ticks (1 ms) after seq 12.
+  CHECK(p.decode(at(101, report({{3000, 11}, {51000, 12}, {99000, 13}})), out) == 4);
+  CHECK(p.stats().stale == 0);
   CHECK(p.stats().repeated == 2);
+  REQUIRE(out.size() == 4);
+  // Seq 12 was taken at its report's arrival; seq 10 and 11 by their ticks before it (2000 ticks = 41.667 us).
+  CHECK(out[2].sample_time == TimePoint::from_ns(100'000'000));
+  CHECK(out[2].sample_time - out[1].sample_time == Duration::ns(1'000'000));
+  CHECK(out[1].sample_time - out[0].sample_time == Duration::ns(41'667));
+  CHECK(out[3].sample_time - out[2].sample_time == Duration::ms(1));
+  for (int k = 0; k < 4; ++k) CHECK(out[k].sequence == static_cast<std::uint64_t>(k));
+}
+
+TEST_CASE("A stream of one report keeps its samples when it ends", "[tracking]") {
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 0);
+  CHECK(p.finish(out) == 3);
+  CHECK(p.stats().stale == 0);
+  CHECK(out.back().sample_time == TimePoint::from_ns(100'000'000));
+  CHECK(p.finish(out) == 0);
 }
 
 TEST_CASE("Sequence gaps count lost samples and the 32-bit tick counter unwraps", "[tracking]") {
@@ -209,11 +296,11 @@ TEST_CASE("Sequence gaps count lost samples and the 32-bit tick counter unwraps"
   p.decode(
       at(5, report({{near_wrap + 4 * 48000, 4}, {near_wrap + 5 * 48000, 5}, {near_wrap + 3 * 48000, 3}})),
       out);
-  REQUIRE(out.size() == 4);
+  REQUIRE(out.size() == 6);  // the first report's three, then three
   CHECK(p.stats().lost == 2);
   CHECK(p.stats().tick_wraps == 1);
-  for (int k = 1; k < 4; ++k) CHECK(out[k].sample_time - out[0].sample_time == Duration::ms(2 + k));
-  CHECK(out[3].sequence == 5);
+  for (int k = 3; k < 6; ++k) CHECK(out[k].sample_time - out[2].sample_time == Duration::ms(k));
+  CHECK(out[5].sequence == 7);  // from seq 254
 }
 
 TEST_CASE("Scaling: 8192 counts are 1 g and the config's scale and bias apply before the axis flip",
@@ -253,7 +340,7 @@ TEST_CASE("A report with another ID on the IMU's endpoint is counted as corrupt,
           "[tracking]") {
   ViveImuParser p;
   std::vector<ImuSample> out;
-  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 1);
+  CHECK(p.decode(at(100, report({{3000, 11}, {51000, 12}, {1000, 10}})), out) == 0);  // judged later
   auto flipped = report({{3000, 11}, {51000, 12}, {99000, 13}});
   flipped[0] = 0x21;  // one bit flipped in the report ID
   CHECK(p.decode(at(101, flipped), out) == 0);

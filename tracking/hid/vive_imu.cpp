@@ -133,6 +133,133 @@ ImuSample ViveImuParser::scale(const ViveRawSample& s) const {
   return out;
 }
 
+namespace {
+// Nanoseconds of `ticks` of the 48 MHz counter: ticks · 1e9 / 48e6 = ticks · 125 / 6, rounded.
+Duration tick_duration(std::int64_t ticks) {
+  return Duration::ns((ticks * 125 + (ticks >= 0 ? 3 : -3)) / 6);
+}
+bool same(const ViveRawSample& a, const ViveRawSample& b) {
+  return a.ticks == b.ticks && a.seq == b.seq;
+}
+}  // namespace
+
+void ViveImuParser::emit(const std::vector<std::pair<ViveRawSample, std::uint8_t>>& batch, TimePoint arrival,
+                         std::vector<ImuSample>& out) {
+  if (batch.empty()) return;
+  const bool starting = !started_;
+  const TimePoint previous = last_time_;  // the last sample emitted before this report's
+  const std::size_t first = out.size();
+  for (const auto& [s, d] : batch) {
+    const std::uint32_t dt = s.ticks - last_tick32_;
+    if (started_ && (dt >= 0x80000000u || dt == 0)) {
+      throw ViveError("vive IMU: sample seq " + std::to_string(s.seq) + " has tick " +
+                      std::to_string(s.ticks) + ", " + (dt == 0 ? "the same as" : "before") +
+                      " the previous sample's " + std::to_string(last_tick32_));
+    }
+    if (started_) {
+      if (s.ticks < last_tick32_) ++stats_.tick_wraps;
+      tick_ += dt;
+      sequence_ += d;
+    } else {
+      tick_ = tick0_ = s.ticks;
+      host0_ = arrival;
+    }
+    last_tick32_ = s.ticks;
+    last_seq_ = s.seq;
+    started_ = true;
+    ImuSample x = scale(s);
+    x.sample_time = host0_ + tick_duration(tick_ - tick0_);
+    x.arrival_time = arrival;
+    x.sequence = sequence_;
+    out.push_back(x);
+    ++stats_.samples;
+  }
+  // Lower envelope: the newest sample of the report must not seem to arrive before it was taken. The
+  // offset steps down once, by the newest sample's excess, so every sample keeps its tick spacing. The
+  // first report sets the offset (its newest sample taken at its arrival): not a step. A step that
+  // would take this report's first sample back to the previous one's time (the latency fell by more than
+  // the tick gap between them) stops short of it, the rest left to later reports, so times increase.
+  if (out.back().sample_time > arrival) {
+    Duration step = out.back().sample_time - arrival;
+    if (!starting) step = std::min(step, out[first].sample_time - previous - Duration::ns(1));
+    host0_ = host0_ - step;
+    for (std::size_t i = first; i < out.size(); ++i) out[i].sample_time = out[i].sample_time - step;
+    if (!starting && step > Duration::zero()) {
+      ++stats_.clock_steps;
+      stats_.clock_step_total += step;
+    }
+  }
+  last_time_ = out.back().sample_time;
+}
+
+void ViveImuParser::start(const std::array<ViveRawSample, 3>& slots, TimePoint arrival,
+                          std::vector<ImuSample>& out) {
+  // The newest sample of this report, which is newer than every pending one.
+  const ViveRawSample* newest = &slots[0];
+  for (const ViveRawSample& s : slots)
+    if (static_cast<std::int32_t>(s.ticks - newest->ticks) > 0) newest = &s;
+  struct Candidate {
+    ViveRawSample s;
+    TimePoint arrival;
+  };
+  std::vector<Candidate> kept;
+  const auto judge = [&](const ViveRawSample& s, TimePoint a) {
+    // Stale: taken longer before the newest sample than the time between their arrivals allows.
+    const Duration age = tick_duration(static_cast<std::int64_t>(newest->ticks - s.ticks));
+    if (age > (arrival - a) + kViveStaleAge) {
+      ++stats_.stale;
+      stale_.push_back(s);
+    } else {
+      kept.push_back({s, a});
+    }
+  };
+  for (const ViveRawSample& s : pending_) judge(s, pending_arrival_);
+  for (const ViveRawSample& s : slots) {
+    const bool seen = std::any_of(pending_.begin(), pending_.end(), [&](const auto& p) { return same(p, s); });
+    if (seen) {
+      ++stats_.repeated;
+    } else {
+      judge(s, arrival);
+    }
+  }
+  pending_.clear();
+  // Oldest first (by ticks before the newest); each report's kept samples arrive with it.
+  std::stable_sort(kept.begin(), kept.end(), [&](const Candidate& a, const Candidate& b) {
+    return newest->ticks - a.s.ticks > newest->ticks - b.s.ticks;
+  });
+  std::vector<std::pair<ViveRawSample, std::uint8_t>> batch;
+  std::optional<std::uint8_t> prev;
+  TimePoint batch_arrival = pending_arrival_;
+  for (const Candidate& c : kept) {
+    if (c.arrival != batch_arrival) {
+      emit(batch, batch_arrival, out);
+      batch.clear();
+      batch_arrival = c.arrival;
+    }
+    const std::uint8_t d = prev ? static_cast<std::uint8_t>(c.s.seq - *prev) : 0;
+    if (prev && (d == 0 || d >= 128))
+      throw ViveError("vive IMU: ring slots out of sequence (seq " + std::to_string(c.s.seq) + " after " +
+                      std::to_string(*prev) + ")");
+    if (prev) stats_.lost += d - 1u;
+    batch.emplace_back(c.s, d);
+    prev = c.s.seq;
+  }
+  emit(batch, batch_arrival, out);
+}
+
+std::size_t ViveImuParser::finish(std::vector<ImuSample>& out) {
+  const std::size_t before = out.size();
+  if (started_ || pending_.empty()) return 0;
+  // No later sample to judge them by: every pending sample is kept.
+  std::vector<std::pair<ViveRawSample, std::uint8_t>> batch;
+  for (std::size_t i = 0; i < pending_.size(); ++i)
+    batch.emplace_back(pending_[i], i == 0 ? 0 : static_cast<std::uint8_t>(pending_[i].seq - pending_[i - 1].seq));
+  for (std::size_t i = 1; i < batch.size(); ++i) stats_.lost += batch[i].second - 1u;
+  emit(batch, pending_arrival_, out);
+  pending_.clear();
+  return out.size() - before;
+}
+
 std::size_t ViveImuParser::decode(const HidReport& r, std::vector<ImuSample>& out) {
   ++reports_seen_;
   if (r.data.empty() || r.data[0] != kViveImuReportId) {
@@ -147,68 +274,53 @@ std::size_t ViveImuParser::decode(const HidReport& r, std::vector<ImuSample>& ou
   const auto slots = decode_vive_imu_report(r.data);
   ++stats_.imu_reports;
   const std::size_t before = out.size();
-  const auto emit = [&](const ViveRawSample& s, std::uint8_t d) {
-    const std::uint32_t dt = s.ticks - last_tick32_;
-    if (started_ && dt >= 0x80000000u) {
-      throw ViveError("vive IMU: sample seq " + std::to_string(s.seq) + " has tick " +
-                      std::to_string(s.ticks) + ", before the previous sample's " +
-                      std::to_string(last_tick32_));
-    }
-    if (started_) {
-      if (s.ticks < last_tick32_) ++stats_.tick_wraps;
-      tick_ += dt;
-      sequence_ += d;
-    } else {
-      tick_ = tick0_ = s.ticks;
-      host0_ = r.host_time;
-    }
-    last_tick32_ = s.ticks;
-    last_seq_ = s.seq;
-    started_ = true;
-    ImuSample x = scale(s);
-    // ns = ticks · 1e9 / 48e6 = ticks · 125 / 6, rounded.
-    const std::int64_t dticks = tick_ - tick0_;
-    x.sample_time = host0_ + Duration::ns((dticks * 125 + (dticks >= 0 ? 3 : -3)) / 6);
-    if (x.sample_time > r.host_time) {  // lower envelope: never later than its arrival
-      const Duration step = x.sample_time - r.host_time;
-      host0_ = host0_ - step;
-      x.sample_time = r.host_time;
-      ++stats_.clock_steps;
-      stats_.clock_step_total += step;
-    }
-    x.arrival_time = r.host_time;
-    x.sequence = sequence_;
-    out.push_back(x);
-    ++stats_.samples;
-  };
   if (!started_) {
-    // The newest slot is the one the other two precede by 1 and 2.
-    int newest = -1;
-    for (int i = 0; i < 3 && newest < 0; ++i) {
-      bool ok = true;
-      for (int k = 0; k < 3; ++k) {
-        const std::uint8_t back = static_cast<std::uint8_t>(slots[i].seq - slots[k].seq);
-        ok &= back <= 2;
-      }
-      if (ok) newest = i;
+    if (pending_.empty()) {
+      // The first report: its samples wait for a newer one, which tells whether they are stale. Kept
+      // oldest first, ordered by ticks before the newest.
+      const ViveRawSample* newest = &slots[0];
+      for (const ViveRawSample& s : slots)
+        if (static_cast<std::int32_t>(s.ticks - newest->ticks) > 0) newest = &s;
+      for (const ViveRawSample& s : slots)
+        if (std::none_of(pending_.begin(), pending_.end(), [&](const auto& p) { return same(p, s); }))
+          pending_.push_back(s);
+        else
+          ++stats_.repeated;
+      std::stable_sort(pending_.begin(), pending_.end(), [&](const auto& a, const auto& b) {
+        return newest->ticks - a.ticks > newest->ticks - b.ticks;
+      });
+      pending_arrival_ = r.host_time;
+      return 0;
     }
-    if (newest < 0) {
-      // Not a consecutive ring: take the latest tick as the newest.
-      newest = 0;
-      for (int i = 1; i < 3; ++i) {
-        if (static_cast<std::int32_t>(slots[i].ticks - slots[newest].ticks) > 0) newest = i;
+    bool newer = false;
+    for (const ViveRawSample& s : slots) newer |= static_cast<std::int32_t>(s.ticks - pending_.back().ticks) > 0;
+    if (!newer) {  // the same ring again (or older): nothing to judge the pending samples by yet
+      for (const ViveRawSample& s : slots) {
+        if (std::any_of(pending_.begin(), pending_.end(), [&](const auto& q) { return same(q, s); })) {
+          ++stats_.repeated;
+        } else if (tick_duration(static_cast<std::int64_t>(pending_.back().ticks - s.ticks)) > kViveStaleAge) {
+          ++stats_.stale;
+          stale_.push_back(s);
+        } else {
+          throw ViveError("vive IMU: sample seq " + std::to_string(s.seq) + " has tick " +
+                          std::to_string(s.ticks) + ", before the previous sample's " +
+                          std::to_string(pending_.back().ticks));
+        }
       }
+      return 0;
     }
-    stats_.stale += 2;
-    emit(slots[newest], 0);
+    start(slots, r.host_time, out);
     return out.size() - before;
   }
-  // The slots newer than the last sample, oldest first.
+  // The slots newer than the last sample, oldest first; the stale samples of the first reports linger in
+  // the ring for a report or two, with sequence numbers unrelated to the stream's.
   std::array<std::pair<std::uint8_t, int>, 3> fresh{};
   int n = 0;
   for (int i = 0; i < 3; ++i) {
     const std::uint8_t d = static_cast<std::uint8_t>(slots[i].seq - last_seq_);
-    if (d >= 1 && d < 128) {
+    const bool stale =
+        std::any_of(stale_.begin(), stale_.end(), [&](const ViveRawSample& s) { return same(s, slots[i]); });
+    if (d >= 1 && d < 128 && !stale) {
       fresh[n++] = {d, i};
     } else {
       ++stats_.repeated;
@@ -217,6 +329,7 @@ std::size_t ViveImuParser::decode(const HidReport& r, std::vector<ImuSample>& ou
   for (int i = 1; i < n; ++i) {  // insertion sort of at most three
     for (int k = i; k > 0 && fresh[k].first < fresh[k - 1].first; --k) std::swap(fresh[k], fresh[k - 1]);
   }
+  std::vector<std::pair<ViveRawSample, std::uint8_t>> batch;
   std::uint8_t prev = 0;
   for (int k = 0; k < n; ++k) {
     const std::uint8_t d = fresh[k].first;
@@ -225,9 +338,10 @@ std::size_t ViveImuParser::decode(const HidReport& r, std::vector<ImuSample>& ou
                       std::to_string(slots[fresh[k].second].seq));
     }
     stats_.lost += d - prev - 1;
-    emit(slots[fresh[k].second], static_cast<std::uint8_t>(d - prev));
+    batch.emplace_back(slots[fresh[k].second], static_cast<std::uint8_t>(d - prev));
     prev = d;
   }
+  emit(batch, r.host_time, out);
   return out.size() - before;
 }
 

@@ -1,24 +1,31 @@
 // vive_imu.h: the HTC Vive HMD's IMU input reports and its factory calibration.
 //
-// Models: input report 0x20 (52 bytes: the ID, then three slots of {int16 accel[3], int16 gyro[3],
-// uint32 ticks, uint8 seq}, little-endian) in the layout OpenHMD, ouvrt and Monado decode. The slots form
-// a ring written round-robin, so a report usually carries one new sample and two already seen:
-// samples are taken in sequence order and only those newer than the last one emitted are kept (a
-// sequence gap counts lost samples). `ticks` is a 48 MHz counter, unwrapped to 64 bits and mapped to
-// the host clock by an offset that follows the lower envelope of (arrival − tick time): it starts at
-// the first report and steps down whenever a sample would otherwise seem to arrive before it was taken,
-// so sample_time <= arrival_time always holds and the offset converges on the lowest transport
-// latency seen (a causal clock sync; the public capture's device clock matches the host's to < 0.1 ms
-// over 22 s, so no rate is estimated). The first report's ring holds two samples taken before the
-// host started reading (history, whose arrival time is unknown): only its newest sample is kept and the
-// other two are counted as stale. Scaling follows Monado's vive driver: accel m/s² = acc_scale ·
-// raw · (range_g · 9.80665 / 32768) − acc_bias, gyro rad/s = gyro_scale · raw · (range_deg_s · π/180 /
-// 32768) − gyro_bias, with ±4 g and ±500 °/s (libsurvive's HMD defaults; 8192 counts per g). The
-// calibration comes from feature report 0x11: chunks {0x11, len, data[len]} that concatenate to a
-// zlib stream of JSON (acc_bias, acc_scale, gyro_bias, gyro_scale, ...), after a 0x10 report that
-// restarts the readout. IMU axes map to head axes as OpenHMD's vive driver does: (x, y, z) -> (-x, -y, z).
-// Ignores: the IMU range report 0x01 (absent from the public capture), the lighthouse reports (0x25),
-// the IMU's mounting offset from the head centre (trackref_from_imu).
+// Models: input report 0x20 (52 bytes: the ID, then three slots of {int16 accel[3], int16 gyro[3], uint32
+// ticks, uint8 seq}, little-endian) in the layout OpenHMD, ouvrt and Monado decode. The slots form a ring
+// written round-robin, so a report usually carries one new sample and two already seen: samples are taken
+// in sequence order and only those newer than the last one emitted are kept (a sequence gap counts lost
+// samples). `ticks` is a 48 MHz counter, unwrapped to 64 bits and mapped to the host clock by an offset
+// that follows the lower envelope of (arrival − tick time): it starts at the first report and steps down
+// whenever a sample would otherwise seem to arrive before it was taken, so sample_time <= arrival_time
+// holds and the offset converges on the lowest transport latency seen (a causal clock sync; the public
+// capture's device clock matches the host's to < 0.1 ms over 22 s, so no rate is estimated). The offset
+// steps once per report, by its newest sample's excess, so every sample's time comes from its tick and
+// times strictly increase (a step larger than the tick gap to the previous report's last sample, a latency
+// drop of more than a sample period, is taken in part, the rest by later reports; sample_time may then pass
+// arrival_time for a report or so). The first report's ring may hold samples taken long before the host
+// started reading: a sample is stale, and dropped, only when its tick is older than the first newer
+// sample's by more than the time between their arrivals plus kViveStaleAge; so the first report waits for
+// the next one with a new sample (or finish()). Every other unique sample is kept (libsurvive's replay
+// keeps fewer: it ignores IMU data until the config is read and drops ring slots behind a newer one). Stale
+// samples lingering in the ring are not counted again, and their unrelated sequence numbers count no lost
+// samples. Scaling follows Monado's vive driver: accel m/s² = acc_scale · raw · (range_g · 9.80665 / 32768)
+// − acc_bias, gyro rad/s = gyro_scale · raw · (range_deg_s · π/180 / 32768) − gyro_bias, with ±4 g and ±500
+// °/s (libsurvive's HMD defaults; 8192 counts per g). The calibration comes from feature report 0x11:
+// chunks {0x11, len, data[len]} that concatenate to a zlib stream of JSON (acc_bias, acc_scale, gyro_bias,
+// gyro_scale, ...), after a 0x10 report that restarts the readout. IMU axes map to head axes as OpenHMD's
+// vive driver does: (x, y, z) -> (-x, -y, z).
+// Ignores: the IMU range report 0x01 (absent from the public capture), the lighthouse reports (0x25), the
+// IMU's mounting offset from the head centre (trackref_from_imu).
 #pragma once
 
 #include <array>
@@ -26,6 +33,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tracking/hid/hid_transport.h"
@@ -41,6 +49,9 @@ class ViveError : public std::runtime_error {
 constexpr std::uint8_t kViveImuReportId = 0x20;
 constexpr std::size_t kViveImuReportSize = 52;
 constexpr double kViveTickHz = 48e6;
+// How much older than the stream (beyond the time between arrivals) a first report's sample must be to be
+// stale: ring history is milliseconds old, samples left from before the host read seconds.
+constexpr Duration kViveStaleAge = Duration::ms(500);
 
 struct ViveImuConfig {
   Vec3 acc_bias{0, 0, 0};  // m/s², subtracted after scaling
@@ -73,7 +84,7 @@ struct ViveImuStats {
   std::uint64_t first_unexpected = 0;    // the first one's index among the reports decoded (1-based)
   std::uint64_t samples = 0;        // samples emitted
   std::uint64_t repeated = 0;       // ring slots already emitted (or older)
-  std::uint64_t stale = 0;          // the first report's history slots, dropped
+  std::uint64_t stale = 0;          // first reports' samples far older than the stream, dropped
   std::uint64_t lost = 0;           // missing sequence numbers
   std::uint64_t tick_wraps = 0;     // 32-bit tick counter wraps
   std::uint64_t clock_steps = 0;    // times the tick-to-host offset stepped down
@@ -88,9 +99,13 @@ struct ViveImuScale {
 class ViveImuParser {
  public:
   explicit ViveImuParser(ViveImuConfig cfg = {}, ViveImuScale scale = {}, bool head_axes = true);
-  // Decodes one report; appends its new samples, oldest first, and returns how many. Reports of other IDs
-  // are counted and skipped; a malformed 0x20 report throws ViveError.
+  // Decodes one report; appends its new samples, oldest first, and returns how many. The first report's
+  // samples are appended with the first report that brings a newer one. Reports of other IDs are counted
+  // and skipped; a malformed 0x20 report, or a sample whose tick is not after the previous one's, throws
+  // ViveError.
   std::size_t decode(const HidReport& r, std::vector<ImuSample>& out);
+  // At the end of the stream: appends the first report's samples if no later report judged them (kept).
+  std::size_t finish(std::vector<ImuSample>& out);
   // One raw sample, scaled and calibrated (sample_time and arrival_time left at zero).
   ImuSample scale(const ViveRawSample& s) const;
   const ViveImuStats& stats() const { return stats_; }
@@ -99,6 +114,13 @@ class ViveImuParser {
   std::int64_t last_tick() const { return tick_; }
 
  private:
+  // Emits samples (oldest first, each with its sequence step; the very first with 0) that arrived at
+  // `arrival`, stepping the clock offset once.
+  void emit(const std::vector<std::pair<ViveRawSample, std::uint8_t>>& batch, TimePoint arrival,
+            std::vector<ImuSample>& out);
+  // Judges the pending first report's samples and this report's against this report's newest sample.
+  void start(const std::array<ViveRawSample, 3>& slots, TimePoint arrival, std::vector<ImuSample>& out);
+
   ViveImuConfig cfg_;
   ViveImuScale scale_;
   bool head_axes_;
@@ -111,7 +133,11 @@ class ViveImuParser {
   std::int64_t tick_ = 0;       // unwrapped
   std::int64_t tick0_ = 0;      // unwrapped tick of the time origin
   TimePoint host0_;             // host time of tick0_
+  TimePoint last_time_;         // sample_time of the last emitted sample
   std::uint64_t sequence_ = 0;  // unwrapped sample number
+  std::vector<ViveRawSample> pending_;  // the first report's samples, oldest first, until judged
+  TimePoint pending_arrival_;
+  std::vector<ViveRawSample> stale_;  // dropped as stale (at most a ring's worth or two)
 };
 
 }  // namespace mtp::tracking

@@ -112,6 +112,19 @@ TEST_CASE("Trace errors name the config key and the trace's file and line", "[si
   CHECK_THAT(error_of(cfg + "on_time_repeat = \"interpolate\"\n"), Contains("key 'motion.on_time_repeat'"));
 }
 
+TEST_CASE("A generic trace's warning that its degrees may be radians reaches the validation report",
+          "[sim]") {
+  const std::string cfg =
+      "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"generic_euler_radians.txt\"\n"
+      "[motion.generic]\ndelimiter = \"whitespace\"\nheader = false\ntime_column = \"$1\"\n"
+      "rotation = \"euler\"\nrx_column = \"$3\"\nry_column = \"$2\"\nrz_column = \"$4\"\n";
+  auto s = read(cfg, 0.03);
+  REQUIRE(s.report["validation"]["notes"].size() == 1);
+  CHECK_THAT(s.report["validation"]["notes"][0].get<std::string>(), Contains("are they radians?"));
+  auto r = read(cfg + "angle_unit = \"rad\"\n", 0.03);
+  CHECK(r.report["validation"]["notes"].empty());
+}
+
 TEST_CASE("A trace shorter than the run is an error unless holding is chosen", "[sim]") {
   const std::string cfg = "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"nasrabadi_ok.csv\"\n";
   CHECK_THAT(error_of(cfg, 10.0),

@@ -358,9 +358,61 @@ TEST_CASE("JSON numbers too large for a double are located errors, in documents 
   const auto pretty = dir.path() / "pretty.json";
   mtp::test::write_text(pretty, "{\n  \"records\": [\n    {\"t\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}\n  ]\n}\n");
   CHECK_THAT(error_of(pretty, f), Contains("pretty.json:1: invalid JSON line") &&
-                                      Contains("looks like one JSON document spread over lines, not JSON Lines"));
+                                      Contains("is one JSON document spread over lines, not JSON Lines"));
   f.records_key = "records";
   CHECK(read_generic(pretty, f).samples.size() == 1);
+}
+
+TEST_CASE("A JSON object read as JSON Lines says the file is one JSON document and names its arrays",
+          "[tracking]") {
+  mtp::test::ScratchDir dir("generic json document");
+  GenericFormat f;
+  f.layout = GenericFormat::Layout::json;  // records_key "": a top-level array or JSON Lines
+  const std::string rec = "{\"t\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}";
+  // Pretty-printed, its first line closing a nested object but not the document.
+  const auto pretty = dir.path() / "pretty.json";
+  mtp::test::write_text(pretty, "{\"meta\": {\"rate_hz\": 100}\n, \"samples\": [\n  " + rec + "\n]}\n");
+  CHECK_THAT(error_of(pretty, f), Contains("pretty.json:1: invalid JSON line") &&
+                                      Contains("the file is one JSON document spread over lines, not JSON "
+                                               "Lines (one record per line)") &&
+                                      Contains("(its arrays: 'samples')"));
+  // On one line it parses as a JSON Line, without the record's keys.
+  const auto one_line = dir.path() / "one_line.json";
+  mtp::test::write_text(one_line, "{\"meta\": {}, \"samples\": [" + rec + "]}\n");
+  CHECK_THAT(error_of(one_line, f), Contains("one_line.json:1: no key 't'") &&
+                                        Contains("set records_key = \"samples\""));
+  f.records_key = "samples";
+  CHECK(read_generic(pretty, f).samples.size() == 1);
+  CHECK(read_generic(one_line, f).samples.size() == 1);
+  // A number picks an array element, from 0 (README: "1", the second of a top-level array).
+  const auto arrays = dir.path() / "arrays.json";
+  const std::string later = "{\"t\": 0.01, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0}";
+  mtp::test::write_text(arrays, "[[" + rec + "],\n [" + rec + ",\n  " + later + "]]\n");
+  f.records_key = "1";
+  CHECK(read_generic(arrays, f).lines == std::vector<std::int64_t>{2, 3});
+  // A JSON Lines file whose later line is cut short is no document: no such hint there.
+  const auto cut = dir.path() / "cut.jsonl";
+  mtp::test::write_text(cut, rec + "\n{\"t\": 0.01, \"qw\": 1}, \"qx\"\n");
+  f.records_key = "";
+  CHECK_THAT(error_of(cut, f), Contains("cut.jsonl:2: invalid JSON line"));
+  CHECK_THAT(error_of(cut, f), !Contains("JSON document"));
+}
+
+TEST_CASE("Euler angles read in degrees that all lie within 2 pi get a warning that they may be radians",
+          "[tracking]") {
+  // The corpus file holds radians (yaw up to 1.1, about 63 deg); read as degrees the head barely turns.
+  GenericFormat f = euler_format();
+  const PoseTrace deg = read_generic(corpus("generic_euler_radians.txt"), f);
+  REQUIRE(deg.samples.size() == 5);
+  REQUIRE(deg.report.notes.size() == 1);
+  CHECK_THAT(deg.report.notes[0], Contains("generic_euler_radians.txt: warning: every Euler angle is within "
+                                           "±2π (the largest |angle| is 1.1 deg): are they radians?"));
+  f.degrees = false;
+  const PoseTrace rad = read_generic(corpus("generic_euler_radians.txt"), f);
+  CHECK(rad.report.notes.empty());
+  CHECK_THAT(rad_to_deg(rotation_vector(rad.samples[4].pose.orientation).y), WithinAbs(rad_to_deg(1.1), 3.0));
+  // Degrees beyond 2 pi (170 deg and more): no warning.
+  CHECK(read_generic(corpus("generic_euler_wrap.txt"), euler_format()).report.notes.empty());
 }
 
 TEST_CASE("Generic JSON with a number beyond a double is a located error, not a raw nlohmann exception",

@@ -1,6 +1,8 @@
 #include "tracking/traces/trace_generic.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <optional>
 #include <iterator>
@@ -44,9 +46,11 @@ Quat axis_rotation(char axis, double a) {
 }
 
 // Builds a row from its wanted values (strings, as in the file); `fail` reports a located problem.
+// `largest_angle` keeps the largest finite |Euler angle| seen, as written (for the radians warning).
 template <class Fail>
 RawPose make_row(const Format& f, const std::vector<std::string>& names,
-                 const std::vector<std::string_view>& v, std::int64_t line, Fail&& fail) {
+                 const std::vector<std::string_view>& v, std::int64_t line, double& largest_angle,
+                 Fail&& fail) {
   RawPose r;
   r.line = line;
   const auto t = parse_decimal_ns(v[0], f.time_unit_ns);
@@ -79,6 +83,7 @@ RawPose make_row(const Format& f, const std::vector<std::string>& names,
         fail("column '" + names[1 + static_cast<std::size_t>(a)] + "' angle " + std::to_string(x[a]) +
              " is outside ±" + (f.degrees ? "360 deg" : "2π rad") +
              " (set wrapped = false for unwrapped angles)");
+      if (std::isfinite(x[a])) largest_angle = std::max(largest_angle, std::abs(x[a]));
       ang[a] = f.euler_signs[static_cast<std::size_t>(a)] * x[a] * k;
     }
     Quat q(1, 0, 0, 0);
@@ -95,7 +100,7 @@ using EmitRow = std::function<void(RawPose)>;
 
 // Rows past the validator's window (end_s) are counted, not parsed.
 void read_delimited(const std::filesystem::path& file, const Format& f, const EmitRow& emit,
-                    PoseValidator& validator) {
+                    PoseValidator& validator, double& largest_angle) {
   TextInput in(file);
   std::string_view line;
   for (int i = 0; i < f.skip_lines; ++i)
@@ -165,7 +170,8 @@ void read_delimited(const std::filesystem::path& file, const Format& f, const Em
               (f.header ? "the header has " : "the first row has ") + std::to_string(expected) +
               " (extra_fields = \"ignore\" accepts rows of other lengths)");
     for (std::size_t i = 0; i < names.size(); ++i) v[i] = fields[static_cast<std::size_t>(idx[i])];
-    emit(make_row(f, names, v, in.line_number(), [&](const std::string& m) { in.fail(m); }));
+    emit(make_row(f, names, v, in.line_number(), largest_angle,
+                  [&](const std::string& m) { in.fail(m); }));
   }
 }
 
@@ -332,17 +338,50 @@ std::vector<std::int64_t> record_lines(const std::string& text, std::size_t firs
   return lines;
 }
 
-void read_json(const std::filesystem::path& file, const Format& f, const EmitRow& emit) {
+// What to say when a file read as JSON Lines (records_key "") is one JSON document spread over lines:
+// the keys of its arrays, if it parses as an object.
+std::string one_document_hint(const std::filesystem::path& file) {
+  std::string keys;
+  bool document = false;
+  try {
+    TextInput whole(file);
+    const nlohmann::json doc = nlohmann::json::parse(whole.read_rest(std::size_t{256} << 20));
+    document = doc.is_object();
+    if (document)
+      for (const auto& [key, value] : doc.items())
+        if (value.is_array()) keys += (keys.empty() ? "'" : ", '") + key + "'";
+  } catch (const std::exception&) {  // not one valid document either: say only what it looks like
+  }
+  return std::string(document ? "the file is" : "the file looks like") +
+         " one JSON document spread over lines, not JSON Lines (one record per line): set records_key to "
+         "the key of its array of records" +
+         (keys.empty() ? std::string() : " (its arrays: " + keys + ")");
+}
+
+void read_json(const std::filesystem::path& file, const Format& f, const EmitRow& emit,
+               double& largest_angle) {
   TextInput in(file);
   const auto names = wanted_columns(f);
   std::vector<std::string> values(names.size());
   std::vector<std::string_view> v(names.size());
+  bool json_lines = false;
   auto add = [&](const nlohmann::json& rec, std::int64_t line, const std::string& where) {
     auto fail = [&](const std::string& m) { fail_at(file, line, where + m); };
     if (!rec.is_object()) fail("a record is not a JSON object");
     for (std::size_t i = 0; i < names.size(); ++i) {
       const nlohmann::json* x = lookup(rec, names[i]);
-      if (!x) fail("no key '" + names[i] + "'");
+      if (!x) {
+        // A JSON document on one line, read as JSON Lines: its records are in an array under a key.
+        std::string hint;
+        if (json_lines)
+          for (const auto& [key, value] : rec.items())
+            if (value.is_array()) {
+              hint = "; the line holds an array under '" + key + "': if the file is one JSON document, not " +
+                     "JSON Lines (one record per line), set records_key = \"" + key + "\"";
+              break;
+            }
+        fail("no key '" + names[i] + "'" + hint);
+      }
       if (x->is_number()) {
         values[i] = x->dump();
       } else if (x->is_string()) {
@@ -354,7 +393,7 @@ void read_json(const std::filesystem::path& file, const Format& f, const EmitRow
       }
       v[i] = values[i];
     }
-    emit(make_row(f, names, v, line, fail));
+    emit(make_row(f, names, v, line, largest_angle, fail));
   };
   const char first_char = in.peek_nonblank();
   if (first_char == '\0') fail_at(file, 0, "empty file: no JSON records");
@@ -389,6 +428,8 @@ void read_json(const std::filesystem::path& file, const Format& f, const EmitRow
     }
     return;
   }
+  json_lines = true;
+  bool any_record = false;
   std::string_view line;
   while (in.next(line)) {
     if (trim(line).empty()) continue;
@@ -396,16 +437,17 @@ void read_json(const std::filesystem::path& file, const Format& f, const EmitRow
     try {
       rec = nlohmann::json::parse(line);
     } catch (const nlohmann::json::parse_error& e) {
+      // A first line opening an object it does not close: a document pretty-printed over lines.
       const std::string_view t = trim(line);
-      if (!t.empty() && t.front() == '{' && t.back() != '}')
-        in.fail(std::string("invalid JSON line: ") + e.what() +
-                  "; the file looks like one JSON document spread over lines, not JSON Lines (one record "
-                "per line): set records_key to the key of its array of records");
+      const bool open_end = std::string_view(e.what()).find("unexpected end of input") != std::string_view::npos;
+      if (!any_record && !t.empty() && t.front() == '{' && (t.back() != '}' || open_end))
+        in.fail(std::string("invalid JSON line: ") + e.what() + "; " + one_document_hint(file));
       in.fail(std::string("invalid JSON line: ") + e.what());
     } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range.406: a number too large
       in.fail(std::string("invalid JSON line: ") + e.what());
     }
     add(rec, in.line_number(), "");
+    any_record = true;
   }
 }
 
@@ -461,13 +503,22 @@ PoseTrace read_generic(const std::filesystem::path& file, const GenericFormat& f
     }
     validator.add(r);
   };
+  double largest_angle = 0;  // Euler angles, as written
   if (f.layout == Format::Layout::json) {
-    read_json(file, f, emit);
+    read_json(file, f, emit, largest_angle);
   } else {
-    read_delimited(file, f, emit, validator);
+    read_delimited(file, f, emit, validator, largest_angle);
   }
   if (rows == 0) fail_at(file, 0, "no data rows");
   PoseTrace out = validator.finish();
+  if (f.rotation == Format::Rotation::euler && f.degrees && largest_angle > 0 &&
+      largest_angle <= 2 * kPi) {
+    // Head motion in degrees rarely stays within ±6.28 deg; angles in radians always do.
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4g", largest_angle);
+    out.report.notes.push_back(file.string() + ": warning: every Euler angle is within ±2π (the largest " +
+                               "|angle| is " + buf + " deg): are they radians? (set degrees = false if so)");
+  }
   if (f.time_origin == Format::TimeOrigin::first_sample) {
     // The origin is the first sample validation kept: a dropped first row (a NaN time, say) has no
     // time to take. Validation saw the times as written, so its notes match the file.

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "test_support.h"
 #include "tracking/traces/trace_error.h"
@@ -55,6 +57,12 @@ TEST_CASE("The Index recording gives the README's IMU and pose streams", "[track
   CHECK(rec.poses.samples.size() == 6462 - 161);
   CHECK(rec.gyro_saturated == 63);
   CHECK(rec.skipped_lines.at("W") == 14192);
+  // Every skipped line counted under its record type, no key per number or codename (README 2b: W, B, Y
+  // light and sync events, CONFIG; the header's INFO and OPTION lines).
+  const std::map<std::string, std::int64_t> skipped{{"B", 14192}, {"CONFIG", 1},     {"DISCONNECT", 1},
+                                                    {"INFO", 237},  {"LH_POSE", 2},   {"OPTION", 149},
+                                                    {"W", 14192},   {"Y", 722}};
+  CHECK(rec.skipped_lines == skipped);
   CHECK(rec.velocities.size() == 6348);
 
   const auto& imu = rec.imu.samples;

@@ -2,6 +2,7 @@
 
 #include "sim/core/int128.h"
 #include "sim/core/periodic_clock.h"
+#include "sim/core/random.h"
 #include "sim/core/rational.h"
 #include "sim/core/time.h"
 
@@ -95,4 +96,31 @@ TEST_CASE("A clock tick beyond the 64-bit range is refused, not wrapped", "[core
   const PeriodicClock clock = PeriodicClock::at_hz(1e-6);  // a period of 1e15 ns
   CHECK_NOTHROW(clock.tick(9'000));
   CHECK_THROWS_AS(clock.tick(10'000), std::overflow_error);
+}
+
+TEST_CASE("n times a period rounds half up exactly, in 64 bits where it fits and in 128 where it does not", "[core]") {
+  // Reference: floor((2·n·num + den) / (2·den)) in 128-bit arithmetic.
+  auto reference = [](std::int64_t n, const Rational& r) {
+    const int128 p = static_cast<int128>(n) * r.num * 2 + r.den, q = static_cast<int128>(r.den) * 2;
+    int128 v = p / q;
+    if (p % q != 0 && (p < 0) != (q < 0)) --v;
+    return static_cast<std::int64_t>(v);
+  };
+  RandomStream rng(99);
+  const Rational periods[] = {Rational::period_of_hz(90.0), Rational::period_of_hz(59.94),
+                              Rational::period_of_hz(1e-6), Rational::period_of_hz(1e9),
+                              Rational::period_of_hz(143.999999), Rational::make(7, 3)};
+  for (const Rational& r : periods) {
+    const std::int64_t limit = static_cast<std::int64_t>(9.2e18 / r.value());  // the result stays in int64
+    for (int i = 0; i < 20000; ++i) {
+      // Small, medium and huge indices (the huge ones take the 128-bit path), and negative ones.
+      const int scale = static_cast<int>(rng.below(3));
+      std::int64_t n = scale == 0   ? static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(std::min<std::int64_t>(limit, 1'000'000))))
+                       : scale == 1 ? static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(std::min<std::int64_t>(limit, 1'000'000'000'000))))
+                                    : static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(limit)));
+      if (rng.below(4) == 0) n = -n;
+      INFO(n << " x " << r.num << "/" << r.den);
+      REQUIRE(r.times_rounded(n) == reference(n, r));
+    }
+  }
 }

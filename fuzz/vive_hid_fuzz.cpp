@@ -28,15 +28,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const std::size_t before = out.size();
       const std::size_t n = parser.decode(r, out);
       MTPSIM_FUZZ_CHECK(out.size() == before + n);
-      MTPSIM_FUZZ_CHECK(n <= 3);
+      MTPSIM_FUZZ_CHECK(n <= 6);  // the first report's samples come with the next one's
     }
+    parser.finish(out);
   });
-  // The parser's promises: causal times, increasing sequence numbers and sample times.
+  // The parser's promises: causal times (each exception counted), increasing sequence numbers and
+  // strictly increasing sample times.
+  std::uint64_t after_arrival = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    MTPSIM_FUZZ_CHECK(out[i].sample_time <= out[i].arrival_time);
+    after_arrival += out[i].sample_time > out[i].arrival_time;
     if (i > 0) MTPSIM_FUZZ_CHECK(out[i - 1].sequence < out[i].sequence);
+    if (i > 0) MTPSIM_FUZZ_CHECK(out[i - 1].sample_time < out[i].sample_time);
   }
   const ViveImuStats& s = parser.stats();
+  MTPSIM_FUZZ_CHECK(s.after_arrival == after_arrival);
   MTPSIM_FUZZ_CHECK(s.samples == out.size());
   for (const HidReport& r : reports)
     if (r.data.size() == kViveImuReportSize && r.data[0] == kViveImuReportId)

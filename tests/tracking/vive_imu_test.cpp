@@ -277,6 +277,35 @@ TEST_CASE("The first report's ring history is kept once a newer report shows it 
   for (int k = 0; k < 4; ++k) CHECK(out[k].sequence == static_cast<std::uint64_t>(k));
 }
 
+TEST_CASE("A latency drop larger than a sample period keeps Vive times increasing and counts samples "
+          "stamped after arrival",
+          "[tracking]") {
+  ViveImuParser p;
+  std::vector<ImuSample> out;
+  // 1 ms (48 000 ticks) a sample. Seq 3 is taken at 100 ms (its arrival), seq 4 arrives at 101 ms.
+  p.decode(at(100, report({{0, 1}, {48'000, 2}, {96'000, 3}})), out);
+  p.decode(at(101, report({{144'000, 4}, {48'000, 2}, {96'000, 3}})), out);
+  REQUIRE(out.size() == 4);
+  CHECK(out[3].sample_time == TimePoint::from_ns(101'000'000));
+  // Seq 5..7 (102..104 ms by their ticks) arrive at 101.2 ms: a full 2.8 ms step would put seq 5 before
+  // seq 4, so the offset steps only to 1 ns after it, and seq 6 and 7 are stamped after their arrival.
+  HidReport burst = at(0, report({{192'000, 5}, {240'000, 6}, {288'000, 7}}));
+  burst.host_time = TimePoint::from_ns(101'200'000);
+  CHECK(p.decode(burst, out) == 3);
+  REQUIRE(out.size() == 7);
+  CHECK(out[4].sample_time == out[3].sample_time + 1_ns);
+  CHECK(out[5].sample_time - out[4].sample_time == 1_ms);
+  CHECK(out[6].sample_time - out[5].sample_time == 1_ms);
+  CHECK(p.stats().after_arrival == 2);
+  CHECK(p.stats().clock_step_total == 1_ms - 1_ns);
+  // The next report takes the rest of the step once it is needed; times still increase.
+  p.decode(at(104, report({{192'000, 5}, {240'000, 6}, {336'000, 8}})), out);
+  REQUIRE(out.size() == 8);
+  CHECK(out[7].sample_time == TimePoint::from_ns(104'000'000));
+  CHECK(out[7].sample_time > out[6].sample_time);
+  CHECK(p.stats().after_arrival == 2);
+}
+
 TEST_CASE("A stream of one report keeps its samples when it ends", "[tracking]") {
   ViveImuParser p;
   std::vector<ImuSample> out;

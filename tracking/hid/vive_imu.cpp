@@ -149,13 +149,20 @@ void ViveImuParser::emit(const std::vector<std::pair<ViveRawSample, std::uint8_t
   const bool starting = !started_;
   const TimePoint previous = last_time_;  // the last sample emitted before this report's
   const std::size_t first = out.size();
+  // Checked whole before any is emitted: a report either adds all its samples, stamped, or none.
+  std::optional<std::uint32_t> prev_tick;
+  if (started_) prev_tick = last_tick32_;
   for (const auto& [s, d] : batch) {
-    const std::uint32_t dt = s.ticks - last_tick32_;
-    if (started_ && (dt >= 0x80000000u || dt == 0)) {
+    const std::uint32_t dt = prev_tick ? s.ticks - *prev_tick : 1;
+    if (dt >= 0x80000000u || dt == 0) {
       throw ViveError("vive IMU: sample seq " + std::to_string(s.seq) + " has tick " +
                       std::to_string(s.ticks) + ", " + (dt == 0 ? "the same as" : "before") +
-                      " the previous sample's " + std::to_string(last_tick32_));
+                      " the previous sample's " + std::to_string(*prev_tick));
     }
+    prev_tick = s.ticks;
+  }
+  for (const auto& [s, d] : batch) {
+    const std::uint32_t dt = s.ticks - last_tick32_;
     if (started_) {
       if (s.ticks < last_tick32_) ++stats_.tick_wraps;
       tick_ += dt;
@@ -189,15 +196,19 @@ void ViveImuParser::emit(const std::vector<std::pair<ViveRawSample, std::uint8_t
       stats_.clock_step_total += step;
     }
   }
+  for (std::size_t i = first; i < out.size(); ++i) stats_.after_arrival += out[i].sample_time > arrival;
   last_time_ = out.back().sample_time;
 }
 
-void ViveImuParser::start(const std::array<ViveRawSample, 3>& slots, TimePoint arrival,
+void ViveImuParser::start(const std::vector<ViveRawSample>& slots, TimePoint arrival,
                           std::vector<ImuSample>& out) {
-  // The newest sample of this report, which is newer than every pending one.
-  const ViveRawSample* newest = &slots[0];
-  for (const ViveRawSample& s : slots)
-    if (static_cast<std::int32_t>(s.ticks - newest->ticks) > 0) newest = &s;
+  // The newest sample: this report's, newer than every pending one (none: the pending ones' newest).
+  std::uint32_t newest = pending_.empty() ? 0 : pending_.back().ticks;
+  if (!slots.empty()) {
+    newest = slots[0].ticks;
+    for (const ViveRawSample& s : slots)
+      if (static_cast<std::int32_t>(s.ticks - newest) > 0) newest = s.ticks;
+  }
   struct Candidate {
     ViveRawSample s;
     TimePoint arrival;
@@ -205,7 +216,7 @@ void ViveImuParser::start(const std::array<ViveRawSample, 3>& slots, TimePoint a
   std::vector<Candidate> kept;
   const auto judge = [&](const ViveRawSample& s, TimePoint a) {
     // Stale: taken longer before the newest sample than the time between their arrivals allows.
-    const Duration age = tick_duration(static_cast<std::int64_t>(newest->ticks - s.ticks));
+    const Duration age = tick_duration(static_cast<std::int64_t>(newest - s.ticks));
     if (age > (arrival - a) + kViveStaleAge) {
       ++stats_.stale;
       stale_.push_back(s);
@@ -225,7 +236,7 @@ void ViveImuParser::start(const std::array<ViveRawSample, 3>& slots, TimePoint a
   pending_.clear();
   // Oldest first (by ticks before the newest); each report's kept samples arrive with it.
   std::stable_sort(kept.begin(), kept.end(), [&](const Candidate& a, const Candidate& b) {
-    return newest->ticks - a.s.ticks > newest->ticks - b.s.ticks;
+    return newest - a.s.ticks > newest - b.s.ticks;
   });
   std::vector<std::pair<ViveRawSample, std::uint8_t>> batch;
   std::optional<std::uint8_t> prev;
@@ -249,14 +260,8 @@ void ViveImuParser::start(const std::array<ViveRawSample, 3>& slots, TimePoint a
 
 std::size_t ViveImuParser::finish(std::vector<ImuSample>& out) {
   const std::size_t before = out.size();
-  if (started_ || pending_.empty()) return 0;
-  // No later sample to judge them by: every pending sample is kept.
-  std::vector<std::pair<ViveRawSample, std::uint8_t>> batch;
-  for (std::size_t i = 0; i < pending_.size(); ++i)
-    batch.emplace_back(pending_[i], i == 0 ? 0 : static_cast<std::uint8_t>(pending_[i].seq - pending_[i - 1].seq));
-  for (std::size_t i = 1; i < batch.size(); ++i) stats_.lost += batch[i].second - 1u;
-  emit(batch, pending_arrival_, out);
-  pending_.clear();
+  // No later sample to judge them by: judged by the newest of them.
+  if (!started_ && !pending_.empty()) start({}, pending_arrival_, out);
   return out.size() - before;
 }
 
@@ -309,7 +314,7 @@ std::size_t ViveImuParser::decode(const HidReport& r, std::vector<ImuSample>& ou
       }
       return 0;
     }
-    start(slots, r.host_time, out);
+    start({slots.begin(), slots.end()}, r.host_time, out);
     return out.size() - before;
   }
   // The slots newer than the last sample, oldest first; the stale samples of the first reports linger in

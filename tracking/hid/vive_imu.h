@@ -12,7 +12,7 @@
 // steps once per report, by its newest sample's excess, so every sample's time comes from its tick and
 // times strictly increase (a step larger than the tick gap to the previous report's last sample, a latency
 // drop of more than a sample period, is taken in part, the rest by later reports; sample_time may then pass
-// arrival_time for a report or so). The first report's ring may hold samples taken long before the host
+// arrival_time for a report or so, counted as after_arrival). The first report's ring may hold samples taken long before the host
 // started reading: a sample is stale, and dropped, only when its tick is older than the first newer
 // sample's by more than the time between their arrivals plus kViveStaleAge; so the first report waits for
 // the next one with a new sample (or finish()). Every other unique sample is kept (libsurvive's replay
@@ -89,6 +89,7 @@ struct ViveImuStats {
   std::uint64_t tick_wraps = 0;     // 32-bit tick counter wraps
   std::uint64_t clock_steps = 0;    // times the tick-to-host offset stepped down
   Duration clock_step_total;        // by how much in all
+  std::uint64_t after_arrival = 0;  // samples stamped after their arrival (a step taken over later reports)
 };
 
 struct ViveImuScale {
@@ -104,7 +105,8 @@ class ViveImuParser {
   // and skipped; a malformed 0x20 report, or a sample whose tick is not after the previous one's, throws
   // ViveError.
   std::size_t decode(const HidReport& r, std::vector<ImuSample>& out);
-  // At the end of the stream: appends the first report's samples if no later report judged them (kept).
+  // At the end of the stream: appends the first report's samples if no later report judged them (those
+  // far older than the newest of them are stale).
   std::size_t finish(std::vector<ImuSample>& out);
   // One raw sample, scaled and calibrated (sample_time and arrival_time left at zero).
   ImuSample scale(const ViveRawSample& s) const;
@@ -118,8 +120,9 @@ class ViveImuParser {
   // `arrival`, stepping the clock offset once.
   void emit(const std::vector<std::pair<ViveRawSample, std::uint8_t>>& batch, TimePoint arrival,
             std::vector<ImuSample>& out);
-  // Judges the pending first report's samples and this report's against this report's newest sample.
-  void start(const std::array<ViveRawSample, 3>& slots, TimePoint arrival, std::vector<ImuSample>& out);
+  // Judges the pending first report's samples and this report's (none at the end of the stream) against
+  // the newest sample, and emits those kept.
+  void start(const std::vector<ViveRawSample>& slots, TimePoint arrival, std::vector<ImuSample>& out);
 
   ViveImuConfig cfg_;
   ViveImuScale scale_;

@@ -381,6 +381,10 @@ TEST_CASE("A JSON object read as JSON Lines says the file is one JSON document a
   mtp::test::write_text(one_line, "{\"meta\": {}, \"samples\": [" + rec + "]}\n");
   CHECK_THAT(error_of(one_line, f), Contains("one_line.json:1: no key 't'") &&
                                         Contains("set records_key = \"samples\""));
+  // A real JSON Lines record with an array of numbers is not taken for a document.
+  const auto lines = dir.path() / "lines.jsonl";
+  mtp::test::write_text(lines, "{\"time\": 0, \"q\": [1, 0, 0, 0]}\n");
+  CHECK_THAT(error_of(lines, f), Contains("lines.jsonl:1: no key 't'") && !Contains("records_key"));
   f.records_key = "samples";
   CHECK(read_generic(pretty, f).samples.size() == 1);
   CHECK(read_generic(one_line, f).samples.size() == 1);

@@ -364,18 +364,19 @@ void read_json(const std::filesystem::path& file, const Format& f, const EmitRow
   const auto names = wanted_columns(f);
   std::vector<std::string> values(names.size());
   std::vector<std::string_view> v(names.size());
-  bool json_lines = false;
+  bool json_lines = false, any_record = false;
   auto add = [&](const nlohmann::json& rec, std::int64_t line, const std::string& where) {
     auto fail = [&](const std::string& m) { fail_at(file, line, where + m); };
     if (!rec.is_object()) fail("a record is not a JSON object");
     for (std::size_t i = 0; i < names.size(); ++i) {
       const nlohmann::json* x = lookup(rec, names[i]);
       if (!x) {
-        // A JSON document on one line, read as JSON Lines: its records are in an array under a key.
+        // A JSON document on one line, read as JSON Lines: its records are in an array (of objects)
+        // under a key.
         std::string hint;
-        if (json_lines)
+        if (json_lines && !any_record)
           for (const auto& [key, value] : rec.items())
-            if (value.is_array()) {
+            if (value.is_array() && !value.empty() && value[0].is_object()) {
               hint = "; the line holds an array under '" + key + "': if the file is one JSON document, not " +
                      "JSON Lines (one record per line), set records_key = \"" + key + "\"";
               break;
@@ -429,7 +430,6 @@ void read_json(const std::filesystem::path& file, const Format& f, const EmitRow
     return;
   }
   json_lines = true;
-  bool any_record = false;
   std::string_view line;
   while (in.next(line)) {
     if (trim(line).empty()) continue;

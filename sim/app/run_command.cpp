@@ -68,17 +68,21 @@ void add_run_command(CLI::App& app, int& exit_code) {
       const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
                                                              : std::filesystem::path(opt->out_dir);
       sim::ResultsDir out(dir, spec.inputs);
-      // Progress on stderr once a run has taken more than a second, at most twice a second.
+      // Progress on stderr once a run has taken more than a second, at most twice a second; none with
+      // -q, which prints nothing on success.
       auto last = t0;
       bool shown = false;
-      spec.progress = [&](const char* stage, double done) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - t0 < std::chrono::seconds(1) || (now - last < std::chrono::milliseconds(500) && done < 1.0)) return;
-        last = now;
-        shown = true;
-        std::fprintf(stderr, "\rmtpsim: %s: %s %3.0f%%", spec.name.c_str(), stage, 100.0 * done);
-        if (done >= 1.0) std::fprintf(stderr, "\n");
-      };
+      if (!opt->quiet) {
+        spec.progress = [&](const char* stage, double done) {
+          const auto now = std::chrono::steady_clock::now();
+          if (now - t0 < std::chrono::seconds(1) || (now - last < std::chrono::milliseconds(500) && done < 1.0))
+            return;
+          last = now;
+          shown = true;
+          std::fprintf(stderr, "\rmtpsim: %s: %s %3.0f%%", spec.name.c_str(), stage, 100.0 * done);
+          if (done >= 1.0) std::fprintf(stderr, "\n");
+        };
+      }
       const sim::ExperimentResult result = sim::run_into(spec, out);
       if (result.measured == 0 && !opt->allow_empty) {
         std::cerr << "mtpsim: error: " << spec.name << ": nothing was measured: " << sim::why_nothing_measured(spec, result)

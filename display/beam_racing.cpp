@@ -43,6 +43,30 @@ std::vector<SliceRun> race_refresh(const Panel& panel, std::int64_t refresh, con
   return runs;
 }
 
+BeamRacer::BeamRacer(const Panel& panel, const BeamRacingConfig& config)
+    : panel_(panel), config_(config), buffer_(panel, config.slices) {}
+
+std::vector<SliceRun> BeamRacer::race(const std::vector<Duration>& slice_times) {
+  std::vector<SliceRun> runs = race_refresh(panel_, next_, config_, slice_times, gpu_free_);
+  for (const SliceRun& r : runs) {
+    buffer_.write(r.slice, next_id_++, r.done);
+    gpu_free_ = r.done;
+  }
+  ++next_;
+  return runs;
+}
+
+std::vector<ScreenBand> BeamRacer::shown(std::int64_t n) {
+  if (n < read_from_ || n >= next_)
+    throw std::logic_error("mtpsim: beam racing: refresh " + std::to_string(n) +
+                           " is not raced yet or was read before an already read one");
+  // Forget only what no line of refresh n or later can show: refresh n's scanout may still read the
+  // writes of refresh n-1 (and of n+1, raced ahead).
+  buffer_.forget_before(panel_.scanout_start(n));
+  read_from_ = n;
+  return buffer_.scan(n);
+}
+
 int late_slices(const std::vector<SliceRun>& runs) {
   return static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const SliceRun& r) { return r.late; }));
 }

@@ -12,16 +12,21 @@
 // previous slice done); each slice is rendered for the pose sampled at its start, which is what beam
 // racing buys. A GPU still busy with earlier slices when refresh n's scanout ends drops refresh n: none of
 // its slices is rendered (the buffer keeps its content), so however slow the GPU, every slice it renders
-// is done before its refresh's scanout end plus one refresh's rendering (the lag does not grow). Ignores: GPU
-// preemption granularity, the cost of switching between slices, skipping single slices the beam has passed
-// (only whole refreshes are dropped), and slices torn by writes racing the reads of the previous refresh (a
-// lead shorter than a period avoids them). Follows model notes §7.4 (beam racing).
+// is done before its refresh's scanout end plus one refresh's rendering (the lag does not grow). A lead
+// longer than the vblank starts refresh n+1's first slices while refresh n's last lines are still read: a
+// slice of n+1 done before the beam reads such a line is shown there, a tear in refresh n (the lead, at
+// most a period, keeps refresh n+2's slices from landing before refresh n's scanout ends). BeamRacer races
+// refresh after refresh into one front buffer and says what refresh n showed once refresh n+1 is raced.
+// Ignores: GPU preemption granularity, the cost of switching between slices, and skipping single slices
+// the beam has passed (only whole refreshes are dropped). Follows model notes §7.4 (beam racing).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "display/front_buffer.h"
 #include "display/panel.h"
+#include "display/presenter.h"
 #include "sim/core/time.h"
 
 namespace mtp::display {
@@ -53,6 +58,31 @@ bool refresh_dropped(const Panel& panel, std::int64_t refresh, TimePoint gpu_fre
 std::vector<SliceRun> race_refresh(const Panel& panel, std::int64_t refresh, const BeamRacingConfig& config,
                                    const std::vector<Duration>& slice_times,
                                    TimePoint not_before = TimePoint::min());
+
+// Races refreshes 0, 1, 2, ... one after another on one GPU into one front buffer. Slices are numbered in
+// render order from 0 (the frame ids of the buffer's writes). What refresh n shows is final only once
+// refresh n+1 is raced (or none will be): its slices may land while refresh n's last lines are read.
+class BeamRacer {
+ public:
+  // Throws std::invalid_argument on a slice count outside [1, panel.lines()].
+  BeamRacer(const Panel& panel, const BeamRacingConfig& config);
+
+  std::int64_t next_refresh() const { return next_; }
+  // Races refresh next_refresh() (race_refresh, from when the GPU is free) and writes its slices; slice
+  // k's frame id is the number of slices raced before it. Returns its runs (none: dropped).
+  std::vector<SliceRun> race(const std::vector<Duration>& slice_times);
+  // The bands refresh n shows, given the slices raced so far. Refreshes are read in order: reading n
+  // forgets the writes only earlier refreshes could show, so a refresh before the last one read, or one
+  // not raced yet, throws std::logic_error.
+  std::vector<ScreenBand> shown(std::int64_t n);
+
+ private:
+  const Panel& panel_;
+  BeamRacingConfig config_;
+  FrontBuffer buffer_;
+  std::int64_t next_ = 0, next_id_ = 0, read_from_ = 0;
+  TimePoint gpu_free_ = TimePoint::min();
+};
 
 int late_slices(const std::vector<SliceRun>& runs);
 // Lines of the refresh that show stale (older) content because their slice was late.

@@ -29,7 +29,8 @@ class FrontBuffer {
   // Slice `slice` holds frame `frame_id` from `done` on. Done times of one slice must not decrease
   // (std::logic_error otherwise): one GPU writes them in order.
   void write(int slice, std::int64_t frame_id, TimePoint done);
-  // The bands refresh n shows, in line order, covering every line; a band never spans two slices.
+  // The bands refresh n shows, in line order, covering every line; a band never spans two slices. Every
+  // write made so far counts, a later refresh's included (written ahead while refresh n is read).
   std::vector<ScreenBand> scan(std::int64_t refresh) const;
   // Forgets the writes no line read at or after t can show (each slice keeps its newest write done
   // before t, and the later ones).

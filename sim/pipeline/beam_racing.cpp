@@ -1,10 +1,10 @@
 // The beam racing arrangement: every refresh rendered in slices just ahead of the beam (vwg_loop.h).
 // Computed refresh by refresh in closed form, without the event queue.
-#include <deque>
+#include <algorithm>
+#include <optional>
 #include <vector>
 
 #include "display/beam_racing.h"
-#include "display/front_buffer.h"
 #include "sim/pipeline/app_side.h"
 
 namespace mtp::sim::detail {
@@ -14,9 +14,32 @@ void run_beam_racing(const display::Panel& panel, const LoopConfig& cfg, Stages&
   PresentationReport& report = summary.presentation;
   const int slices = cfg.beam.slices;
   PoseReader reader(stages);
-  display::FrontBuffer buffer(panel, slices);
-  TimePoint gpu_free = TimePoint::min();
+  display::BeamRacer racer(panel, cfg.beam);
   std::vector<Duration> times(static_cast<std::size_t>(slices));
+  // Each line shows the newest slice write done before the beam read it, of any refresh: refresh n+1's
+  // first slices may land while refresh n's last lines are read (a tear), so refresh n's lines are read
+  // once refresh n+1 is raced. Lines showing an earlier refresh's slice, or nothing yet, are stale.
+  auto read_lines = [&](RefreshRecord& rr) {
+    for (const display::ScreenBand& b : racer.shown(rr.refresh)) {
+      ShownBand band;
+      band.line_begin = b.line_begin;
+      band.line_end = b.line_end;
+      band.frame_id = b.frame_id;
+      band.stale = true;
+      if (b.frame_id >= 0) {
+        const FrameRecord& f = out.frame(b.frame_id);
+        band.pose = f.render_pose;
+        band.pose_time = f.pose_sample;
+        band.shown.first = band.shown.last = f.render_pose;
+        band.shown.use = f.use;
+        band.stale = f.target_refresh < rr.refresh;
+        if (f.target_refresh > rr.refresh && b.line_begin > 0) rr.tear_lines.push_back(b.line_begin);
+      }
+      if (band.stale) report.stale_lines += band.line_end - band.line_begin;
+      rr.bands.push_back(band);
+    }
+  };
+  std::optional<RefreshRecord> pending;  // raced, read once the next refresh is raced
   for (std::int64_t n = 0; panel.vblank_start(n) < cfg.end; ++n) {
     if (cfg.progress && n % 1000 == 0)
       cfg.progress(std::min(1.0, (panel.vblank_start(n) - panel.vblank_start(0)).seconds() /
@@ -25,7 +48,7 @@ void run_beam_racing(const display::Panel& panel, const LoopConfig& cfg, Stages&
     const Duration frame = std::max(kMinRenderTime, stages.render_cost.frame_time(n));
     std::fill(times.begin(), times.end(), frame / slices);
     // No runs: the GPU was still busy with earlier refreshes when this one's scanout ended (dropped).
-    const std::vector<display::SliceRun> runs = display::race_refresh(panel, n, cfg.beam, times, gpu_free);
+    const std::vector<display::SliceRun> runs = racer.race(times);
     RefreshRecord rr;
     rr.refresh = n;
     rr.vblank = panel.vblank_start(n);
@@ -42,30 +65,8 @@ void run_beam_racing(const display::Panel& panel, const LoopConfig& cfg, Stages&
       f.render_pose = p.first;
       f.use = p.use;
       f.use.done = s.done;
-      const FrameRecord& added = out.add_frame(f);
-      buffer.write(s.slice, added.frame_id, s.done);
-      gpu_free = s.done;
+      out.add_frame(f);  // its id is the racer's slice number (both count slices in render order)
     }
-    // Each line shows the newest slice write done before the beam read it; lines showing anything but
-    // this refresh's own slice (an earlier refresh's, or nothing yet) are stale.
-    for (const display::ScreenBand& b : buffer.scan(n)) {
-      ShownBand band;
-      band.line_begin = b.line_begin;
-      band.line_end = b.line_end;
-      band.frame_id = b.frame_id;
-      band.stale = true;
-      if (b.frame_id >= 0) {
-        const FrameRecord& f = out.frame(b.frame_id);
-        band.pose = f.render_pose;
-        band.pose_time = f.pose_sample;
-        band.shown.first = band.shown.last = f.render_pose;
-        band.shown.use = f.use;
-        band.stale = f.target_refresh != n;
-      }
-      if (band.stale) report.stale_lines += band.line_end - band.line_begin;
-      rr.bands.push_back(band);
-    }
-    buffer.forget_before(panel.scanout_start(n + 1));
     rr.late_slices = display::late_slices(runs);
     report.slices += static_cast<std::int64_t>(runs.size());
     report.late_slices += rr.late_slices;
@@ -73,7 +74,15 @@ void run_beam_racing(const display::Panel& panel, const LoopConfig& cfg, Stages&
     // What ran, in the events an event-driven run would have had: this refresh's scanout and each
     // slice rendered (see LoopResult::events).
     summary.events += 1 + static_cast<std::uint64_t>(runs.size());
-    out.emit(std::move(rr));
+    if (pending) {
+      read_lines(*pending);
+      out.emit(std::move(*pending));
+    }
+    pending = std::move(rr);
+  }
+  if (pending) {
+    read_lines(*pending);
+    out.emit(std::move(*pending));
   }
   if (cfg.progress) cfg.progress(1.0);
   report.arrangement = "beam_racing";

@@ -1,9 +1,10 @@
 // Beam racing and frame pacing against closed forms: late slices of a GPU slower than the beam, the
 // lines a late slice leaves stale, the tie at the due time, dropped refreshes, xrWaitFrame-like wake and
-// predicted display times, the deadline tie.
+// predicted display times, the deadline tie, and the slices of refresh n+1 that tear refresh n.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "display/display_test_support.h"
@@ -17,6 +18,14 @@ using namespace mtp::display;
 using mtp::display::test_support::panel_100hz;  // 8 slices of 100 lines are due 1 ms apart
 
 namespace {
+
+// The frame line `line` shows, from the bands.
+std::int64_t frame_on(const std::vector<ScreenBand>& bands, int line) {
+  for (const ScreenBand& b : bands)
+    if (b.line_begin <= line && line < b.line_end) return b.frame_id;
+  FAIL("no band covers line " << line);
+  return -2;
+}
 
 }  // namespace
 
@@ -95,6 +104,37 @@ TEST_CASE("A GPU still busy when a refresh's scanout ends drops that refresh's s
   CHECK(runs[7].done == end - 1_ns + 4_ms);
   CHECK(late_slices(runs) == 8);
   CHECK(stale_lines(runs) == 800);  // all done after the scanout: nothing of this refresh is shown
+}
+
+TEST_CASE("A slice landing while the previous refresh still reads its last lines tears that refresh",
+          "[display]") {
+  // 1 slice, 3 ms lead, 0.5 ms render: the slice for refresh n is due 1 ns before line 0 of n is read
+  // (vblank n + 2 ms + 5 us), starts 3 ms before that and is done 0.5 ms before vblank n (+ 5 us - 1 ns),
+  // while refresh n-1 reads its last lines: those read after it show frame n, a tear.
+  const Panel panel(panel_100hz());
+  BeamRacer racer(panel, {1, 3_ms});
+  const std::int64_t n = 3;
+  for (std::int64_t m = 0; m <= n; ++m) REQUIRE(racer.race({500_us}).size() == 1);
+  const TimePoint done = panel.line_scan_time(n, 0) - 1_ns - 3_ms + 500_us;  // the slice of refresh n
+  REQUIRE(done.ns_since_origin() == n * 10'000'000 - 500'000 + 5'000 - 1);
+  // One slice a refresh, none dropped: refresh m's slice is frame m. The truth from the line read times.
+  const std::vector<ScreenBand> before = racer.shown(n - 1);
+  int torn = 0;
+  for (int l = 0; l < 800; ++l) {
+    const bool after = panel.line_scan_time(n - 1, l) > done;
+    torn += after ? 1 : 0;
+    CHECK(frame_on(before, l) == (after ? n : n - 1));
+  }
+  CHECK(torn == 50);  // lines 750..799, read from 0.5 ms - 5 us before vblank n
+  CHECK(frame_on(before, 749) == n - 1);
+  CHECK(frame_on(before, 750) == n);
+  // Refresh n shows its own slice on every line.
+  const std::vector<ScreenBand> own = racer.shown(n);
+  REQUIRE(own.size() == 1);
+  CHECK(own[0].frame_id == n);
+  // Refreshes are read in order, and only once raced.
+  CHECK_THROWS_AS(racer.shown(n - 1), std::logic_error);
+  CHECK_THROWS_AS(racer.shown(n + 1), std::logic_error);
 }
 
 TEST_CASE("A beam racing config with more slices than lines is refused", "[display]") {

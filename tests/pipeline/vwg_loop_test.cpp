@@ -220,8 +220,9 @@ TEST_CASE("Beam racing with the default slices, lead and render time shows each 
 }
 
 TEST_CASE("Every beam-raced line shows the newest write to its slice done before the beam read it", "[sim]") {
-  // The truth from the frame records alone: the slice frame (of this or an earlier refresh) with the
-  // latest done time strictly before the line's scan time; a stale line shows an earlier refresh's.
+  // The truth from the frame records alone: the slice frame (of any refresh, a later one's raced ahead
+  // included) with the latest done time strictly before the line's scan time; a stale line shows an
+  // earlier refresh's.
   const display::Panel panel(panel_100hz());
   const tracking::ConstantTurn turn(100.0);
   LoopConfig cfg;
@@ -240,9 +241,9 @@ TEST_CASE("Every beam-raced line shows the newest write to its slice done before
         const TimePoint read = panel.line_scan_time(rr.refresh, l);
         const FrameRecord* truth = nullptr;
         for (const FrameRecord* f : by_slice[static_cast<std::size_t>(l / 100)])
-          if (f->target_refresh <= rr.refresh && f->render_done < read) truth = f;
+          if (f->render_done < read) truth = f;
         const std::int64_t id = truth ? truth->frame_id : -1;
-        const bool is_stale = !truth || truth->target_refresh != rr.refresh;
+        const bool is_stale = !truth || truth->target_refresh < rr.refresh;
         if (b.frame_id != id) ++mismatches;
         if (b.stale != is_stale) ++stale_flags_wrong;
         if (is_stale) ++stale;
@@ -261,6 +262,43 @@ TEST_CASE("Every beam-raced line shows the newest write to its slice done before
   if (cfg.render_time == 8_ms) CHECK(stale == 0);
   if (cfg.render_time > 8_ms) CHECK(stale > 0);
   if (cfg.render_time == 25_ms) CHECK(stale_from_older > 0);  // dropped refreshes show older slices
+}
+
+TEST_CASE("Beam racing with a lead longer than the vblank tears the previous refresh's last lines", "[sim]") {
+  // 1 slice, 3 ms lead, 0.5 ms render: refresh n's slice is done 0.5 ms - 5 us + 1 ns before vblank n,
+  // while refresh n-1 still reads its lines 750..799 (read at vblank n - 8 ms + l * 10 us + 5 us).
+  const display::Panel panel(panel_100hz());
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.beam_racing = true;
+  cfg.beam = {1, 3_ms};
+  cfg.render_time = 500_us;
+  cfg.end = TimePoint::origin() + 100_ms;
+  const LoopResult r = run_vwg_loop(panel, cfg, turn);
+  check_bands_cover(r, 800);
+  REQUIRE(r.refreshes.size() == 10);
+  REQUIRE(r.frames.size() == 10);
+  for (std::size_t i = 0; i < r.refreshes.size(); ++i) {
+    const RefreshRecord& rr = r.refreshes[i];
+    CAPTURE(rr.refresh);
+    const bool last = i + 1 == r.refreshes.size();  // no later slice is rendered
+    REQUIRE(rr.bands.size() == (last ? 1u : 2u));
+    CHECK(rr.bands[0].frame_id == rr.refresh);
+    CHECK(rr.bands[0].line_begin == 0);
+    CHECK_FALSE(rr.bands[0].stale);
+    if (last) continue;
+    const FrameRecord& next = r.frames[static_cast<std::size_t>(rr.refresh + 1)];
+    CHECK(panel.line_scan_time(rr.refresh, 749) < next.render_done);
+    CHECK(panel.line_scan_time(rr.refresh, 750) > next.render_done);
+    CHECK(rr.bands[1].line_begin == 750);
+    CHECK(rr.bands[1].frame_id == rr.refresh + 1);
+    CHECK_FALSE(rr.bands[1].stale);  // newer, not stale: a tear
+    CHECK(rr.bands[1].pose_time == next.start);
+    CHECK(rr.tear_lines == std::vector<int>{750});
+  }
+  CHECK(r.presentation.stale_lines == 0);
+  CHECK(r.presentation.late_slices == 0);
+  CHECK(r.presentation.stats.torn_refreshes == 9);
 }
 
 TEST_CASE("Beam racing on a GPU slower than the panel drops refreshes instead of falling behind", "[sim]") {

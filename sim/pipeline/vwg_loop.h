@@ -100,7 +100,8 @@ struct RefreshRecord {
   TimePoint vblank;
   std::vector<ShownBand> bands;  // in line order, covering every line
   bool repeat = false;           // every line shows the frame the previous refresh ended with
-  std::vector<int> tear_lines;   // vsync off: lines where a swap during the scanout started a new band
+  std::vector<int> tear_lines;   // lines where a new band starts mid-scanout: a swap with vsync off, or a
+                                 // beam-racing slice of the next refresh landing before the beam reads it
   int late_slices = 0;           // beam racing
   bool dropped = false;          // beam racing: the GPU was busy past the scanout's end; no slice rendered
 };

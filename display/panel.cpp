@@ -54,9 +54,13 @@ void validate(const PanelConfig& c) {
   if (c.vblank + c.active > shortest)
     fail("vblank + active scanout (" + to_string(c.vblank + c.active) + ") exceeds the refresh period (" +
          to_string(shortest) + ")");
-  if (c.pixel_switch + c.persistence > shortest)
+  // Low persistence lights each image once, after its switching: both within one refresh. A hold-type
+  // panel may switch more slowly than it refreshes (an LCD's 20 ms at 90 Hz): its light then blends
+  // consecutive images (see light_level).
+  if (c.persistence > Duration::zero() && c.pixel_switch + c.persistence > shortest)
     fail("pixel switching + persistence (" + to_string(c.pixel_switch + c.persistence) +
          ") exceeds the refresh period (" + to_string(shortest) + ")");
+  if (c.pixel_switch > Duration::s(1)) fail("pixel switching must not exceed 1 s");
   if (c.order == ScanoutOrder::left_to_right && c.columns < 2)
     fail("a left_to_right panel shared by both eyes needs at least 2 columns");
 }
@@ -118,13 +122,20 @@ double Panel::light_level(std::int64_t refresh, int line, TimePoint t) const {
   const Duration h = hold(refresh, line);
   const Duration x = t - w;
   if (x < Duration::zero() || x >= h + s) return 0.0;
-  if (x < s) return x.seconds() / s.seconds();   // ramping in
-  if (x < h) return 1.0;                         // held
-  return 1.0 - (x - h).seconds() / s.seconds();  // ramping out as the next image ramps in
+  // The image's share of the light: its ramp in, minus the next image's ramp over it. With s <= h a
+  // trapezoid reaching 1; with s > h (switching slower than the refresh) it peaks at h / s and the
+  // line's light blends consecutive images, their shares summing to 1.
+  auto ramp = [&](Duration u) {
+    if (u <= Duration::zero()) return 0.0;
+    if (s <= Duration::zero() || u >= s) return 1.0;
+    return u.seconds() / s.seconds();
+  };
+  return ramp(x) - ramp(x - h);
 }
 
 Duration Panel::emission_width(std::int64_t refresh, int line) const {
-  return low_persistence() ? config_.persistence : hold(refresh, line);
+  if (low_persistence()) return config_.persistence;
+  return std::max(hold(refresh, line), config_.pixel_switch);  // the trapezoid's width at half its peak
 }
 
 std::string describe(const PanelConfig& c) {

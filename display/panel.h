@@ -19,6 +19,12 @@
 // panel lights the pixel only for a short illumination window that starts when the switching has
 // finished (the ramp happens in the dark, as with a strobed backlight or a pulsed OLED row).
 //
+// A hold-type panel may switch more slowly than it refreshes (the book's 20 ms LCD at 60 or 90 Hz): the
+// next image's ramp then starts before this one's has finished, each image's share of the light is its
+// ramp in minus the next one's (a trapezoid peaking at hold / switch), and the light of a line blends
+// consecutive images, their shares summing to 1. The photon time below stays each image's centroid, so
+// the MTP error of an image measured there is its light-weighted error for motion linear in time.
+//
 // THE PHOTON TIME of a pixel, used everywhere in mtpsim (latency, MTP error): the centre (the
 // intensity-weighted mean time) of the light the pixel emits for that refresh's image.
 //   hold:            photon = write + (switch + hold) / 2, hold = the time until the line's next write
@@ -103,7 +109,8 @@ class Panel {
   TimePoint photon_time(std::int64_t refresh, int line) const;
   // The line's emission of refresh n's image: the fraction of its full level at time t, in [0, 1].
   double light_level(std::int64_t refresh, int line, TimePoint t) const;
-  // Its width at half maximum (hold: the hold time; low persistence: the window).
+  // Its width at half maximum (hold: the larger of the hold and the switching time; low persistence:
+  // the window).
   Duration emission_width(std::int64_t refresh, int line) const;
   // The smear of an image seen by an eye tracking while the head turns at speed_deg_s: the angle swept
   // during the emission (width at half maximum), degrees.

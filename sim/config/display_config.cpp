@@ -39,12 +39,10 @@ display::PanelConfig read_panel_config(const config::Table& d) {
     c.order = display::ScanoutOrder::top_to_bottom;
   if (c.order == display::ScanoutOrder::left_to_right && c.columns < 2)
     d.fail("columns", "a left_to_right panel shared by both eyes needs at least 2 columns");
-  c.pixel_switch = d.get_ms("pixel_switch_ms", 0.1, Range::closed(0, 100));
-  if (c.pixel_switch > period)
-    d.fail("pixel_switch_ms",
-           "the switching time (" + ms(c.pixel_switch) + ") exceeds the refresh period (" + ms(period) + ")");
+  c.pixel_switch = d.get_ms("pixel_switch_ms", 0.1, Range::closed(0, 1000));
   c.persistence = d.get_ms("persistence_ms", 0.0, Range::non_negative());
-  if (c.pixel_switch + c.persistence > period)
+  // Switching slower than a refresh is valid only on a hold-type panel (its light blends the images).
+  if (c.persistence > Duration::zero() && c.pixel_switch + c.persistence > period)
     d.fail("persistence_ms", "pixel_switch_ms + persistence_ms (" + ms(c.pixel_switch + c.persistence) +
                                  ") exceed the refresh period (" + ms(period) + ")");
   try {

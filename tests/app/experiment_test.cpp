@@ -175,6 +175,22 @@ TEST_CASE("Double-buffered FIFO with a render time under one period has the clos
   CHECK(r.presentation.stats.repeated_refreshes == 0);
 }
 
+TEST_CASE("An LCD switching slower than its refresh shifts the photon time by half its switching", "[app]") {
+  test::ScratchDir dir("slow_lcd");
+  const double sw = GENERATE(12.0, 20.0);  // longer than the 11.1 ms period
+  std::string text = turn_experiment(100.0, "rolling", 8.0);
+  text.replace(text.find("[app]"), 5, "pixel_switch_ms = " + std::to_string(sw) + "\n[app]");
+  const auto file = write_file(dir.path() / "e.toml", text);
+  const ExperimentResult r = run_experiment(load_experiment(file));
+  const double period = 1e3 / 90.0, vblank = 1.0, active = period - vblank;
+  // The centroid of each image's light (its share: a trapezoid peaking at period / switch) is still the
+  // write time plus (switch + hold) / 2 (display/panel.h).
+  const double expect = period + vblank + active * 1201.0 / 2400.0 + (sw + period) / 2.0;
+  REQUIRE(r.frames.size() > 150);
+  for (const DisplayedFrame& f : r.frames)
+    REQUIRE_THAT(f.latency_ms - f.staleness_ms - f.tracking_ms, WithinAbs(expect, 3e-6));
+}
+
 TEST_CASE("bands.csv lists every band of every measured refresh", "[sim]") {
   test::ScratchDir dir("bands");
   const auto file = write_file(dir.path() / "e.toml", turn_experiment(100.0, "rolling", 8.0));

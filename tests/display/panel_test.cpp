@@ -242,3 +242,38 @@ TEST_CASE("Scan times of a very slow panel with very many lines are exact", "[di
   CHECK(p.first_line_scanned_after(0, p.line_scan_time(0, 999'999'999)) == 1'000'000'000);
   CHECK(p.first_line_scanned_after(0, p.line_scan_time(0, 123'456'789) - 1_ns) == 123'456'789);
 }
+
+TEST_CASE("A hold panel switching slower than it refreshes blends its images, their shares summing to one", "[display]") {
+  PanelConfig c;
+  c.refresh_hz = GENERATE(60.0, 90.0);
+  c.vblank = 1_ms;
+  c.rows = 100;
+  c.pixel_switch = 20_ms;  // the book's LCD
+  const Panel p(c);
+  const int line = GENERATE(0, 50, 99);
+  // At any time after the first images, the shares of the images on screen sum to 1.
+  for (std::int64_t n = 3; n < 6; ++n)
+    for (Duration x = Duration::zero(); x < p.period(n); x += 250_us) {
+      const TimePoint t = p.line_write_time(n, line) + x;
+      double sum = 0;
+      for (std::int64_t k = 0; k <= n; ++k) sum += p.light_level(k, line, t);
+      REQUIRE_THAT(sum, WithinAbs(1.0, 1e-9));
+    }
+  // Each image's light peaks at hold / switch, and its centre is still write + (switch + hold) / 2.
+  const std::int64_t n = 4;
+  const Duration hold = p.line_write_time(n + 1, line) - p.line_write_time(n, line);
+  const TimePoint mid = p.line_write_time(n, line) + 20_ms;  // on the plateau [hold, switch]
+  CHECK_THAT(p.light_level(n, line, mid), WithinAbs(hold.seconds() / 0.020, 1e-9));
+  double sum = 0, weighted = 0;
+  const Duration dt = 10_us;
+  for (TimePoint t = p.line_write_time(n, line); t < p.line_write_time(n, line) + 40_ms; t += dt) {
+    const double level = p.light_level(n, line, t + dt / 2);
+    sum += level;
+    weighted += level * (t + dt / 2).seconds();
+  }
+  CHECK_THAT(weighted / sum, WithinAbs(p.photon_time(n, line).seconds(), 2e-8));
+  CHECK(p.emission_width(n, line) == 20_ms);
+  // With low persistence the switching must still fit the refresh.
+  c.persistence = 1_ms;
+  CHECK_THROWS_AS(Panel(c), std::invalid_argument);
+}

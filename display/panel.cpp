@@ -86,8 +86,38 @@ Duration Panel::active(std::int64_t refresh) const {
 TimePoint Panel::line_scan_time(std::int64_t refresh, int line) const {
   // Line l is read during [l, l+1)·active/lines; its scan time is the middle of that slot. The product
   // needs 128 bits (a 1e-6 Hz panel's active scanout is 1e15 ns; lines go up to 2^31).
-  const int128 num = int128{active(refresh).count_ns()} * (2 * int128{line} + 1);
-  return scanout_start(refresh) + Duration::ns(static_cast<std::int64_t>(num / (2 * int128{lines_})));
+  return scanout_start(refresh) + line_offset(active(refresh), line);
+}
+
+Duration Panel::line_offset(Duration active, int line) const {
+  const std::int64_t a = active.count_ns(), k = 2 * std::int64_t{line} + 1;
+  std::int64_t product = 0;
+  if (a >= 0 && !__builtin_mul_overflow(a, k, &product)) return Duration::ns(product / (2 * std::int64_t{lines_}));
+  const int128 num = int128{a} * k;
+  return Duration::ns(static_cast<std::int64_t>(num / (2 * int128{lines_})));
+}
+
+Panel::RefreshTimes Panel::refresh_times(std::int64_t refresh) const {
+  RefreshTimes t;
+  t.refresh = refresh;
+  t.scanout_start = scanout_start(refresh);
+  t.active = active(refresh);
+  t.next_scanout_start = scanout_start(refresh + 1);
+  t.next_active = active(refresh + 1);
+  return t;
+}
+
+TimePoint Panel::line_write_time(const RefreshTimes& t, int line) const {
+  if (config_.order == ScanoutOrder::global) return t.scanout_start + t.active;
+  return t.scanout_start + line_offset(t.active, line);
+}
+
+TimePoint Panel::photon_time(const RefreshTimes& t, int line) const {
+  const TimePoint w = line_write_time(t, line);
+  if (low_persistence()) return w + config_.pixel_switch + config_.persistence / 2;
+  const TimePoint next = config_.order == ScanoutOrder::global ? t.next_scanout_start + t.next_active
+                                                               : t.next_scanout_start + line_offset(t.next_active, line);
+  return w + (config_.pixel_switch + (next - w)) / 2;
 }
 
 int Panel::first_line_scanned_after(std::int64_t refresh, TimePoint t) const {

@@ -118,11 +118,23 @@ class Panel {
     return speed_deg_s * emission_width(refresh, line).seconds();
   }
 
+  // The times of refresh n that every line's times derive from, computed once (the tick arithmetic is
+  // the costly part); the overloads below give the same results as the ones taking (refresh, line).
+  struct RefreshTimes {
+    std::int64_t refresh = 0;
+    TimePoint scanout_start, next_scanout_start;
+    Duration active, next_active;
+  };
+  RefreshTimes refresh_times(std::int64_t refresh) const;
+  TimePoint line_write_time(const RefreshTimes& t, int line) const;
+  TimePoint photon_time(const RefreshTimes& t, int line) const;
+
   // The refresh whose vblank starts at or after t, and the one in progress at t.
   std::int64_t refresh_at_or_after(TimePoint t) const { return clock_.index_at_or_after(t); }
   std::int64_t refresh_at(TimePoint t) const { return clock_.index_at_or_before(t); }
 
  private:
+  Duration line_offset(Duration active, int line) const;  // line's scan time after the scanout start
   Duration hold(std::int64_t refresh, int line) const {
     return line_write_time(refresh + 1, line) - line_write_time(refresh, line);
   }

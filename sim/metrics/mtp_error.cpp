@@ -13,8 +13,12 @@ ErrorModel::ErrorModel(std::vector<EyeGeometry> eyes, double depth_m) : eyes_(st
 }
 
 double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel) const {
+  return error_px(shown, truth, eye, pixel, eyes_[eye].projection.direction(pixel));
+}
+
+double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel,
+                            const Vec3& dir_view) const {
   const EyeGeometry& e = eyes_[eye];
-  const Vec3 dir_view = e.projection.direction(pixel);  // unit, z < 0
   Vec3 seen_view;                                       // the point in the true eye's view space
   if (std::isinf(depth_)) {
     seen_view = glm::conjugate(truth.orientation) * (shown.orientation * dir_view);

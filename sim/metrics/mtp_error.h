@@ -39,6 +39,10 @@ class ErrorModel {
   // The error in pixels at pixel coordinates `pixel` (y up, sim/core/projection.h) of eye `eye`, shown for
   // pose `shown` and seen at pose `truth`.
   double error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel) const;
+  // The same with the pixel's view direction (the eye's projection.direction(pixel)) given, for points
+  // measured over and over.
+  double error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel,
+                  const Vec3& dir_view) const;
   // The small-angle value: angle between the orientations (deg) times the centre pixels per degree of
   // eye 0.
   double angle_px(const Pose& shown, const Pose& truth) const;

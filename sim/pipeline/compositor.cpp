@@ -96,6 +96,7 @@ struct Composited {
           s.shown = w.pose;
           s.pose = w.pose.first;
           s.pose_time = w.pose.use.read;
+          if (const FrameRecord& f = out.frame(w.app_frame); f.target_refresh >= 0) s.predicted_display = f.predicted_display;
           s.warped = stages.warp.kind() != WarpKind::none;
         }
         rr.bands.push_back(std::move(s));

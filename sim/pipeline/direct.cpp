@@ -66,6 +66,7 @@ struct Direct {
           s.shown.use = f.use;
           s.pose = f.render_pose;
           s.pose_time = f.pose_sample;
+          if (f.target_refresh >= 0) s.predicted_display = f.predicted_display;
         }
         rr.bands.push_back(std::move(s));
       }

@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include <charconv>
-#include <map>
 
 #include "sim/metrics/streaming_stats.h"
 
@@ -24,9 +23,14 @@ std::string fmt(const char* f, double v) {
 namespace {
 
 // The points measured on one line: (eye, pixel coordinates with y up).
+struct LinePoint {
+  std::size_t eye;
+  glm::dvec2 pixel;
+  Vec3 direction;  // the eye's view direction through the pixel
+};
 struct LinePoints {
   int line = 0;
-  std::vector<std::pair<std::size_t, glm::dvec2>> points;
+  std::vector<LinePoint> points;
 };
 
 LinePoints points_of(const display::Panel& panel, const MetricSpec& m, int line) {
@@ -51,7 +55,7 @@ LinePoints points_of(const display::Panel& panel, const MetricSpec& m, int line)
       } else {
         px = {along * proj.width(), proj.height() - physical - 0.5};  // row 0 is the top, y counts up
       }
-      lp.points.emplace_back(e, px);
+      lp.points.push_back({e, px, proj.direction(px)});
     }
   }
   return lp;
@@ -90,16 +94,17 @@ class Measurer final : public RefreshSink {
     d.repeat = rr.repeat;
     d.vblank = rr.vblank;
     d.pose_time = ref.pose_time;
-    d.photon_time = panel_.photon_time(rr.refresh, ref_.line);
+    const display::Panel::RefreshTimes times = panel_.refresh_times(rr.refresh);
+    d.photon_time = panel_.photon_time(times, ref_.line);
     d.bands = static_cast<int>(rr.bands.size());
     d.tear_lines = static_cast<int>(rr.tear_lines.size());
     d.warped = ref.warped;
     d.stale = ref.stale;
-    if (const auto it = predicted_.find(ref.frame_id); it != predicted_.end()) d.predicted_display = it->second;
+    d.predicted_display = ref.predicted_display;
     const PoseUse& u = ref.shown.use;
     d.sensor_time = u.sensor;
     d.latency_ms = (d.photon_time - u.sensor).millis();
-    const TimePoint written = panel_.line_write_time(rr.refresh, ref_.line);
+    const TimePoint written = panel_.line_write_time(times, ref_.line);
     const TimePoint app_end = std::max(u.done, u.read);
     d.tracking_ms = (u.arrival - u.sensor).millis();
     d.staleness_ms = (u.read - u.arrival).millis();
@@ -111,7 +116,8 @@ class Measurer final : public RefreshSink {
     const Pose shown = ref.shown.at(ref_.line, lines);
     d.error_deg = rad_to_deg(angle_between(shown.orientation, true_pose.orientation));
     d.error_angle_px = model.angle_px(shown, true_pose);
-    for (const auto& [e, px] : ref_.points) d.error_px = std::max(d.error_px, model.error_px(shown, true_pose, e, px));
+    for (const LinePoint& q : ref_.points)
+      d.error_px = std::max(d.error_px, model.error_px(shown, true_pose, q.eye, q.pixel, q.direction));
     all_err_.add(d.error_px);
     all_angle_.add(d.error_angle_px);
     all_lat_.add(d.latency_ms);
@@ -126,21 +132,13 @@ class Measurer final : public RefreshSink {
     for (std::size_t i = 0; i < lines_.size(); ++i) {
       const ShownBand& b = band_of(rr, lines_[i].line);
       if (b.frame_id < 0 || !b.shown.use.tracked) continue;
-      const TimePoint photon = panel_.photon_time(rr.refresh, lines_[i].line);
+      const TimePoint photon = panel_.photon_time(times, lines_[i].line);
       const Pose truth = truth_.pose_at(photon).pose;
       const Pose p = b.shown.at(lines_[i].line, lines);
-      for (const auto& [e, px] : lines_[i].points) line_err_[i].add(model.error_px(p, truth, e, px));
+      for (const LinePoint& q : lines_[i].points) line_err_[i].add(model.error_px(p, truth, q.eye, q.pixel, q.direction));
       line_lat_[i].add((photon - b.shown.use.sensor).millis());
     }
   }
-  void frame(const FrameRecord& f) override {
-    // The pacer's prediction per frame, for frames.csv (a bounded map: frames in flight).
-    if (f.target_refresh >= 0 && !spec_.loop.beam_racing) {
-      predicted_[f.frame_id] = f.predicted_display;
-      while (predicted_.size() > 64) predicted_.erase(predicted_.begin());
-    }
-  }
-
   void finish() {
     r_.error_px = all_err_.summary();
     r_.error_angle_px = all_angle_.summary();
@@ -177,7 +175,6 @@ class Measurer final : public RefreshSink {
   std::vector<LinePoints> lines_;
   std::vector<StreamingStats> line_err_, line_lat_;
   StreamingStats all_err_, all_angle_, all_lat_, tracking_, staleness_, app_, wait_, display_, horizon_;
-  std::map<std::int64_t, TimePoint> predicted_;
 };
 
 // Keeps what it is given.

@@ -31,6 +31,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,7 @@ struct ShownBand {
   Pose pose;                   // the pose the shown pixels were rendered (or warped) for (its first line)
   TimePoint pose_time;         // when that pose was read (= shown.use.read)
   ShownPose shown;             // the pose per line, and where it came from
+  std::optional<TimePoint> predicted_display;  // the pacer's display time for the frame, if it ran
   bool warped = false;         // the pose is a compositor warp's, not the frame's render pose
   bool stale = false;          // beam racing: these lines show an earlier refresh's slice (or nothing)
 };

@@ -277,3 +277,20 @@ TEST_CASE("A hold panel switching slower than it refreshes blends its images, th
   c.persistence = 1_ms;
   CHECK_THROWS_AS(Panel(c), std::invalid_argument);
 }
+
+TEST_CASE("Line times from a refresh's precomputed times equal those computed from the refresh index", "[display]") {
+  PanelConfig c;
+  c.refresh_hz = GENERATE(59.94, 90.0, 143.999999);
+  c.order = GENERATE(ScanoutOrder::top_to_bottom, ScanoutOrder::global, ScanoutOrder::left_to_right);
+  c.persistence = GENERATE(Duration::zero(), 2_ms);
+  c.rows = 1200;
+  c.columns = 2160;
+  const Panel p(c);
+  for (std::int64_t n : {std::int64_t{0}, std::int64_t{1}, std::int64_t{7'776'000}, std::int64_t{123'456'789}}) {
+    const Panel::RefreshTimes t = p.refresh_times(n);
+    for (int line : {0, 1, p.lines() / 2, p.lines() - 1}) {
+      REQUIRE(p.line_write_time(t, line) == p.line_write_time(n, line));
+      REQUIRE(p.photon_time(t, line) == p.photon_time(n, line));
+    }
+  }
+}

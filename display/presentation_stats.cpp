@@ -74,7 +74,7 @@ void PresentationCounter::add_presented(std::int64_t frame_id) {
   pending_.push_back({frame_id, 0});
 }
 
-void PresentationCounter::add_refresh(const ScreenRefresh& r) {
+bool PresentationCounter::add_refresh(const ScreenRefresh& r) {
   ++s_.refreshes;
   bool any = false, all_previous = previous_last_ >= 0;
   std::int64_t last_counted = -2;
@@ -95,6 +95,7 @@ void PresentationCounter::add_refresh(const ScreenRefresh& r) {
     previous_last_ = r.bands.back().frame_id;
     if (previous_last_ >= 0) settle(previous_last_);
   }
+  return all_previous;
 }
 
 // A settled frame: its shown count is final. `before` is shown (the newest refresh's last band), so an

@@ -46,7 +46,8 @@ struct PresentationStats {
 class PresentationCounter {
  public:
   void add_presented(std::int64_t frame_id);  // ids increasing
-  void add_refresh(const ScreenRefresh& r);
+  // Returns whether the refresh repeated the previous one (every line shows the frame it ended with).
+  bool add_refresh(const ScreenRefresh& r);
   PresentationStats finish() const;
 
  private:

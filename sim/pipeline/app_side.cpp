@@ -47,18 +47,11 @@ const FrameRecord& Emitter::frame(std::int64_t id) const {
 }
 
 void Emitter::emit(RefreshRecord r) {
-  // Repeated: every line shows the frame the previous refresh ended with.
-  bool all_previous = previous_last_ >= 0;
-  for (const ShownBand& b : r.bands)
-    if (b.frame_id != previous_last_) all_previous = false;
-  r.repeat = all_previous;
-  if (!r.bands.empty()) previous_last_ = r.bands.back().frame_id;
-  display::ScreenRefresh s;
-  s.refresh = r.refresh;
-  s.tear_lines = r.tear_lines;
-  s.bands.reserve(r.bands.size());
-  for (const ShownBand& b : r.bands) s.bands.push_back({b.line_begin, b.line_end, b.frame_id});
-  counter_.add_refresh(s);
+  // The presentation counts, and whether every line repeats the frame the previous refresh ended with.
+  screen_.refresh = r.refresh;
+  screen_.tear_lines = r.tear_lines;
+  screen_.bands.assign(r.bands.begin(), r.bands.end());
+  r.repeat = counter_.add_refresh(screen_);
 
   // The pacer's prediction is for the middle line: compare with the first refresh whose middle line shows
   // the frame (with vsync off the frame's lower lines may appear a refresh earlier).

@@ -50,7 +50,7 @@ class Emitter {
   std::deque<FrameRecord> window_;
   std::int64_t base_ = 0, next_id_ = 0;
   display::PresentationCounter counter_;
-  std::int64_t previous_last_ = -2;  // the frame the previous refresh ended with (-2: none yet)
+  display::ScreenRefresh screen_;  // the refresh as the display's counts see it (reused)
   std::int64_t mid_seen_ = -1;        // newest frame whose middle line was shown
   double prediction_sum_ = 0;
 };

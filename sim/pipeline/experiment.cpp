@@ -83,7 +83,7 @@ class Measurer final : public RefreshSink {
     if (rr.vblank < measure_from_) return;
     if (spec_.bands_csv)
       for (const ShownBand& b : rr.bands)
-        out_.band({rr.refresh, b.line_begin, b.line_end, b.frame_id, b.pose_time, b.warped, b.stale});
+        out_.band(BandRow{b, rr.refresh});
     const ShownBand& ref = band_of(rr, ref_.line);
     if (ref.frame_id < 0 || !ref.shown.use.tracked) return;
     const metrics::ErrorModel& model = *spec_.metric.model;

@@ -105,12 +105,8 @@ struct DisplayedFrame {
 };
 
 // One band of lines of one refresh showing one frame (vsync off: the tear lines are band boundaries).
-struct BandRow {
+struct BandRow : ShownBand {
   std::int64_t refresh = 0;
-  int line_begin = 0, line_end = 0;  // [begin, end), in scanout order
-  std::int64_t frame_id = -1;        // -1: nothing presented yet
-  TimePoint pose_time;
-  bool warped = false, stale = false;
 };
 
 struct LineStats {

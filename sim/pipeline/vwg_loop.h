@@ -84,10 +84,9 @@ struct FrameRecord {
   int slice = -1;  // beam racing: the slice index within its refresh (target_refresh); -1 otherwise
 };
 
-// A band of scanout lines [line_begin, line_end) of one refresh that shows one frame.
-struct ShownBand {
-  int line_begin = 0, line_end = 0;
-  std::int64_t frame_id = -1;  // -1: nothing presented yet (the band shows black)
+// A band of scanout lines [line_begin, line_end) of one refresh that shows one frame: the display's band
+// (lines and frame; frame_id -1: nothing presented yet, the band shows black) with what the frame shows.
+struct ShownBand : display::ScreenBand {
   Pose pose;                   // the pose the shown pixels were rendered (or warped) for (its first line)
   TimePoint pose_time;         // when that pose was read (= shown.use.read)
   ShownPose shown;             // the pose per line, and where it came from

@@ -6,6 +6,11 @@
 
 namespace mtp::metrics {
 
+namespace {
+// Points more than 89° off the true eye's view axis: the tangent explodes (at 90° it is infinite).
+const double kMinAxisCosine = std::cos(deg_to_rad(89.0));
+}  // namespace
+
 ErrorModel::ErrorModel(std::vector<EyeGeometry> eyes, double depth_m) : eyes_(std::move(eyes)), depth_(depth_m) {
   if (eyes_.empty()) throw std::invalid_argument("error model: no eye");
   if (!(depth_m > 0)) throw std::invalid_argument("error model: depth must be > 0");
@@ -28,11 +33,13 @@ double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t ey
     const Vec3 point = eye_shown + shown.orientation * (dir_view * (depth_ / -dir_view.z));
     seen_view = glm::conjugate(truth.orientation) * (point - eye_true);
   }
-  if (const auto px = e.projection.to_pixel(seen_view)) {
-    const double d = glm::length(*px - pixel);
-    if (std::isfinite(d)) return d;
-  }
-  const double c = glm::dot(glm::normalize(seen_view), dir_view);
+  const Vec3 seen_dir = glm::normalize(seen_view);
+  if (-seen_dir.z > kMinAxisCosine)
+    if (const auto px = e.projection.to_pixel(seen_view)) {
+      const double d = glm::length(*px - pixel);
+      if (std::isfinite(d)) return d;
+    }
+  const double c = glm::dot(seen_dir, dir_view);
   return rad_to_deg(std::acos(std::clamp(c, -1.0, 1.0))) * ppd_;
 }
 

@@ -8,8 +8,9 @@
 // pixel's photon time, through the eye's asymmetric projection (sim/core/projection.h, OpenXR's XrFovf).
 // So a yaw turn shifts every pixel by about ppd·angle (more towards the edge of a wide field of view, as
 // tangents grow), roll error grows away from the principal point and vanishes there, and at finite depth
-// a translation of the eyes (a head turning about the neck) counts too. A point that falls behind the
-// true eye (an error beyond 90°) is reported as its angle times the centre pixels per degree.
+// a translation of the eyes (a head turning about the neck) counts too. A point more than 89° off the
+// true eye's view axis (behind it, or where its tangent explodes) is reported as its angle from the
+// pixel's direction times the centre pixels per degree, so no error is infinite or NaN.
 // `angle_px` keeps the small-angle value, the angle between the two orientations times the centre pixels
 // per degree (the model notes' d·ω·ℓ for a constant turn), for comparison. Ignores: lens distortion
 // (a later issue adds it to the same projection), eye rotation in the head, vergence.

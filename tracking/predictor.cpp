@@ -7,7 +7,7 @@ std::optional<Prediction> HoldPredictor::predict(TimePoint target) const {
   Prediction p;
   p.pose = newest_->pose;
   p.quality = target == newest_->sensor_time ? PoseQuality::exact : PoseQuality::extrapolated;
-  p.horizon = target - newest_->sensor_time;
+  p.horizon = Duration::zero();  // nothing extrapolated
   p.report_time = newest_->sensor_time;
   p.report_arrival = newest_->arrival;
   return p;

@@ -2,11 +2,12 @@
 //
 // Models: a stateful filter fed every tracker report as it arrives (observe) and asked, without changing
 // its state, for the pose at a target time (predict): the photon time of the frame being rendered or of
-// the line being warped. It says how it answered (quality) and how far ahead it reached (horizon = target
-// minus the sensor time of the newest report it used). It sees only what the tracker delivered: never
-// ground truth. This header holds the interface and `none` (the newest report, held); the predictors
-// users compare (constant velocity, filters) implement the same interface. Ignores: position prediction
-// beyond what a predictor states.
+// the line being warped. It says how it answered (quality) and how far it extrapolated from the sensor
+// time of the newest report it used (horizon: target minus that time, or less where a predictor dampens
+// or shortens it; 0 for `none`). It sees only what the tracker delivered: never ground truth. This
+// header holds the interface and `none` (the newest report, held); the predictors users compare
+// (extrapolating_predictor.h, filters) implement the same interface. Ignores: position prediction beyond
+// what a predictor states.
 #pragma once
 
 #include <memory>
@@ -21,7 +22,7 @@ namespace mtp::tracking {
 struct Prediction {
   Pose pose;
   PoseQuality quality = PoseQuality::exact;
-  Duration horizon;        // target - sensor time of the newest report used (how far it reached)
+  Duration horizon;        // how far it extrapolated past the newest report used (<= target - report_time)
   TimePoint report_time;   // sensor time of that report
   TimePoint report_arrival;
 };
@@ -36,8 +37,7 @@ class Predictor : public ReportObserver {
   virtual std::string describe() const = 0;
 };
 
-// `none`: the newest report, held (horizon 0 in the sense that nothing is extrapolated; Prediction::horizon
-// still says how old the report is at the target).
+// `none`: the newest report, held (horizon 0: nothing is extrapolated).
 class HoldPredictor final : public Predictor {
  public:
   void observe(const TrackerReport& report) override { newest_ = report; }

@@ -28,6 +28,7 @@ struct TrackerReport {
   std::optional<Vec3> angular_velocity_rad_s;
   // Raw IMU readings in the body frame, where the source has them (none for an optical trace).
   std::optional<Vec3> gyro_rad_s, accel_m_s2;
+  bool gyro_saturated = false;  // some gyro axis hit the converter's full scale (the rate is clipped)
   std::uint64_t sequence = 0;  // 0, 1, 2, ... in arrival order
 };
 

@@ -6,6 +6,7 @@
 #include "sim/config/display_config.h"
 #include "sim/config/motion_config.h"
 #include "sim/config/tracker_config.h"
+#include "tracking/extrapolating_predictor.h"
 
 namespace mtp::sim {
 
@@ -102,9 +103,24 @@ std::function<std::unique_ptr<RenderCost>(std::uint64_t)> read_render_cost(const
 
 std::function<std::unique_ptr<tracking::Predictor>()> read_predictor(const config::Table& root, nlohmann::json& report) {
   const config::Table t = root.table("predictor");
-  const std::string kind = t.get_choice("kind", "none", {"none"});
-  report["predictor"] = {{"kind", kind}, {"describe", tracking::HoldPredictor().describe()}};
-  return [] { return std::make_unique<tracking::HoldPredictor>(); };
+  const std::string kind = t.get_choice("kind", "none", {"none", "constant_velocity", "constant_acceleration"});
+  if (kind == "none") {
+    for (const char* k : {"rate", "dampening", "adaptive_speed_deg_s", "max_horizon_ms"})
+      if (t.has(k)) t.fail(k, "applies only to a predicting kind (constant_velocity, constant_acceleration)");
+    report["predictor"] = {{"kind", kind}, {"describe", tracking::HoldPredictor().describe()}};
+    return [] { return std::make_unique<tracking::HoldPredictor>(); };
+  }
+  tracking::ExtrapolatingConfig c;
+  c.model = kind == "constant_velocity" ? tracking::ExtrapolationModel::constant_velocity
+                                        : tracking::ExtrapolationModel::constant_acceleration;
+  const std::string rate = t.get_choice("rate", "auto", {"auto", "gyro", "reports"});
+  c.rate = rate == "gyro" ? tracking::RateSource::gyro
+           : rate == "reports" ? tracking::RateSource::reports : tracking::RateSource::automatic;
+  c.dampening = t.get_double("dampening", c.dampening, Range::closed(0, 1));
+  c.adaptive_speed_rad_s = deg_to_rad(t.get_double("adaptive_speed_deg_s", 0.0, Range::closed(0, 1e5)));
+  c.max_horizon = t.get_ms("max_horizon_ms", c.max_horizon.millis(), Range::closed(0, 1e4));
+  report["predictor"] = {{"kind", kind}, {"describe", tracking::ExtrapolatingPredictor(c).describe()}};
+  return [c] { return std::make_unique<tracking::ExtrapolatingPredictor>(c); };
 }
 
 }  // namespace

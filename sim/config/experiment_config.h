@@ -9,7 +9,11 @@
 //   for normal and log_normal, >= 0); min_ms (number, 0.001, the truncation, < render_time_ms); path
 //   (string, required for empirical: frame times in ms, relative to the config), column (string, "": a
 //   file of bare numbers; else the header's column), order (string, "shuffle": shuffle | sequence).
-// [predictor]: kind (string, "none": the newest report, held).
+// [predictor]: kind (string, "none": none (the newest report, held) | constant_velocity |
+//   constant_acceleration, tracking/extrapolating_predictor.h); for the predicting kinds rate (string,
+//   "auto": auto | gyro | reports), dampening (number, 1, in [0, 1]: the horizon's factor),
+//   adaptive_speed_deg_s (number, 0: off; below this speed the horizon shrinks in proportion),
+//   max_horizon_ms (number, 1000).
 // [compositor] warp (string, "orientation": none | orientation | scanout_blend), with the keys of
 //   sim/config/display_config.h.
 // [metrics]: pixels_per_degree (number, 15, > 0: the centre value, defining a symmetric FOV over the

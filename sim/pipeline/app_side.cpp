@@ -24,7 +24,7 @@ ShownPose PoseReader::read(TimePoint now, TimePoint target) {
     p.use.tracked = true;
   } else {
     p.use.sensor = p.use.arrival = now;
-    p.use.horizon = target - now;
+    p.use.horizon = Duration::zero();
   }
   return p;
 }

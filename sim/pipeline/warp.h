@@ -31,7 +31,7 @@ struct PoseUse {
   TimePoint arrival;  // when the report reached the host
   TimePoint read;     // when the application (or the compositor) asked for the pose
   TimePoint done;     // when the frame (or the warp) using it was done
-  Duration horizon;   // prediction target - sensor (0 without a target)
+  Duration horizon;   // how far the predictor extrapolated past the report (0: held)
   bool tracked = false;  // false: no report had arrived yet (the identity pose was used)
 };
 

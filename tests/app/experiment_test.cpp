@@ -227,3 +227,24 @@ TEST_CASE("Every key is checked before a trace is read, and a bad trace fails at
                                 "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"bad.csv.gz\"\n");
   CHECK_THROWS_WITH(load_experiment(file2), Contains("bad.csv.gz:1: quaternion norm 0.707107 is not 1"));
 }
+
+TEST_CASE("Constant-velocity prediction to the display time leaves only the acceleration's error", "[app]") {
+  test::ScratchDir dir("prediction");
+  const std::string base =
+      "[experiment]\nduration_s = 4\nwarmup_s = 0.5\n[motion]\nkind = \"sinusoid\"\namplitude_deg = 30\n"
+      "frequency_hz = 0.5\n[metrics]\npixels_per_degree = 15\n";
+  const auto none = run_experiment(load_experiment(write_file(dir.path() / "none.toml", base)));
+  const auto cv = run_experiment(
+      load_experiment(write_file(dir.path() / "cv.toml", base + "[predictor]\nkind = \"constant_velocity\"\n")));
+  REQUIRE(cv.measured > 200);
+  // Extrapolating the rate of the newest 1 kHz interval (half a millisecond old) over h errs by at most
+  // α·(h²/2 + h·0.5 ms), α the largest angular acceleration A·(2πf)²; h at most the longest latency.
+  const double alpha = 30.0 * std::pow(2 * kPi * 0.5, 2);  // deg/s²
+  const double h = cv.latency_ms.max * 1e-3;
+  const double bound_px = 15.0 * alpha * (h * h / 2 + h * 0.0005);
+  CHECK(cv.error_angle_px.max <= bound_px * 1.01);
+  CHECK(cv.error_angle_px.mean * 10 < none.error_angle_px.mean);
+  // The horizon used is the whole latency from the sample (the display time predicted exactly).
+  CHECK_THAT(cv.horizon_ms.mean, WithinAbs(cv.latency_ms.mean, 0.05));
+  CHECK(none.horizon_ms.max == 0);
+}

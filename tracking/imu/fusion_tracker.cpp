@@ -44,6 +44,7 @@ void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
     r.angular_velocity_rad_s = filter_.angular_velocity_world();
     r.gyro_rad_s = s.gyro_rad_s;
     r.accel_m_s2 = s.accel_m_s2;
+    r.gyro_saturated = s.gyro_saturated;
     r.sequence = reports_++;
     newest_ = r;
     const Quat qt = truth_.pose_at(s.sample_time).pose.orientation;

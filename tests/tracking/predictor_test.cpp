@@ -1,0 +1,173 @@
+// Predictors against closed forms: constant velocity is exact on a constant turn about any axis,
+// constant acceleration on a uniformly accelerating turn about a fixed axis, `none` at horizon 0; and
+// the extremes (ω near zero, more than half a turn within a horizon, 6000 °/s, q and −q, duplicated
+// and dropped reports) give no NaN.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "tracking/extrapolating_predictor.h"
+#include "tracking/ideal_tracker.h"
+#include "tracking/predictor.h"
+#include "tracking/synthetic_motion.h"
+
+using namespace mtp;
+using namespace mtp::tracking;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+// A turn about a fixed axis with angle(t) = w0·t + a·t²/2 (rad).
+class Accelerating final : public MotionSource {
+ public:
+  Accelerating(Vec3 axis, double w0, double a) : axis_(glm::normalize(axis)), w0_(w0), a_(a) {}
+  PoseSample pose_at(TimePoint t) const override {
+    const double s = t.seconds();
+    PoseSample p;
+    p.pose.orientation = quat_from_axis_angle(axis_, w0_ * s + 0.5 * a_ * s * s);
+    p.angular_velocity_rad_s = axis_ * (w0_ + a_ * s);
+    return p;
+  }
+  std::string describe() const override { return "accelerating"; }
+
+ private:
+  Vec3 axis_;
+  double w0_, a_;
+};
+
+TrackerReport report_at(const MotionSource& m, TimePoint t, bool gyro) {
+  TrackerReport r;
+  r.sensor_time = r.arrival = t;
+  const PoseSample s = m.pose_at(t);
+  r.pose = s.pose;
+  if (gyro) r.gyro_rad_s = glm::conjugate(s.pose.orientation) * s.angular_velocity_rad_s;  // body frame
+  return r;
+}
+}  // namespace
+
+TEST_CASE("Constant velocity is exact on a constant turn about any axis, from the gyro or the reports", "[tracking]") {
+  const double speed = GENERATE(0.001, 100.0, 300.0, 6000.0);
+  const Vec3 axis = GENERATE(Vec3(0, 1, 0), Vec3(1, 0, 0), glm::normalize(Vec3(0.3, -1, 0.7)));
+  const RateSource source = GENERATE(RateSource::gyro, RateSource::reports);
+  const ConstantTurn turn(speed, axis);
+  ExtrapolatingConfig c;
+  c.rate = source;
+  ExtrapolatingPredictor p(c);
+  const double rate_hz = 1000;
+  for (int i = 0; i <= 10; ++i) p.observe(report_at(turn, TimePoint::from_seconds(i / rate_hz), source == RateSource::gyro));
+  for (double h_ms : {0.0, 5.0, 20.0, 50.0, 100.0}) {
+    const TimePoint target = TimePoint::from_seconds(10 / rate_hz + h_ms * 1e-3);
+    const auto pred = p.predict(target);
+    REQUIRE(pred.has_value());
+    CHECK(angle_between(pred->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-9);
+    CHECK_THAT(pred->horizon.millis(), WithinAbs(h_ms, 1e-6));
+  }
+}
+
+TEST_CASE("Constant acceleration is exact on a uniformly accelerating turn about a fixed axis", "[tracking]") {
+  const double a = GENERATE(-50.0, 5.0, 200.0);  // rad/s²
+  const RateSource source = GENERATE(RateSource::gyro, RateSource::reports);
+  const Accelerating motion(Vec3(0.2, 1, -0.4), 1.0, a);
+  ExtrapolatingConfig c;
+  c.model = ExtrapolationModel::constant_acceleration;
+  c.rate = source;
+  ExtrapolatingPredictor p(c);
+  // Uneven spacing: the midpoint rule holds for any intervals.
+  for (double t : {0.100, 0.1011, 0.1019, 0.1031}) p.observe(report_at(motion, TimePoint::from_seconds(t), source == RateSource::gyro));
+  for (double h_ms : {1.0, 10.0, 30.0}) {
+    const TimePoint target = TimePoint::from_seconds(0.1031 + h_ms * 1e-3);
+    const auto pred = p.predict(target);
+    REQUIRE(pred.has_value());
+    CHECK(angle_between(pred->pose.orientation, motion.pose_at(target).pose.orientation) < 1e-8);
+  }
+  // Constant velocity errs there by a·h²/2.
+  ExtrapolatingConfig cv = c;
+  cv.model = ExtrapolationModel::constant_velocity;
+  ExtrapolatingPredictor v(cv);
+  for (double t : {0.100, 0.1011, 0.1019, 0.1031}) v.observe(report_at(motion, TimePoint::from_seconds(t), source == RateSource::gyro));
+  const TimePoint target = TimePoint::from_seconds(0.1031 + 0.030);
+  const double err = angle_between(v.predict(target)->pose.orientation, motion.pose_at(target).pose.orientation);
+  if (source == RateSource::gyro) CHECK_THAT(err, WithinRel(std::abs(a) * 0.03 * 0.03 / 2, 1e-6));
+  else CHECK(err > std::abs(a) * 0.03 * 0.03 / 2 * 0.9);
+}
+
+TEST_CASE("None holds the newest report, exact at horizon 0, and predicts nothing before a report", "[tracking]") {
+  const ConstantTurn turn(200.0);
+  HoldPredictor none;
+  CHECK_FALSE(none.predict(TimePoint::from_seconds(1)).has_value());
+  none.observe(report_at(turn, TimePoint::from_seconds(1), false));
+  const auto p = none.predict(TimePoint::from_seconds(1));
+  REQUIRE(p.has_value());
+  CHECK(p->quality == PoseQuality::exact);
+  CHECK(angle_between(p->pose.orientation, turn.pose_at(TimePoint::from_seconds(1)).pose.orientation) < 1e-15);
+  CHECK(none.predict(TimePoint::from_seconds(1.05))->horizon == Duration::zero());
+}
+
+TEST_CASE("Dampened and speed-adaptive horizons predict exactly for the horizon they chose", "[tracking]") {
+  const double speed = GENERATE(10.0, 100.0, 400.0);
+  const ConstantTurn turn(speed);
+  ExtrapolatingConfig c;
+  c.dampening = 0.6;
+  c.adaptive_speed_rad_s = deg_to_rad(200.0);
+  c.rate = RateSource::reports;
+  ExtrapolatingPredictor p(c);
+  for (int i = 0; i < 3; ++i) p.observe(report_at(turn, TimePoint::from_seconds(i * 1e-3), false));
+  const TimePoint target = TimePoint::from_seconds(0.002 + 0.040);
+  const auto pred = p.predict(target);
+  const double expect_h = 0.040 * 0.6 * std::min(1.0, speed / 200.0);
+  CHECK_THAT(pred->horizon.seconds(), WithinAbs(expect_h, 1e-9));
+  const TimePoint chosen = TimePoint::from_seconds(0.002) + pred->horizon;
+  CHECK(angle_between(pred->pose.orientation, turn.pose_at(chosen).pose.orientation) < 1e-9);
+}
+
+TEST_CASE("Predictors stay finite at the extremes: no rotation, long horizons, q and -q, bad reports", "[tracking]") {
+  const auto model = GENERATE(ExtrapolationModel::constant_velocity, ExtrapolationModel::constant_acceleration);
+  ExtrapolatingConfig c;
+  c.model = model;
+  c.rate = RateSource::reports;
+  SECTION("a still head: omega exactly zero") {
+    ExtrapolatingPredictor p(c);
+    const Quat q = quat_from_axis_angle({0, 1, 0}, 0.3);
+    for (int i = 0; i < 3; ++i) {
+      TrackerReport r;
+      r.sensor_time = TimePoint::from_seconds(i * 1e-3);
+      r.pose.orientation = i % 2 ? -q : q;  // the same rotation, other hemisphere
+      p.observe(r);
+    }
+    const auto pred = p.predict(TimePoint::from_seconds(1.0));
+    CHECK(angle_between(pred->pose.orientation, q) < 1e-12);
+  }
+  SECTION("more than half a turn within the horizon, and a horizon of one second") {
+    const ConstantTurn fast(6000.0);  // 6000 deg/s: 6 deg per 1 ms report, 6000 deg in a second
+    ExtrapolatingPredictor p(c);
+    for (int i = 0; i < 3; ++i) p.observe(report_at(fast, TimePoint::from_seconds(i * 1e-3), false));
+    const TimePoint target = TimePoint::from_seconds(0.002 + 1.0);
+    const auto pred = p.predict(target);
+    REQUIRE(pred.has_value());
+    CHECK(std::abs(glm::length(pred->pose.orientation) - 1.0) < 1e-12);
+    CHECK(angle_between(pred->pose.orientation, fast.pose_at(target).pose.orientation) < 1e-6);
+  }
+  SECTION("duplicated and out-of-order reports are ignored; a NaN report is an error") {
+    const ConstantTurn turn(90.0);
+    ExtrapolatingPredictor p(c);
+    for (double t : {0.001, 0.002, 0.002, 0.0015, 0.003}) p.observe(report_at(turn, TimePoint::from_seconds(t), false));
+    const TimePoint target = TimePoint::from_seconds(0.013);
+    CHECK(angle_between(p.predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-9);
+    TrackerReport bad = report_at(turn, TimePoint::from_seconds(0.004), false);
+    bad.pose.orientation.x = std::nan("");
+    CHECK_THROWS_AS(p.observe(bad), std::invalid_argument);
+  }
+}
+
+TEST_CASE("A saturated gyro is not trusted: auto falls back to the reports", "[tracking]") {
+  const ConstantTurn turn(3000.0);
+  ExtrapolatingPredictor p({});
+  for (int i = 0; i < 3; ++i) {
+    TrackerReport r = report_at(turn, TimePoint::from_seconds(i * 1e-3), true);
+    *r.gyro_rad_s *= 0.5;  // clipped
+    r.gyro_saturated = true;
+    p.observe(r);
+  }
+  const TimePoint target = TimePoint::from_seconds(0.022);
+  CHECK(angle_between(p.predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-9);
+}

@@ -1,0 +1,100 @@
+#include "tracking/extrapolating_predictor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mtp::tracking {
+
+namespace {
+bool finite(const Quat& q) { return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z); }
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+// The world-frame mean rate taking a (at ta) to b (at tb).
+Vec3 mean_rate(const TrackerReport& a, const TrackerReport& b) {
+  const double dt = (b.sensor_time - a.sensor_time).seconds();
+  return rotation_vector(b.pose.orientation * glm::conjugate(a.pose.orientation)) / dt;
+}
+}  // namespace
+
+ExtrapolatingPredictor::ExtrapolatingPredictor(const ExtrapolatingConfig& config) : config_(config) {
+  if (!(config.dampening >= 0 && config.dampening <= 1))
+    throw std::invalid_argument("predictor: dampening must be in [0, 1]");
+  if (!(config.adaptive_speed_rad_s >= 0)) throw std::invalid_argument("predictor: adaptive speed must be >= 0");
+  if (config.max_horizon < Duration::zero()) throw std::invalid_argument("predictor: max horizon must be >= 0");
+}
+
+void ExtrapolatingPredictor::observe(const TrackerReport& r) {
+  if (!finite(r.pose.orientation) || !finite(r.pose.position) || (r.gyro_rad_s && !finite(*r.gyro_rad_s)))
+    throw std::invalid_argument("predictor: a report with a non-finite pose or gyro reading");
+  if (count_ > 0 && r.sensor_time <= last_[0].sensor_time) return;  // duplicated or out of order
+  last_[2] = last_[1];
+  last_[1] = last_[0];
+  last_[0] = r;
+  last_[0].pose.orientation = glm::normalize(r.pose.orientation);
+  count_ = std::min(count_ + 1, 3);
+}
+
+std::optional<ExtrapolatingPredictor::Rates> ExtrapolatingPredictor::rates() const {
+  const bool accel = config_.model == ExtrapolationModel::constant_acceleration;
+  const TrackerReport& k = last_[0];
+  const bool gyro_ok = k.gyro_rad_s.has_value() && !k.gyro_saturated;
+  const bool use_gyro = config_.rate == RateSource::gyro || (config_.rate == RateSource::automatic && gyro_ok);
+  Rates out{Vec3(0), Vec3(0), false};
+  if (use_gyro) {
+    if (!k.gyro_rad_s) return std::nullopt;  // rate = "gyro" on a source without one: hold
+    out.body = true;
+    out.omega = *k.gyro_rad_s;
+    if (accel && count_ >= 2 && last_[1].gyro_rad_s) {
+      const double dt = (k.sensor_time - last_[1].sensor_time).seconds();
+      out.alpha = (*k.gyro_rad_s - *last_[1].gyro_rad_s) / dt;
+    }
+    return out;
+  }
+  if (count_ < 2) return std::nullopt;
+  const Vec3 w2 = mean_rate(last_[1], k);  // belongs to the midpoint of (t_{k-1}, t_k)
+  out.omega = w2;
+  if (accel && count_ >= 3) {
+    const Vec3 w1 = mean_rate(last_[2], last_[1]);
+    const double m2 = 0.5 * ((k.sensor_time - last_[2].sensor_time).seconds() + (last_[1].sensor_time - last_[2].sensor_time).seconds());
+    const double m1 = 0.5 * (last_[1].sensor_time - last_[2].sensor_time).seconds();
+    out.alpha = (w2 - w1) / (m2 - m1);
+    // The rate at t_k, half the newest interval after its midpoint.
+    out.omega = w2 + out.alpha * (0.5 * (k.sensor_time - last_[1].sensor_time).seconds());
+  }
+  return out;
+}
+
+std::optional<Prediction> ExtrapolatingPredictor::predict(TimePoint target) const {
+  if (count_ == 0) return std::nullopt;
+  const TrackerReport& k = last_[0];
+  Prediction p;
+  p.pose = k.pose;
+  p.report_time = k.sensor_time;
+  p.report_arrival = k.arrival;
+  p.horizon = Duration::zero();
+  p.quality = target == k.sensor_time ? PoseQuality::exact : PoseQuality::extrapolated;
+  const std::optional<Rates> r = rates();
+  if (!r || target <= k.sensor_time) return p;
+  double h = (target - k.sensor_time).seconds() * config_.dampening;
+  if (config_.adaptive_speed_rad_s > 0) h *= std::min(1.0, glm::length(r->omega) / config_.adaptive_speed_rad_s);
+  h = std::min(h, config_.max_horizon.seconds());
+  const Vec3 turn = r->omega * h + r->alpha * (0.5 * h * h);
+  if (!finite(turn)) throw std::runtime_error("predictor: the extrapolated rotation is not finite");
+  const Quat step = quat_from_rotation_vector(turn);
+  p.pose.orientation = glm::normalize(r->body ? k.pose.orientation * step : step * k.pose.orientation);
+  p.horizon = Duration::from_seconds(h);
+  p.quality = PoseQuality::predicted;
+  return p;
+}
+
+std::string ExtrapolatingPredictor::describe() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s from %s, dampening %g, adaptive below %g deg/s, at most %g ms",
+                config_.model == ExtrapolationModel::constant_velocity ? "constant velocity" : "constant acceleration",
+                config_.rate == RateSource::gyro ? "the gyro" : config_.rate == RateSource::reports ? "the reports" : "the gyro where unsaturated, else the reports",
+                config_.dampening, rad_to_deg(config_.adaptive_speed_rad_s), config_.max_horizon.millis());
+  return buf;
+}
+
+}  // namespace mtp::tracking

@@ -1,0 +1,66 @@
+// extrapolating_predictor.h: constant angular velocity and constant angular acceleration prediction,
+// with the horizon dampened or shortened for a slow head.
+//
+// Models the predictors shipped runtimes use (the book's §7.4 "the power of prediction"):
+//   constant velocity      the newest orientation q_k carried on at the newest angular rate: from the
+//                          gyro, q(t) = q_k ⊗ exp(ω_body·h) (body-frame integration), or estimated from
+//                          the last two reports, q(t) = exp(ω_world·h) ⊗ q_k with ω_world the rotation
+//                          vector of q_k ⊗ q_{k-1}⁻¹ over their interval. Exact on a constant turn about
+//                          any fixed axis (for less than half a turn between reports).
+//   constant acceleration  also the change of that rate: from the last three reports, the mean rates of
+//                          the two intervals belong to their midpoints, α is their difference over the
+//                          midpoints' distance and the rotation over h is ω_k·h + α·h²/2 (ω_k the rate at
+//                          the newest report); from the gyro, the same with the last two gyro readings.
+//                          Exact on a uniformly accelerating turn about a fixed axis.
+// Horizon: h = target − sensor time of the newest report, then h·dampening (OpenXR toolkits ask for a
+// factor in [0, 1]), then, with adaptive_speed > 0, h·min(1, |ω| / adaptive_speed) (shorter when the
+// head is slow, as an early Oculus SDK did), then at most max_horizon. The horizon used is reported.
+// Rate source "auto" takes the gyro when the report has one and it is not saturated (a clipped gyro
+// under-reports the rate; the public Index recording clips), else the reports. Positions are held
+// (this predictor extrapolates orientation). Duplicated or older reports (sensor time not after the
+// newest) are ignored; q and −q are the same rotation throughout. A non-finite report is an error.
+// Ignores: noise (no smoothing: see the filters), position prediction.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "tracking/predictor.h"
+
+namespace mtp::tracking {
+
+enum class ExtrapolationModel { constant_velocity, constant_acceleration };
+enum class RateSource { automatic, gyro, reports };
+
+struct ExtrapolatingConfig {
+  ExtrapolationModel model = ExtrapolationModel::constant_velocity;
+  RateSource rate = RateSource::automatic;
+  double dampening = 1.0;             // the horizon's factor, in [0, 1]
+  double adaptive_speed_rad_s = 0.0;  // > 0: full horizon at and above this speed, shorter below
+  Duration max_horizon = Duration::s(1);
+};
+
+class ExtrapolatingPredictor final : public Predictor {
+ public:
+  // Throws std::invalid_argument for a dampening outside [0, 1], a negative speed or horizon.
+  explicit ExtrapolatingPredictor(const ExtrapolatingConfig& config);
+  void observe(const TrackerReport& report) override;
+  std::optional<Prediction> predict(TimePoint target) const override;
+  std::string describe() const override;
+
+ private:
+  struct Rates {
+    Vec3 omega;  // at the newest report (world frame, or body frame when from the gyro)
+    Vec3 alpha;  // its change per second (zero for constant velocity)
+    bool body = false;
+  };
+  std::optional<Rates> rates() const;
+
+  ExtrapolatingConfig config_;
+  // The newest three reports, newest first (count_ of them valid).
+  std::array<TrackerReport, 3> last_{};
+  int count_ = 0;
+};
+
+}  // namespace mtp::tracking

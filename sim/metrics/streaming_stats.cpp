@@ -7,7 +7,8 @@
 
 namespace mtp::sim {
 
-StreamingStats::StreamingStats(double relative_error) : alpha_(relative_error) {
+StreamingStats::StreamingStats(double relative_error, double zero_below)
+    : alpha_(relative_error), zero_below_(zero_below) {
   if (!(relative_error > 0 && relative_error < 0.5))
     throw std::invalid_argument("StreamingStats: relative error must be in (0, 0.5)");
   gamma_ = (1 + alpha_) / (1 - alpha_);
@@ -15,14 +16,28 @@ StreamingStats::StreamingStats(double relative_error) : alpha_(relative_error) {
 }
 
 void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
+  constexpr auto kMax = static_cast<std::int64_t>(kMaxBuckets);
   if (counts.empty()) {
     offset = index;
     counts.assign(1, 0);
   } else if (index < offset) {
-    counts.insert(counts.begin(), static_cast<std::size_t>(offset - index), 0);
-    offset = index;
+    // Never more than kMax buckets below the highest: lower magnitudes collapse into the lowest kept.
+    const std::int64_t lowest = offset + static_cast<std::int64_t>(counts.size()) - kMax;
+    index = std::max(index, lowest);
+    if (index < offset) {
+      counts.insert(counts.begin(), static_cast<std::size_t>(offset - index), 0);
+      offset = index;
+    }
   } else if (index >= offset + static_cast<std::int64_t>(counts.size())) {
     counts.resize(static_cast<std::size_t>(index - offset + 1), 0);
+    if (counts.size() > kMaxBuckets) {  // the lowest buckets collapse into the new lowest
+      const std::size_t drop = counts.size() - kMaxBuckets;
+      std::uint64_t merged = 0;
+      for (std::size_t i = 0; i <= drop; ++i) merged += counts[i];
+      counts.erase(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(drop));
+      counts[0] = merged;
+      offset += static_cast<std::int64_t>(drop);
+    }
   }
   counts[static_cast<std::size_t>(index - offset)] += n;
 }
@@ -54,7 +69,7 @@ void StreamingStats::add(double x) {
     max_ = std::max(max_, x);
   }
   const double m = std::abs(x);
-  if (m < kZeroBelow) {
+  if (m < zero_below_) {
     ++zeros_;
   } else {
     (x > 0 ? pos_ : neg_).add(index_of(m));
@@ -62,7 +77,7 @@ void StreamingStats::add(double x) {
 }
 
 void StreamingStats::merge(const StreamingStats& o) {
-  if (o.alpha_ != alpha_)
+  if (o.alpha_ != alpha_ || o.zero_below_ != zero_below_)
     throw std::invalid_argument("StreamingStats: merging sketches of different accuracy");
   if (o.n_ == 0) return;
   if (n_ == 0) {

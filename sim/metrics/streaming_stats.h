@@ -8,8 +8,13 @@
 // order statistics as Distribution does (type 7): each of the two order statistics is estimated from
 // its bucket and clamped to [min, max], so the result is within α·max(|x_k|, |x_k+1|) of the exact
 // type-7 quantile (the stated, tested bound), and exact for a constant stream. Negative values use a
-// mirrored histogram; |x| < kZeroBelow counts as zero. Memory: one counter per bucket between the
-// smallest and largest magnitude seen (about 1 150 buckets per decade at α = 0.1 %).
+// mirrored histogram; |x| below `zero_below` (default kZeroBelow) counts as zero, so a quantile there
+// is within that absolute resolution (a metric states its own, e.g. a micro-pixel). Memory: one counter per bucket between the
+// smallest and largest magnitude seen (about 1 150 buckets per decade at α = 0.1 %), at most
+// kMaxBuckets per sign: magnitudes further below the largest collapse into the lowest
+// bucket kept (DDSketch's collapsing-lowest store), so quantiles down there are answered by that
+// bucket's value (at most the bound's floor) while those above keep the bound, and memory stays bounded
+// however long the run and however small its rare values.
 // Ignores: merging sketches of different α; NaN (rejected).
 #pragma once
 
@@ -24,8 +29,9 @@ class StreamingStats {
  public:
   static constexpr double kDefaultRelativeError = 1e-3;  // α: 0.1 %
   static constexpr double kZeroBelow = 1e-12;
+  static constexpr std::size_t kMaxBuckets = 32768;  // per sign: about 28 decades at α = 0.1 %
 
-  explicit StreamingStats(double relative_error = kDefaultRelativeError);
+  explicit StreamingStats(double relative_error = kDefaultRelativeError, double zero_below = kZeroBelow);
 
   // Adds one value; throws std::invalid_argument for NaN or infinity.
   void add(double x);
@@ -54,7 +60,7 @@ class StreamingStats {
   double value_of(std::int64_t index) const;
   double order_statistic(std::uint64_t rank) const;  // 0-based rank, estimated
 
-  double alpha_, gamma_, log_gamma_;
+  double alpha_, gamma_, log_gamma_, zero_below_;
   std::uint64_t n_ = 0, zeros_ = 0;
   double sum_ = 0, sum_c_ = 0;    // Neumaier
   double w_mean_ = 0, w_m2_ = 0;  // Welford

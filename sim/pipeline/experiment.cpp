@@ -75,8 +75,8 @@ class Measurer final : public RefreshSink {
         lines_.push_back(points_of(
             panel, spec.metric, static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{want}))));
     }
-    line_err_.resize(lines_.size());
-    line_lat_.resize(lines_.size());
+    line_err_.assign(lines_.size(), metric_stats());
+    line_lat_.assign(lines_.size(), metric_stats());
   }
 
   void refresh(const RefreshRecord& rr) override {
@@ -174,7 +174,12 @@ class Measurer final : public RefreshSink {
   LinePoints ref_;
   std::vector<LinePoints> lines_;
   std::vector<StreamingStats> line_err_, line_lat_;
-  StreamingStats all_err_, all_angle_, all_lat_, tracking_, staleness_, app_, wait_, display_, horizon_;
+  // Errors in pixels and times in ms, resolved to a millionth (smaller magnitudes count as zero), so
+  // that rare near-zero values do not spread the histograms over ever more decades in long runs.
+  static StreamingStats metric_stats() { return StreamingStats(StreamingStats::kDefaultRelativeError, 1e-6); }
+  StreamingStats all_err_ = metric_stats(), all_angle_ = metric_stats(), all_lat_ = metric_stats(),
+                 tracking_ = metric_stats(), staleness_ = metric_stats(), app_ = metric_stats(),
+                 wait_ = metric_stats(), display_ = metric_stats(), horizon_ = metric_stats();
 };
 
 // Keeps what it is given.

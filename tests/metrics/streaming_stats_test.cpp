@@ -1,5 +1,6 @@
 // The streaming accumulator against the exact summary of the same values (sim/metrics/distribution.h).
 #include "sim/metrics/streaming_stats.h"
+#include "sim/core/random.h"
 
 #include <catch2/catch.hpp>
 
@@ -103,4 +104,24 @@ TEST_CASE("Non-finite values are refused, and an empty stream has count 0", "[me
   CHECK_THROWS_AS(s.add(INFINITY), std::invalid_argument);
   CHECK(s.summary().count == 0);
   CHECK_THROWS_AS(StreamingStats(0.0), std::invalid_argument);
+}
+
+TEST_CASE("Rare tiny values collapse into the lowest bucket kept, so memory is bounded and upper quantiles keep their bound", "[metrics]") {
+  StreamingStats s;
+  std::vector<double> all;
+  mtp::RandomStream rng(5);
+  for (int i = 0; i < 200000; ++i) {
+    // Mostly 0.1 .. 100, and one in a hundred down to 1e-11 (a near-perfect prediction, say).
+    const double v = i % 100 == 0 ? std::pow(10.0, rng.uniform(-11, -1)) : std::pow(10.0, rng.uniform(-1, 2));
+    s.add(v);
+    all.push_back(v);
+  }
+  CHECK(s.buckets() <= StreamingStats::kMaxBuckets);
+  std::sort(all.begin(), all.end());
+  for (double q : {0.05, 0.5, 0.95, 0.999}) {
+    const double exact = all[static_cast<std::size_t>(q * (all.size() - 1))];
+    CHECK_THAT(s.quantile(q), Catch::Matchers::WithinRel(exact, 2.5e-3));
+  }
+  CHECK(s.min() == all.front());  // exact min and max are kept whatever collapses
+  CHECK(s.quantile(0.001) >= s.min());
 }

@@ -9,6 +9,7 @@
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/ideal_tracker.h"
 #include "tracking/predictor.h"
+#include "tracking/smoothing_predictors.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;
@@ -170,4 +171,36 @@ TEST_CASE("A saturated gyro is not trusted: auto falls back to the reports", "[t
   }
   const TimePoint target = TimePoint::from_seconds(0.022);
   CHECK(angle_between(p.predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-9);
+}
+
+TEST_CASE("Double exponential smoothing converges to exact on a constant turn within its settling time", "[tracking]") {
+  const double alpha = GENERATE(0.3, 0.6, 0.9);
+  const ConstantTurn turn(150.0, glm::normalize(Vec3(0.4, 1, 0.2)));
+  DoubleExponentialPredictor p(alpha);
+  const int n = p.settling_reports() * 3 + 10;
+  for (int i = 0; i <= n; ++i) p.observe(report_at(turn, TimePoint::from_seconds(i * 1e-3), false));
+  const TimePoint last = TimePoint::from_seconds(n * 1e-3);
+  for (double h_ms : {0.0, 10.0, 50.0}) {
+    const TimePoint target = last + Duration::from_seconds(h_ms * 1e-3);
+    CHECK(angle_between(p.predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-6);
+  }
+  // Before settling it is not exact: the first reports' transient.
+  DoubleExponentialPredictor early(alpha);
+  for (int i = 0; i <= 2; ++i) early.observe(report_at(turn, TimePoint::from_seconds(i * 1e-3), false));
+  const TimePoint target = TimePoint::from_seconds(0.002 + 0.05);
+  CHECK(angle_between(early.predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) > 1e-4);
+}
+
+TEST_CASE("The alpha-beta-gamma tracker converges to exact on a uniformly accelerating turn", "[tracking]") {
+  const double theta = GENERATE(0.5, 0.8);
+  const Accelerating motion(Vec3(0, 1, 0.3), 0.5, 20.0);
+  AlphaBetaGammaPredictor p(theta);
+  const int n = p.settling_reports() * 2 + 10;
+  for (int i = 0; i <= n; ++i) p.observe(report_at(motion, TimePoint::from_seconds(i * 1e-3), false));
+  const TimePoint last = TimePoint::from_seconds(n * 1e-3);
+  for (double h_ms : {0.0, 10.0, 30.0}) {
+    const TimePoint target = last + Duration::from_seconds(h_ms * 1e-3);
+    INFO("theta " << theta << ", h " << h_ms << " ms, after " << n << " reports");
+    CHECK(angle_between(p.predict(target)->pose.orientation, motion.pose_at(target).pose.orientation) < 1e-5);
+  }
 }

@@ -9,19 +9,7 @@
 
 namespace mtp::display {
 
-const char* to_string(ScanoutOrder o) {
-  switch (o) {
-    case ScanoutOrder::global:
-      return "global";
-    case ScanoutOrder::top_to_bottom:
-      return "top_to_bottom";
-    case ScanoutOrder::bottom_to_top:
-      return "bottom_to_top";
-    case ScanoutOrder::left_to_right:
-      return "left_to_right";
-  }
-  return "?";
-}
+const char* to_string(ScanoutOrder o) { return name_of(kScanoutOrderNames, o).data(); }
 
 const char* to_string(Eye e) {
   switch (e) {

@@ -32,6 +32,8 @@
 namespace mtp::display {
 
 enum class PresentMode { fifo, mailbox, immediate };
+inline constexpr EnumNames<PresentMode, 3> kPresentModeNames{
+    {{PresentMode::fifo, "fifo"}, {PresentMode::mailbox, "mailbox"}, {PresentMode::immediate, "immediate"}}};
 const char* to_string(PresentMode m);
 
 struct PresentConfig {

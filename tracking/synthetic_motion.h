@@ -23,6 +23,16 @@
 
 namespace mtp::tracking {
 
+// The parameters of ConstantTurn and Sinusoid, with the defaults an experiment file gets.
+struct ConstantTurnConfig {
+  double speed_deg_s = 100;
+};
+struct SinusoidConfig {
+  double amplitude_deg = 20;  // peak angle
+  double frequency_hz = 0.5;
+  double phase_deg = 0;       // phase at t0
+};
+
 // Turns at a constant angular speed about `axis` (unit, world frame), from identity at t0.
 class ConstantTurn final : public MotionSource {
  public:

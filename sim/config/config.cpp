@@ -315,7 +315,95 @@ std::optional<double> as_number(const toml::node& n) {
 }
 }  // namespace
 
-double Table::get_double(std::string_view key, double def, Range r) const {
+// ---------------------------------------------------------------------------------------------------
+// The schema: what each getter records when the Document has a Schema.
+
+std::string Range::schema_text() const {
+  if (!doc.empty()) return std::string(doc);
+  const std::string d = describe();
+  return d == "any number" ? std::string() : d;
+}
+
+void Schema::add(KeySpec k) {
+  k.when = when_;
+  auto same_but_when = [&](const KeySpec& a) {
+    return a.table == k.table && a.key == k.key && a.type == k.type && a.def == k.def && a.allowed == k.allowed &&
+           a.meaning == k.meaning;
+  };
+  // The same key, stated the same way under another condition: one row, read under either.
+  for (KeySpec& have : keys_) {
+    if (!same_but_when(have)) continue;
+    if (have.when.empty() || have.when == k.when || have.when.find(" or " + k.when) != std::string::npos ||
+        have.when.rfind(k.when + " or ", 0) == 0)
+      return;
+    if (k.when.empty())
+      have.when.clear();
+    else
+      have.when += " or " + k.when;
+    return;
+  }
+  for (const KeySpec& have : keys_) {
+    if (have.table != k.table || have.key != k.key || have.when != k.when) continue;
+    conflicts_.push_back("key '" + (k.table.empty() ? k.key : k.table + "." + k.key) + "'" +
+                         (k.when.empty() ? "" : " (" + k.when + ")") + " is asked for in two ways: " + k.type + " " +
+                         k.def + " " + k.allowed + " \"" + k.meaning + "\", and " + have.type + " " + have.def + " " +
+                         have.allowed + " \"" + have.meaning + "\"");
+    return;
+  }
+  keys_.push_back(std::move(k));
+}
+
+Table::When::When(Schema* s, std::string_view condition) : schema_(s) {
+  if (!schema_) return;
+  previous_ = schema_->when_;
+  schema_->when_ = std::string(condition);
+}
+
+Table::When::~When() {
+  if (schema_) schema_->when_ = previous_;
+}
+
+Table::When Table::applies_when(std::string_view condition) const { return When(doc_->schema_, condition); }
+
+void Table::note(std::string_view key, std::string_view type, std::string def, std::string allowed,
+                 std::string_view doc) const {
+  if (!doc_->schema_) return;
+  // "motion.generic"; an element of an array of tables ("a[2]") is described as the array ("a[]").
+  std::string table;
+  for (std::size_t i = 0; i < path_.size(); ++i) {
+    if (path_[i] != '[') {
+      table += path_[i];
+      continue;
+    }
+    table += "[]";
+    while (i < path_.size() && path_[i] != ']') ++i;
+  }
+  doc_->schema_->add({table, std::string(key), std::string(type), std::move(def), std::move(allowed), "",
+                      std::string(doc)});
+}
+
+std::string Table::quoted_list(const std::string_view* choices, std::size_t n) {
+  std::string list;
+  for (std::size_t i = 0; i < n; ++i) list += (i ? ", \"" : "\"") + std::string(choices[i]) + "\"";
+  return list;
+}
+
+std::string Table::as_written(std::string_view key) const {
+  if (!node_) return {};
+  const toml::node* n = static_cast<const toml::table*>(node_)->get(key);
+  const auto* s = n ? n->as_string() : nullptr;
+  return s ? s->get() : std::string();
+}
+
+std::string Table::join_choices(const std::string_view* choices, std::size_t n) {
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) s += (i ? " | " : "") + std::string(choices[i]);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+double Table::number(std::string_view key, double def, Range r) const {
   const auto* n = static_cast<const toml::node*>(find(key));
   double v = def;
   if (n) {
@@ -329,12 +417,24 @@ double Table::get_double(std::string_view key, double def, Range r) const {
   return v;
 }
 
-double Table::require_double(std::string_view key, Range r) const {
-  if (!has(key)) fail(key, "missing required key (a number " + r.describe() + ")");
-  return get_double(key, 0.0, r);
+double Table::get_double(std::string_view key, double def, Range r, std::string_view doc) const {
+  note(key, "number", format_number(def), r.schema_text(), doc);
+  return number(key, def, r);
 }
 
-std::int64_t Table::get_int(std::string_view key, std::int64_t def, Range r) const {
+double Table::require_double(std::string_view key, Range r, std::string_view doc) const {
+  note(key, "number", "required", r.schema_text(), doc);
+  if (!has(key)) fail(key, "missing required key (a number " + r.describe() + ")");
+  return number(key, 0.0, r);
+}
+
+std::optional<double> Table::optional_double(std::string_view key, Range r, std::string_view doc) const {
+  note(key, "number", "none", r.schema_text(), doc);
+  if (!has(key)) return std::nullopt;
+  return number(key, 0.0, r);
+}
+
+std::int64_t Table::integer(std::string_view key, std::int64_t def, Range r) const {
   const auto* n = static_cast<const toml::node*>(find(key));
   std::int64_t v = def;
   if (n) {
@@ -348,12 +448,19 @@ std::int64_t Table::get_int(std::string_view key, std::int64_t def, Range r) con
   return v;
 }
 
-std::int64_t Table::require_int(std::string_view key, Range r) const {
-  if (!has(key)) fail(key, "missing required key (an integer " + r.describe() + ")");
-  return get_int(key, 0, r);
+std::int64_t Table::get_int(std::string_view key, std::int64_t def, Range r, std::string_view doc) const {
+  note(key, "integer", std::to_string(def), r.schema_text(), doc);
+  return integer(key, def, r);
 }
 
-bool Table::get_bool(std::string_view key, bool def) const {
+std::int64_t Table::require_int(std::string_view key, Range r, std::string_view doc) const {
+  note(key, "integer", "required", r.schema_text(), doc);
+  if (!has(key)) fail(key, "missing required key (an integer " + r.describe() + ")");
+  return integer(key, 0, r);
+}
+
+bool Table::get_bool(std::string_view key, bool def, std::string_view doc) const {
+  note(key, "bool", def ? "true" : "false", "", doc);
   const auto* n = static_cast<const toml::node*>(find(key));
   bool v = def;
   if (n) {
@@ -365,7 +472,7 @@ bool Table::get_bool(std::string_view key, bool def) const {
   return v;
 }
 
-std::string Table::get_string(std::string_view key, std::string_view def) const {
+std::string Table::string(std::string_view key, std::string_view def) const {
   const auto* n = static_cast<const toml::node*>(find(key));
   std::string v(def);
   if (n) {
@@ -377,39 +484,51 @@ std::string Table::get_string(std::string_view key, std::string_view def) const 
   return v;
 }
 
-std::string Table::require_string(std::string_view key) const {
-  if (!has(key)) fail(key, "missing required key (a string)");
-  return get_string(key, "");
+std::string Table::get_string(std::string_view key, std::string_view def, std::string_view doc) const {
+  note(key, "string", quote(def), "", doc);
+  return string(key, def);
 }
 
-std::string Table::get_choice(std::string_view key, std::string_view def,
-                              std::initializer_list<std::string_view> choices) const {
-  std::string v = get_string(key, def);
-  if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
-    std::string list;
-    for (auto c : choices) list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
-    fail(key, "\"" + v + "\" is not one of " + list);
-  }
+std::string Table::require_string(std::string_view key, std::string_view doc) const {
+  note(key, "string", "required", "", doc);
+  if (!has(key)) fail(key, "missing required key (a string)");
+  return string(key, "");
+}
+
+std::string Table::choice(std::string_view key, std::string_view def, const std::string_view* choices,
+                          std::size_t count) const {
+  std::string v = string(key, def);
+  if (std::find(choices, choices + count, v) == choices + count)
+    fail(key, "\"" + v + "\" is not one of " + quoted_list(choices, count));
   return v;
 }
 
-std::string Table::require_choice(std::string_view key, std::initializer_list<std::string_view> choices) const {
-  if (!has(key)) {
-    std::string list;
-    for (auto c : choices) list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
-    fail(key, "missing required key (one of " + list + ")");
-  }
-  return get_choice(key, "", choices);
+std::string Table::get_choice(std::string_view key, std::string_view def,
+                              std::initializer_list<std::string_view> choices, std::string_view doc) const {
+  note(key, "string", quote(def), join_choices(choices.begin(), choices.size()), doc);
+  return choice(key, def, choices.begin(), choices.size());
 }
 
-Duration Table::get_ms(std::string_view key, double def_ms, Range r) const {
-  const double ms = get_double(key, def_ms, r);
+std::string Table::require_choice(std::string_view key, std::initializer_list<std::string_view> choices,
+                                  std::string_view doc) const {
+  note(key, "string", "required", join_choices(choices.begin(), choices.size()), doc);
+  if (!has(key)) fail(key, "missing required key (one of " + quoted_list(choices.begin(), choices.size()) + ")");
+  return choice(key, "", choices.begin(), choices.size());
+}
+
+Duration Table::get_ms(std::string_view key, double def_ms, Range r, std::string_view doc) const {
+  note(key, "number", format_number(def_ms), r.schema_text(), doc);
+  const double ms = number(key, def_ms, r);
   if (std::abs(ms) > 9.2e12) fail(key, "value " + format_number(ms) + " ms is outside the 64-bit ns range");
   return Duration::from_ms(ms);
 }
 
-std::vector<double> Table::get_doubles(std::string_view key, std::vector<double> def, std::size_t size,
-                                       Range r) const {
+std::vector<double> Table::get_doubles(std::string_view key, std::vector<double> def, std::size_t size, Range r,
+                                       std::string_view doc) const {
+  std::string def_text = "[";
+  for (std::size_t i = 0; i < def.size(); ++i) def_text += (i ? ", " : "") + format_number(def[i]);
+  note(key, size ? "array of " + std::to_string(size) + " numbers" : "array of numbers", def_text + "]",
+       r.schema_text(), doc);
   const auto* n = static_cast<const toml::node*>(find(key));
   std::vector<double> v = std::move(def);
   if (n) {
@@ -431,17 +550,23 @@ std::vector<double> Table::get_doubles(std::string_view key, std::vector<double>
   return v;
 }
 
-std::filesystem::path Table::get_path(std::string_view key, std::string_view def) const {
-  const std::string s = get_string(key, def);
+std::filesystem::path Table::get_path(std::string_view key, std::string_view def, std::string_view doc) const {
+  note(key, "path", quote(def), "", doc);
+  const std::string s = string(key, def);
   if (s.empty()) return {};
   std::filesystem::path p(s);
   if (p.is_relative()) p = doc_->file_.parent_path() / p;
   return p.lexically_normal();
 }
 
-std::filesystem::path Table::require_path(std::string_view key) const {
+std::filesystem::path Table::require_path(std::string_view key, std::string_view doc) const {
+  note(key, "path", "required", "", doc);
   if (!has(key)) fail(key, "missing required key (a file path)");
-  return get_path(key, "");
+  const std::string s = string(key, "");
+  if (s.empty()) return {};
+  std::filesystem::path p(s);
+  if (p.is_relative()) p = doc_->file_.parent_path() / p;
+  return p.lexically_normal();
 }
 
 Table Table::table(std::string_view key) const {

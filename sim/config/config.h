@@ -6,8 +6,15 @@
 // for (a misspelling, or a key of another section), naming the keys that table accepts. Each value
 // read, defaults included, is recorded, so results can carry the config as it was read. toml++ stays
 // inside config.cpp. Ignores: TOML dates and times (no parameter uses them).
+//
+// The keys' documentation is written where they are read: each getter takes a `doc` (the key's meaning)
+// and the reader marks kind-specific keys with applies_when(). With a Schema attached to the Document,
+// every getter call also records the key (type, default, allowed values, condition, meaning); `mtpsim
+// keys` prints what the readers record over documents that select each kind (sim/config/key_table.h).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
@@ -20,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/core/enum_names.h"
 #include "sim/core/time.h"
 
 namespace mtp::config {
@@ -33,14 +41,49 @@ class ConfigError : public std::runtime_error {
 struct Range {
   double min = -1e308, max = 1e308;
   bool min_open = false, max_open = false;
+  std::string_view doc = {};  // how the key tables state it, when it is not a constant ("in (0, period)")
   static Range any() { return {}; }
   static Range positive() { return {0.0, 1e308, true, false}; }
   static Range non_negative() { return {0.0, 1e308, false, false}; }
   static Range at_least(double lo) { return {lo, 1e308, false, false}; }
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range half_open(double lo, double hi) { return {lo, hi, false, true}; }  // [lo, hi)
+  // The same range, stated in the key tables as `text` (for bounds that depend on other keys).
+  Range described_as(std::string_view text) const {
+    Range r = *this;
+    r.doc = text;
+    return r;
+  }
   bool contains(double v) const;
   std::string describe() const;  // "> 0", "in [0, 1]"
+  std::string schema_text() const;  // doc if given, else describe(); "" for any number
+};
+
+// One key as a reader asks for it: a row of `mtpsim keys`.
+struct KeySpec {
+  std::string table;    // "display", "motion.generic"; "" for the document's root
+  std::string key;
+  std::string type;     // "number", "integer", "bool", "string", "path", "array of 3 numbers"
+  std::string def;      // as TOML writes it (90, "rolling", true), or "required", or "none" (unset)
+  std::string allowed;  // "in [1, 10000]", "fifo | mailbox | immediate"; "" for any value of its type
+  std::string when;     // the condition under which it is read ("kind = \"trace\""); "" for always
+  std::string meaning;  // the reader's doc; "" when it gave none
+  bool operator==(const KeySpec&) const = default;
+};
+
+// The keys the readers asked for, in first-asked order; a key asked twice under the same condition is
+// kept once, and a second asking that states it differently is a conflict.
+class Schema {
+ public:
+  void add(KeySpec k);
+  const std::vector<KeySpec>& keys() const { return keys_; }
+  const std::vector<std::string>& conflicts() const { return conflicts_; }
+
+ private:
+  friend class Table;
+  std::vector<KeySpec> keys_;
+  std::vector<std::string> conflicts_;
+  std::string when_;
 };
 
 class Document;
@@ -48,27 +91,67 @@ class Document;
 // A view of one table of a Document. Cheap to copy; valid while its Document lives.
 class Table {
  public:
-  double get_double(std::string_view key, double def, Range r = Range::any()) const;
-  double require_double(std::string_view key, Range r = Range::any()) const;
-  std::int64_t get_int(std::string_view key, std::int64_t def, Range r = Range::any()) const;
-  std::int64_t require_int(std::string_view key, Range r = Range::any()) const;
-  bool get_bool(std::string_view key, bool def) const;
-  std::string get_string(std::string_view key, std::string_view def) const;
-  std::string require_string(std::string_view key) const;
+  // Every getter's last argument, `doc`, is the key's meaning for the key tables (see Schema).
+  double get_double(std::string_view key, double def, Range r = Range::any(), std::string_view doc = {}) const;
+  double require_double(std::string_view key, Range r = Range::any(), std::string_view doc = {}) const;
+  // A number that has no default: nullopt when absent.
+  std::optional<double> optional_double(std::string_view key, Range r = Range::any(),
+                                        std::string_view doc = {}) const;
+  std::int64_t get_int(std::string_view key, std::int64_t def, Range r = Range::any(),
+                       std::string_view doc = {}) const;
+  std::int64_t require_int(std::string_view key, Range r = Range::any(), std::string_view doc = {}) const;
+  bool get_bool(std::string_view key, bool def, std::string_view doc = {}) const;
+  std::string get_string(std::string_view key, std::string_view def, std::string_view doc = {}) const;
+  std::string require_string(std::string_view key, std::string_view doc = {}) const;
   // A string that must be one of `choices`.
-  std::string get_choice(std::string_view key, std::string_view def,
-                         std::initializer_list<std::string_view> choices) const;
-  std::string require_choice(std::string_view key, std::initializer_list<std::string_view> choices) const;
+  std::string get_choice(std::string_view key, std::string_view def, std::initializer_list<std::string_view> choices,
+                         std::string_view doc = {}) const;
+  std::string require_choice(std::string_view key, std::initializer_list<std::string_view> choices,
+                             std::string_view doc = {}) const;
+  // An enum by its names (sim/core/enum_names.h): the choices are the table's names, in its order.
+  template <class E, std::size_t N>
+  E get_enum(std::string_view key, E def, const EnumNames<E, N>& names, std::string_view doc = {}) const {
+    std::array<std::string_view, N> choices;
+    for (std::size_t i = 0; i < N; ++i) choices[i] = names[i].second;
+    note(key, "string", quote(name_of(names, def)), join_choices(choices.data(), N), doc);
+    return *value_of(names, choice(key, name_of(names, def), choices.data(), N));
+  }
+  template <class E, std::size_t N>
+  E require_enum(std::string_view key, const EnumNames<E, N>& names, std::string_view doc = {}) const {
+    std::array<std::string_view, N> choices;
+    for (std::size_t i = 0; i < N; ++i) choices[i] = names[i].second;
+    note(key, "string", "required", join_choices(choices.data(), N), doc);
+    if (!has(key)) fail(key, "missing required key (one of " + quoted_list(choices.data(), N) + ")");
+    return *value_of(names, choice(key, "", choices.data(), N));
+  }
   // A duration given in milliseconds (the key ends in _ms by convention), rounded to the nearest ns.
-  Duration get_ms(std::string_view key, double def_ms, Range r = Range::non_negative()) const;
+  Duration get_ms(std::string_view key, double def_ms, Range r = Range::non_negative(), std::string_view doc = {}) const;
   // An array of numbers; `size` > 0 requires exactly that many.
   std::vector<double> get_doubles(std::string_view key, std::vector<double> def, std::size_t size = 0,
-                                  Range r = Range::any()) const;
+                                  Range r = Range::any(), std::string_view doc = {}) const;
   // A path, resolved against the directory of the config file.
-  std::filesystem::path get_path(std::string_view key, std::string_view def) const;
-  std::filesystem::path require_path(std::string_view key) const;
+  std::filesystem::path get_path(std::string_view key, std::string_view def, std::string_view doc = {}) const;
+  std::filesystem::path require_path(std::string_view key, std::string_view doc = {}) const;
+
+  // While the returned guard lives, the keys this Document's readers ask for are recorded as read only
+  // when `condition` holds (`kind = "trace"`). A no-op without a Schema.
+  class When {
+   public:
+    When(const When&) = delete;
+    When& operator=(const When&) = delete;
+    ~When();
+
+   private:
+    friend class Table;
+    When(Schema* s, std::string_view condition);
+    Schema* schema_;
+    std::string previous_;
+  };
+  [[nodiscard]] When applies_when(std::string_view condition) const;
 
   bool has(std::string_view key) const;
+  // The string a key holds as written (a path before it is resolved); "" when absent or not a string.
+  std::string as_written(std::string_view key) const;
   // A sub-table. table() reads an absent table as empty (every key takes its default);
   // optional_table() returns nullopt when it is absent.
   Table table(std::string_view key) const;
@@ -87,6 +170,17 @@ class Table {
   const void* find(std::string_view key) const;  // toml::node*, marks the key as asked for
   std::string full_key(std::string_view key) const;
   void record(std::string_view key, nlohmann::json value) const;
+  // Records the key in the Document's Schema, if it has one.
+  void note(std::string_view key, std::string_view type, std::string def, std::string allowed,
+            std::string_view doc) const;
+  static std::string quote(std::string_view s) { return "\"" + std::string(s) + "\""; }
+  static std::string join_choices(const std::string_view* choices, std::size_t n);
+  static std::string quoted_list(const std::string_view* choices, std::size_t n);  // "a", "b"
+  double number(std::string_view key, double def, Range r) const;
+  std::int64_t integer(std::string_view key, std::int64_t def, Range r) const;
+  std::string string(std::string_view key, std::string_view def) const;
+  std::string choice(std::string_view key, std::string_view def, const std::string_view* choices,
+                     std::size_t n) const;
 
   Document* doc_;
   const void* node_;  // toml::table*, or nullptr for an absent optional table (all defaults)
@@ -106,10 +200,13 @@ class Document {
   // Every value read (defaults included), as nested JSON: the config as the run used it.
   const nlohmann::json& as_read() const { return as_read_; }
   const std::filesystem::path& file() const { return file_; }
+  // From now on every key asked for is also recorded in `schema` (which must outlive the reads).
+  void record_schema(Schema* schema) { schema_ = schema; }
 
  private:
   friend class Table;
   Document();
+  Schema* schema_ = nullptr;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::filesystem::path file_;

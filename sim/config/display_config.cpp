@@ -14,36 +14,39 @@ std::string ms(Duration d) {
 }  // namespace
 
 display::PanelConfig read_panel_config(const config::Table& d) {
+  const display::PanelConfig def;
   display::PanelConfig c;
-  c.refresh_hz = d.get_double("refresh_hz", 90.0, Range::closed(1.0, 10000.0));
+  c.refresh_hz = d.get_double("refresh_hz", def.refresh_hz, Range::closed(1.0, 10000.0),
+                              "refresh rate, Hz (exact to 1 µHz)");
   const Duration period = display::shortest_period(c.refresh_hz);
-  c.vblank = d.get_ms("vblank_ms", 1.0, Range::non_negative());
+  c.vblank = d.get_ms("vblank_ms", def.vblank.millis(), Range::non_negative().described_as(">= 0, < the period"),
+                      "vertical blanking at the start of each refresh");
   if (c.vblank >= period)
     d.fail("vblank_ms", "the vblank (" + ms(c.vblank) + ") must be shorter than the refresh period (" +
                             ms(period) + " at " + std::to_string(c.refresh_hz) + " Hz)");
-  c.active = d.get_ms("active_ms", 0.0, Range::non_negative());
+  c.active = d.get_ms("active_ms", def.active.millis(), Range::non_negative(),
+                      "active scanout time; 0: the rest of the period after the vblank; vblank_ms + "
+                      "active_ms must not exceed the period");
   if (c.vblank + c.active > period)
     d.fail("active_ms", "vblank_ms + active_ms (" + ms(c.vblank + c.active) +
                             ") exceed the refresh period (" + ms(period) + ")");
-  c.rows = static_cast<int>(d.get_int("rows", 1200, Range::closed(1, 100000)));
-  c.columns = static_cast<int>(d.get_int("columns", 1080, Range::closed(1, 100000)));
-  const std::string scan = d.get_choice(
-      "scanout", "rolling", {"rolling", "top_to_bottom", "bottom_to_top", "global", "left_to_right"});
-  if (scan == "global")
-    c.order = display::ScanoutOrder::global;
-  else if (scan == "bottom_to_top")
-    c.order = display::ScanoutOrder::bottom_to_top;
-  else if (scan == "left_to_right")
-    c.order = display::ScanoutOrder::left_to_right;
-  else
-    c.order = display::ScanoutOrder::top_to_bottom;
+  c.rows = static_cast<int>(d.get_int("rows", def.rows, Range::closed(1, 100000), "pixel rows"));
+  c.columns = static_cast<int>(d.get_int("columns", def.columns, Range::closed(1, 100000),
+                                         "pixel columns (left_to_right: both eyes together)"));
+  c.order = d.get_enum("scanout", def.order, display::kScanoutOrderNames,
+                       "scanout order: rolling is top_to_bottom; global switches every pixel at once when the "
+                       "last line is loaded; left_to_right is a landscape panel shared by both eyes, scanned by "
+                       "columns, left eye first (its lines are its columns)");
   if (c.order == display::ScanoutOrder::left_to_right && c.columns < 2)
     d.fail("columns", "a left_to_right panel shared by both eyes needs at least 2 columns");
-  c.pixel_switch = d.get_ms("pixel_switch_ms", 0.1, Range::closed(0, 100));
+  c.pixel_switch = d.get_ms("pixel_switch_ms", def.pixel_switch.millis(), Range::closed(0, 100),
+                            "pixel switching time (OLED < 0.1, LCD several ms)");
   if (c.pixel_switch > period)
     d.fail("pixel_switch_ms",
            "the switching time (" + ms(c.pixel_switch) + ") exceeds the refresh period (" + ms(period) + ")");
-  c.persistence = d.get_ms("persistence_ms", 0.0, Range::non_negative());
+  c.persistence = d.get_ms("persistence_ms", def.persistence.millis(), Range::non_negative(),
+                           "illumination window per refresh; 0: full-period hold; pixel_switch_ms + "
+                           "persistence_ms must not exceed the period");
   if (c.pixel_switch + c.persistence > period)
     d.fail("persistence_ms", "pixel_switch_ms + persistence_ms (" + ms(c.pixel_switch + c.persistence) +
                                  ") exceed the refresh period (" + ms(period) + ")");
@@ -57,30 +60,46 @@ display::PanelConfig read_panel_config(const config::Table& d) {
 
 void read_presentation_config(const config::Table& root, const display::PanelConfig& panel,
                               LoopConfig& loop) {
+  const LoopConfig def;
   const Duration period = display::shortest_period(panel.refresh_hz);
   const double period_ms = period.millis();
   const int lines = panel.order == display::ScanoutOrder::left_to_right ? panel.columns : panel.rows;
+  const Range within_period = Range{0.0, period_ms, true, true}.described_as("in (0, period)");
+  const Range below_period = Range::half_open(0.0, period_ms).described_as("in [0, period)");
 
   if (const auto p = root.optional_table("present")) {
-    const std::string mode = p->get_choice("mode", "fifo", {"fifo", "mailbox", "immediate"});
-    loop.present_mode = mode == "mailbox"     ? display::PresentMode::mailbox
-                        : mode == "immediate" ? display::PresentMode::immediate
-                                              : display::PresentMode::fifo;
+    loop.present_mode = p->get_enum("mode", def.present_mode, display::kPresentModeNames,
+                                    "how frames reach the panel: fifo (vsync, queue), mailbox (vsync, the newest "
+                                    "replaces the queued), immediate (vsync off: swaps tear)");
   }
   if (const auto c = root.optional_table("compositor")) {
-    loop.compositor.enabled = c->get_bool("enabled", false);
-    loop.compositor.margin = c->get_ms("margin_ms", 2.0, Range{0.0, period_ms, true, true});
-    loop.compositor.warp_time = c->get_ms("warp_ms", 1.0, Range::half_open(0.0, period_ms));
+    loop.compositor.enabled = c->get_bool("enabled", def.compositor.enabled,
+                                          "a compositor warps the newest frame late before every vblank");
+    loop.compositor.margin = c->get_ms("margin_ms", def.compositor.margin.millis(), within_period,
+                                       "the warp starts this long before each vblank");
+    loop.compositor.warp_time =
+        c->get_ms("warp_ms", def.compositor.warp_time.millis(), below_period, "the warp's duration");
   }
   if (const auto p = root.optional_table("pacer")) {
-    loop.pacer.enabled = p->get_bool("enabled", false);
-    loop.pacer.history = static_cast<int>(p->get_int("history_frames", 8, Range::closed(1, 10000)));
-    loop.pacer.safety = p->get_ms("safety_ms", 0.5, Range::half_open(0.0, period_ms));
+    loop.pacer.enabled = p->get_bool("enabled", def.pacer.enabled,
+                                     "an xrWaitFrame-like pacer starts the application's frames");
+    loop.pacer.history = static_cast<int>(
+        p->get_int("history_frames", def.pacer.history, Range::closed(1, 10000),
+                   "frames the render and compositor time estimates (their maximum) span"));
+    loop.pacer.safety =
+        p->get_ms("safety_ms", def.pacer.safety.millis(), below_period, "slack kept before the deadline");
   }
   if (const auto b = root.optional_table("beam_racing")) {
-    loop.beam_racing = b->get_bool("enabled", false);
-    loop.beam.slices = static_cast<int>(b->get_int("slices", 4, Range::closed(1, lines)));
-    loop.beam.lead = b->get_ms("lead_ms", 2.0, Range{0.0, period_ms, true, true});
+    loop.beam_racing = b->get_bool("enabled", def.beam_racing,
+                                   "front-buffer rendering in slices just ahead of the beam (not with "
+                                   "[compositor])");
+    loop.beam.slices = static_cast<int>(b->get_int("slices", def.beam.slices,
+                                                   Range::closed(1, lines).described_as("in [1, lines]"),
+                                                   "horizontal slices per refresh; each renders for [app] "
+                                                   "render_time_ms / slices"));
+    loop.beam.lead = b->get_ms("lead_ms", def.beam.lead.millis(), within_period,
+                               "a slice starts this long before it is due (1 ns before the beam reads its first "
+                               "line); a refresh whose scanout ends while the GPU is still busy is dropped");
     if (loop.beam_racing && loop.compositor.enabled)
       b->fail("enabled",
               "beam racing renders into the front buffer and cannot be combined with [compositor]");

@@ -13,12 +13,16 @@ namespace {
 using config::Range;
 
 void read_metric(const config::Table& m, ExperimentSpec& s) {
+  const MetricSpec def;
   MetricSpec& out = s.metric;
-  out.lines = static_cast<int>(m.get_int("lines", 32, Range::closed(0, 1e6)));
-  out.columns = static_cast<int>(m.get_int("columns", 1, Range::closed(1, 64)));
-  s.frames_csv = m.get_bool("frames_csv", true);
-  s.rows_csv = m.get_bool("rows_csv", true);
-  s.bands_csv = m.get_bool("bands_csv", true);
+  out.lines = static_cast<int>(m.get_int("lines", def.lines, Range::closed(0, 1e6),
+                                         "scanout lines measured per refresh (evenly spaced; 0 = every line)"));
+  out.columns = static_cast<int>(m.get_int("columns", def.columns, Range::closed(1, 64),
+                                           "points measured per line (evenly spaced across it)"));
+  s.frames_csv = m.get_bool("frames_csv", true, "write frames.csv (streamed as the run goes)");
+  s.rows_csv = m.get_bool("rows_csv", true, "write rows.csv");
+  s.bands_csv = m.get_bool("bands_csv", true,
+                           "write bands.csv (every band of lines of every refresh and the frame it shows; streamed)");
   const bool sideways = s.panel.order == display::ScanoutOrder::left_to_right;
   const int width = sideways ? s.panel.columns / 2 : s.panel.columns;
   const int height = s.panel.rows;
@@ -33,24 +37,32 @@ void read_metric(const config::Table& m, ExperimentSpec& s) {
         if (!m.has(k)) m.fail(k, "missing: give all four of fov_left_deg, fov_right_deg, fov_up_deg, fov_down_deg");
     if (m.has("pixels_per_degree"))
       m.fail("pixels_per_degree", "give either pixels_per_degree or the four fov_*_deg angles, not both");
-    fov.angle_left = deg_to_rad(m.require_double("fov_left_deg", Range{-89.9, 89.9, false, false}));
-    fov.angle_right = deg_to_rad(m.require_double("fov_right_deg", Range{-89.9, 89.9, false, false}));
-    fov.angle_up = deg_to_rad(m.require_double("fov_up_deg", Range{-89.9, 89.9, false, false}));
-    fov.angle_down = deg_to_rad(m.require_double("fov_down_deg", Range{-89.9, 89.9, false, false}));
+    const auto when = m.applies_when("all four fov_*_deg, instead of pixels_per_degree");
+    const Range angle{-89.9, 89.9, false, false};
+    fov.angle_left = deg_to_rad(*m.optional_double("fov_left_deg", angle, "the left eye's XrFovf angleLeft (negative); the right eye mirrors the left"));
+    fov.angle_right = deg_to_rad(*m.optional_double("fov_right_deg", angle, "the left eye's angleRight"));
+    fov.angle_up = deg_to_rad(*m.optional_double("fov_up_deg", angle, "the left eye's angleUp"));
+    fov.angle_down = deg_to_rad(*m.optional_double("fov_down_deg", angle, "the left eye's angleDown (negative)"));
     if (!(fov.angle_left < fov.angle_right)) m.fail("fov_right_deg", "must be greater than fov_left_deg");
     if (!(fov.angle_down < fov.angle_up)) m.fail("fov_up_deg", "must be greater than fov_down_deg");
   } else {
-    const double ppd = m.get_double("pixels_per_degree", 15.0, Range{0.0, 1e4, true, false});
+    const double ppd = m.get_double("pixels_per_degree", def.pixels_per_degree, Range{0.0, 1e4, true, false},
+                                    "centre pixels per degree; defines a symmetric FOV over the eye's resolution");
     // The centre density ppd: f = ppd · 180/π pixels per unit tangent, half the image either side.
     const double f = ppd * 180.0 / kPi;
     const double tx = std::atan(0.5 * width / f), ty = std::atan(0.5 * height / f);
     fov = {-tx, tx, ty, -ty};
   }
-  const double ipd = m.get_double("ipd_mm", 0.0, Range::closed(0, 200)) * 1e-3;
-  const double forward = m.get_double("neck_forward_mm", 0.0, Range::closed(-500, 500)) * 1e-3;
-  const double up = m.get_double("neck_up_mm", 0.0, Range::closed(-500, 500)) * 1e-3;
-  double depth = std::numeric_limits<double>::infinity();
-  if (m.has("depth_m")) depth = m.require_double("depth_m", Range{0.0, 1e9, true, false});
+  const double ipd = m.get_double("ipd_mm", 0.0, Range::closed(0, 200),
+                                  "interpupillary distance (eyes at ±ipd/2 from the centre of rotation)") * 1e-3;
+  const double forward = m.get_double("neck_forward_mm", 0.0, Range::closed(-500, 500),
+                                      "the eyes' offset forward from the centre of rotation") * 1e-3;
+  const double up = m.get_double("neck_up_mm", 0.0, Range::closed(-500, 500),
+                                 "the eyes' offset up from the centre of rotation") * 1e-3;
+  const double depth = m.optional_double("depth_m", Range{0.0, 1e9, true, false},
+                                         "depth of the scene points measured; none: infinitely far (a finite "
+                                         "depth makes eye translation count)")
+                           .value_or(std::numeric_limits<double>::infinity());
   const Fov right{-fov.angle_right, -fov.angle_left, fov.angle_up, fov.angle_down};
   std::vector<metrics::EyeGeometry> eyes{{Projection(fov, width, height), Vec3(-ipd / 2, up, -forward)},
                                          {Projection(right, width, height), Vec3(ipd / 2, up, -forward)}};
@@ -59,52 +71,149 @@ void read_metric(const config::Table& m, ExperimentSpec& s) {
   out.both_eyes = ipd > 0 || !(fov == right);
 }
 
-std::function<std::unique_ptr<RenderCost>(std::uint64_t)> read_render_cost(const config::Table& root, Duration mean,
-                                                                           nlohmann::json& report) {
+// [render_cost] as read; the frame times of kind = "empirical" are read after every key is checked.
+struct RenderCostSettings {
+  RenderCostKind kind = RenderCostKind::fixed;
+  Duration sd = Duration::zero();
+  Duration min = Duration::us(1);  // the truncation
+  std::filesystem::path path;
+  std::string column;     // "" = a file of bare numbers
+  bool sequence = false;  // replay in order (cycling) instead of drawing with replacement
+};
+constexpr EnumNames<bool, 2> kFrameOrderNames{{{false, "shuffle"}, {true, "sequence"}}};
+
+RenderCostSettings read_render_cost(const config::Table& root, Duration mean) {
+  const RenderCostSettings def;
+  RenderCostSettings out;
   const config::Table t = root.table("render_cost");
-  const std::string kind = t.get_choice("kind", "fixed", {"fixed", "normal", "log_normal", "empirical"});
+  out.kind = t.get_enum("kind", def.kind, kRenderCostKindNames,
+                        "the render time of each frame (sim/pipeline/render_cost.h): fixed at [app] "
+                        "render_time_ms, drawn from a normal or log-normal distribution with that mean, or "
+                        "drawn from (or replayed in) measured frame times");
   auto only = [&](std::initializer_list<const char*> keys, const char* with) {
     for (const char* k : keys)
       if (t.has(k)) t.fail(k, std::string("applies only with kind = ") + with);
   };
-  if (kind != "normal" && kind != "log_normal") only({"sd_ms", "min_ms"}, "\"normal\" or \"log_normal\"");
-  if (kind != "empirical") only({"path", "column", "order"}, "\"empirical\"");
+  const bool random = out.kind == RenderCostKind::normal || out.kind == RenderCostKind::log_normal;
+  if (!random) only({"sd_ms", "min_ms"}, "\"normal\" or \"log_normal\"");
+  if (out.kind != RenderCostKind::empirical) only({"path", "column", "order"}, "\"empirical\"");
+  if (random) {
+    const auto when = t.applies_when("kind = \"normal\" or \"log_normal\"");
+    out.sd = Duration::from_seconds(
+        t.require_double("sd_ms", Range::closed(0, 1e6), "standard deviation of the render time, ms") * 1e-3);
+    out.min = t.get_ms("min_ms", def.min.millis(), Range::closed(1e-3, 1e6),
+                       "draws below are redrawn (truncation); < [app] render_time_ms");
+    if (out.min >= mean) t.fail("min_ms", "must be below [app] render_time_ms (the mean)");
+  } else if (out.kind == RenderCostKind::empirical) {
+    const auto when = t.applies_when("kind = \"empirical\"");
+    out.path = t.require_path("path", "frame times in ms, one per line, or a CSV with a header; relative to "
+                                      "this file's folder");
+    out.column = t.get_string("column", def.column, "the header's column; \"\" = a file of bare numbers");
+    out.sequence = t.get_enum("order", def.sequence, kFrameOrderNames,
+                              "shuffle: draw with replacement; sequence: replay in order, cycling");
+  }
+  return out;
+}
+
+std::function<std::unique_ptr<RenderCost>(std::uint64_t)> make_render_cost(const RenderCostSettings& c,
+                                                                           const config::Table& root, Duration mean,
+                                                                           nlohmann::json& report) {
   std::function<std::unique_ptr<RenderCost>(std::uint64_t)> make;
-  if (kind == "fixed") {
+  if (c.kind == RenderCostKind::fixed) {
     make = [mean](std::uint64_t) { return std::make_unique<FixedRenderCost>(mean); };
-  } else if (kind == "normal" || kind == "log_normal") {
-    const Duration sd = Duration::from_seconds(t.require_double("sd_ms", Range::closed(0, 1e6)) * 1e-3);
-    const Duration min = t.get_ms("min_ms", 1e-3, Range::closed(1e-3, 1e6));
-    if (min >= mean) t.fail("min_ms", "must be below [app] render_time_ms (the mean)");
-    const auto k = kind == "normal" ? RenderCostDistribution::normal : RenderCostDistribution::log_normal;
+  } else if (c.kind == RenderCostKind::normal || c.kind == RenderCostKind::log_normal) {
+    const auto k = c.kind == RenderCostKind::normal ? RenderCostDistribution::normal : RenderCostDistribution::log_normal;
+    const Duration sd = c.sd, min = c.min;
     make = [=](std::uint64_t seed) {
       return std::make_unique<RandomRenderCost>(k, mean, sd, min, RandomStream::for_component(seed, "render_cost"));
     };
   } else {
-    const std::filesystem::path path = t.require_path("path");
-    const std::string column = t.get_string("column", "");
-    const bool sequence = t.get_choice("order", "shuffle", {"shuffle", "sequence"}) == "sequence";
     EmpiricalFrameTimes times;
     try {
-      times = read_frame_times(path, column);
+      times = read_frame_times(c.path, c.column);
     } catch (const std::runtime_error& e) {
-      t.fail("path", e.what());
+      root.table("render_cost").fail("path", e.what());
     }
     auto shared = std::make_shared<const EmpiricalFrameTimes>(std::move(times));
-    make = [shared, sequence](std::uint64_t seed) {
+    make = [shared, sequence = c.sequence](std::uint64_t seed) {
       return std::make_unique<EmpiricalRenderCost>(*shared, sequence, RandomStream::for_component(seed, "render_cost"));
     };
-    report["render_cost_input"] = path.string();
   }
-  report["render_cost"] = {{"kind", kind}, {"describe", make(0)->describe()}};
+  report["render_cost"] = {{"kind", to_string(c.kind)}, {"describe", make(0)->describe()}};
   return make;
 }
 
 std::function<std::unique_ptr<tracking::Predictor>()> read_predictor(const config::Table& root, nlohmann::json& report) {
   const config::Table t = root.table("predictor");
-  const std::string kind = t.get_choice("kind", "none", {"none"});
+  const std::string kind =
+      t.get_choice("kind", "none", {"none"}, "none: the newest tracker report, held (tracking/predictor.h)");
   report["predictor"] = {{"kind", kind}, {"describe", tracking::HoldPredictor().describe()}};
   return [] { return std::make_unique<tracking::HoldPredictor>(); };
+}
+
+// Every table of the document read and checked (unknown keys included); no other file is read yet.
+struct ReadTables {
+  ExperimentSpec spec;
+  RenderCostSettings render_cost;
+  TrackerSettings tracker;
+};
+
+ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
+                       std::optional<std::uint64_t> seed_override) {
+  ReadTables r;
+  ExperimentSpec& s = r.spec;
+  const ExperimentSpec def;
+  const config::Table root = doc.root();
+  s.file = file;
+
+  const config::Table e = root.table("experiment");
+  s.name = e.get_string("name", file.stem().string(),
+                        "names the results folder, results/<name>; a plain name (no /, \\, .. or leading .)");
+  if (const std::string why = why_not_a_name(s.name); !why.empty())
+    e.fail("name", "\"" + s.name + "\" " + why +
+                       "; it names results/<name>, so it must be a plain name (use -o to choose another folder)");
+  const double duration_s = e.get_double("duration_s", def.duration.seconds(), Range{0.0, 1e7, true, false},
+                                         "the simulated span");
+  s.duration = Duration::from_seconds(duration_s);
+  const double warmup_s = e.get_double("warmup_s", def.warmup.seconds(),
+                                       Range::non_negative().described_as(">= 0, < duration_s"),
+                                       "refreshes before this are not measured");
+  if (warmup_s >= duration_s) e.fail("warmup_s", "the warm-up must be shorter than duration_s");
+  s.warmup = Duration::from_seconds(warmup_s);
+  s.seed = static_cast<std::uint64_t>(e.get_int("seed", static_cast<std::int64_t>(def.seed), Range::non_negative(),
+                                                "seeds every random stream (--seed overrides it)"));
+  if (seed_override) s.seed = *seed_override;
+
+  s.panel = read_panel_config(root.table("display"));
+
+  const config::Table app = root.table("app");
+  // At least 1 µs: a render time that rounds to 0 ns would let a non-blocking app present forever at
+  // one instant.
+  s.loop.render_time = app.get_ms("render_time_ms", def.loop.render_time.millis(), Range::closed(1e-3, 1e6),
+                                  "the render cost's mean per frame");
+  s.loop.image_count = static_cast<int>(app.get_int("image_count", def.loop.image_count, Range::closed(2, 16),
+                                                    "swapchain images: 2 double, 3 triple buffering"));
+  s.loop.end = TimePoint::origin() + s.duration;
+  read_presentation_config(root, s.panel, s.loop);
+
+  read_metric(root.table("metrics"), s);
+  r.render_cost = read_render_cost(root, s.loop.render_time);
+  s.stages.predictor = read_predictor(root, s.stages.report);
+  if (const auto c = root.optional_table("compositor")) {
+    s.stages.warp = c->get_enum("warp", def.stages.warp, kWarpKindNames,
+                                "the late warp (sim/pipeline/warp.h): none; orientation: one orientation for the "
+                                "refresh, predicted for its middle line's photon time; scanout_blend: the first "
+                                "and last line's orientations, slerped per line");
+  }
+  if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
+
+  const TimePoint end = TimePoint::origin() + s.duration;
+  s.motion = read_motion(root, s.seed, end);
+  r.tracker = read_tracker_settings(root);
+
+  // Every key is checked before any trace is read: a misspelt key fails at once, not after a long load.
+  doc.check_all_used();
+  return r;
 }
 
 }  // namespace
@@ -135,64 +244,24 @@ std::string why_not_a_name(const std::string& name) {
   return {};
 }
 
+void read_all_tables(config::Document& doc) { read_tables(doc, doc.file(), std::nullopt); }
+
 ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override) {
   auto doc = config::Document::load(file);
+  ReadTables r = read_tables(*doc, file, seed_override);
+  ExperimentSpec& s = r.spec;
   const config::Table root = doc->root();
-  ExperimentSpec s;
-  s.file = file;
-
-  const config::Table e = root.table("experiment");
-  s.name = e.get_string("name", file.stem().string());
-  if (const std::string why = why_not_a_name(s.name); !why.empty())
-    e.fail("name", "\"" + s.name + "\" " + why +
-                       "; it names results/<name>, so it must be a plain name (use -o to choose another folder)");
-  const double duration_s = e.get_double("duration_s", 10.0, Range{0.0, 1e7, true, false});
-  s.duration = Duration::from_seconds(duration_s);
-  const double warmup_s = e.get_double("warmup_s", 0.2, Range::non_negative());
-  if (warmup_s >= duration_s) e.fail("warmup_s", "the warm-up must be shorter than duration_s");
-  s.warmup = Duration::from_seconds(warmup_s);
-  s.seed = static_cast<std::uint64_t>(e.get_int("seed", 1, Range::non_negative()));
-  if (seed_override) s.seed = *seed_override;
-
-  s.panel = read_panel_config(root.table("display"));
-
-  const config::Table app = root.table("app");
-  // At least 1 µs: a render time that rounds to 0 ns would let a non-blocking app present forever at
-  // one instant.
-  s.loop.render_time = app.get_ms("render_time_ms", 8.0, Range::closed(1e-3, 1e6));
-  s.loop.image_count = static_cast<int>(app.get_int("image_count", 2, Range::closed(2, 16)));
-  s.loop.end = TimePoint::origin() + s.duration;
-  read_presentation_config(root, s.panel, s.loop);
-
-  read_metric(root.table("metrics"), s);
-  s.stages.render_cost = read_render_cost(root, s.loop.render_time, s.stages.report);
-  s.stages.predictor = read_predictor(root, s.stages.report);
-  if (const auto c = root.optional_table("compositor")) {
-    const std::string w = c->get_choice("warp", "orientation", {"none", "orientation", "scanout_blend"});
-    s.stages.warp = *parse_warp_kind(w);
-  }
-  if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
-
-  const TimePoint end = TimePoint::origin() + s.duration;
-  s.motion = read_motion(root, s.seed, end);
-  const TrackerSettings tracker = read_tracker_settings(root);
-
-  // Every key is checked before any trace is read: a misspelt key fails at once, not after a long load.
-  doc->check_all_used();
+  s.stages.render_cost = make_render_cost(r.render_cost, root, s.loop.render_time, s.stages.report);
   load_motion(s.motion);
-  s.stages.tracker = make_tracker_factory(tracker, root, *s.motion.truth, s.seed);
-  s.stages.report["tracker"] = describe_tracker(tracker);
+  s.stages.tracker = make_tracker_factory(r.tracker, root, *s.motion.truth, s.seed);
+  s.stages.report["tracker"] = describe_tracker(r.tracker);
   s.stages.report["tracker"]["describe"] = s.stages.tracker(*s.motion.truth)->describe();
   s.inputs.push_back(file);
-  if (s.stages.report.contains("render_cost_input")) {
-    s.inputs.emplace_back(s.stages.report["render_cost_input"].get<std::string>());
-    s.stages.report.erase("render_cost_input");
-  }
+  if (r.render_cost.kind == RenderCostKind::empirical) s.inputs.push_back(r.render_cost.path);
   for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
-  return s;
+  return std::move(s);
 }
-
 
 }  // namespace mtp::sim

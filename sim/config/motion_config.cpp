@@ -20,35 +20,48 @@ using tracking::OnProblem;
 
 namespace {
 
+enum class WorldAxis { yaw, pitch, roll };
+constexpr EnumNames<WorldAxis, 3> kWorldAxisNames{
+    {{WorldAxis::yaw, "yaw"}, {WorldAxis::pitch, "pitch"}, {WorldAxis::roll, "roll"}}};
+
 Vec3 read_axis(const Table& t) {
-  const std::string axis = t.get_choice("axis", "yaw", {"yaw", "pitch", "roll"});
-  if (axis == "pitch") return {1, 0, 0};
-  if (axis == "roll") return {0, 0, 1};
+  switch (t.get_enum("axis", WorldAxis::yaw, kWorldAxisNames, "the world axis turned about: yaw +Y, pitch +X, roll +Z")) {
+    case WorldAxis::pitch: return {1, 0, 0};
+    case WorldAxis::roll: return {0, 0, 1};
+    case WorldAxis::yaw: break;
+  }
   return {0, 1, 0};
 }
 
-OnProblem on(const Table& m, const char* key, std::string_view repair) {
-  return m.get_choice(key, "error", {"error", repair}) == "error" ? OnProblem::error : OnProblem::repair;
+OnProblem on(const Table& m, const char* key, OnProblem def, std::string_view repair, std::string_view doc) {
+  const std::string_view names[] = {"error", repair};
+  const std::string v = m.get_choice(key, names[def == OnProblem::error ? 0 : 1], {"error", repair}, doc);
+  return v == "error" ? OnProblem::error : OnProblem::repair;
 }
 
 tracking::ValidationPolicy read_policy(const Table& m) {
+  const tracking::ValidationPolicy d;
   tracking::ValidationPolicy p;
-  p.non_finite = on(m, "on_non_finite", "drop");
-  p.time_backwards = on(m, "on_time_backwards", "drop");
-  p.time_repeat = on(m, "on_time_repeat", "drop");
-  p.non_unit = on(m, "on_non_unit", "normalize");
-  p.unit_tolerance = m.get_double("unit_tolerance", 1e-3, Range{0.0, 1.0, true, true});
-  p.sign_flip = on(m, "on_sign_flip", "fix");
-  p.max_gap = m.get_ms("max_gap_ms", 250.0);
-  p.gap = on(m, "on_gap", "hold");
-  p.max_speed_deg_s = m.get_double("max_speed_deg_s", 2000.0, Range::non_negative());
-  p.max_speed_m_s = m.get_double("max_speed_m_s", 20.0, Range::non_negative());
-  p.jump = on(m, "on_jump", "hold");
+  p.non_finite = on(m, "on_non_finite", d.non_finite, "drop", "rows with NaN or infinity: an error, or dropped");
+  p.time_backwards = on(m, "on_time_backwards", d.time_backwards, "drop", "rows whose time goes backwards");
+  p.time_repeat = on(m, "on_time_repeat", d.time_repeat, "drop", "rows repeating the previous time (the first is kept)");
+  p.non_unit = on(m, "on_non_unit", d.non_unit, "normalize", "quaternions with | |q| − 1 | > unit_tolerance");
+  p.unit_tolerance = m.get_double("unit_tolerance", d.unit_tolerance, Range{0.0, 1.0, true, true},
+                                  "how far |q| may be from 1");
+  p.sign_flip = on(m, "on_sign_flip", d.sign_flip, "fix", "q·q_prev < 0 (fix: negated to continue)");
+  p.max_gap = m.get_ms("max_gap_ms", d.max_gap.millis(), Range::non_negative(), "longest interval between samples; 0 = no check");
+  p.gap = on(m, "on_gap", d.gap, "hold", "a longer interval (hold: keep, hold the pose across the gap)");
+  p.max_speed_deg_s = m.get_double("max_speed_deg_s", d.max_speed_deg_s, Range::non_negative(),
+                                   "implausible angular speed (over max(dt, 5 ms)); 0 = no check");
+  p.max_speed_m_s = m.get_double("max_speed_m_s", d.max_speed_m_s, Range::non_negative(),
+                                 "implausible linear speed; 0 = no check");
+  p.jump = on(m, "on_jump", d.jump, "hold", "a faster step (hold: keep, hold the pose across the jump)");
   return p;
 }
 
 tracking::AxisMap read_axes(const Table& m) {
-  const std::string s = m.get_string("axes", "x,y,z");
+  const std::string s = m.get_string("axes", "x,y,z",
+                                     "our x,y,z from the file's axes, e.g. \"x,z,-y\" for a z-up world");
   std::vector<std::string> names;
   std::size_t start = 0;
   for (;;) {
@@ -69,13 +82,24 @@ tracking::AxisMap read_axes(const Table& m) {
 
 tracking::GenericFormat read_generic_format(const Table& m) {
   using F = tracking::GenericFormat;
+  static constexpr EnumNames<F::Layout, 2> kLayoutNames{{{F::Layout::delimited, "delimited"}, {F::Layout::json, "json"}}};
+  static constexpr EnumNames<std::int64_t, 4> kTimeUnitNames{
+      {{1'000'000'000, "s"}, {1'000'000, "ms"}, {1'000, "us"}, {1, "ns"}}};
+  static constexpr EnumNames<F::TimeOrigin, 2> kTimeOriginNames{
+      {{F::TimeOrigin::as_written, "as_written"}, {F::TimeOrigin::first_sample, "first_sample"}}};
+  static constexpr EnumNames<F::Rotation, 2> kRotationNames{
+      {{F::Rotation::quaternion, "quaternion"}, {F::Rotation::euler, "euler"}}};
+  static constexpr EnumNames<bool, 2> kExtraFieldNames{{{false, "error"}, {true, "ignore"}}};
+  static constexpr EnumNames<bool, 2> kAngleUnitNames{{{true, "deg"}, {false, "rad"}}};
+  static constexpr EnumNames<bool, 2> kQuatOrderNames{{{true, "wxyz"}, {false, "xyzw"}}};
+  const F d;
   const Table g = m.table("generic");
   F f;
-  f.layout = g.get_choice("layout", "delimited", {"delimited", "json"}) == "json" ? F::Layout::json
-                                                                                  : F::Layout::delimited;
+  f.layout = g.get_enum("layout", d.layout, kLayoutNames,
+                        "delimited text, or json (an array, records_key's array, or JSON Lines)");
   // A column name (header name, JSON key or "$N"), checked where the key names it.
-  auto column = [&](const char* key, std::string_view def, bool optional = false) {
-    std::string c = g.get_string(key, def);
+  auto column = [&](const char* key, std::string_view def, std::string_view doc, bool optional = false) {
+    std::string c = g.get_string(key, def, doc);
     if (optional && c.empty()) return c;
     try {
       tracking::check_column(c, f.layout);
@@ -86,53 +110,67 @@ tracking::GenericFormat read_generic_format(const Table& m) {
       g.fail(key, "column '" + c + "' is a header name, but header = false: name columns as $N (N the 1-based field)");
     return c;
   };
-  const std::string d = g.get_string("delimiter", ",");
-  if (d == "whitespace") {
+  const std::string dl = g.get_string("delimiter", std::string(1, d.delimiter),
+                                      "one character; \"whitespace\" for runs of blanks; \"tab\"");
+  if (dl == "whitespace") {
     f.delimiter = ' ';
-  } else if (d == "tab" || d == "\t") {
+  } else if (dl == "tab" || dl == "\t") {
     f.delimiter = '\t';
-  } else if (d.size() == 1 && d != "\"" && d != "\n" && d != "\r") {
-    f.delimiter = d[0];
+  } else if (dl.size() == 1 && dl != "\"" && dl != "\n" && dl != "\r") {
+    f.delimiter = dl[0];
   } else {
     g.fail("delimiter", "must be one character, \"whitespace\" or \"tab\"");
   }
-  f.skip_lines = static_cast<int>(g.get_int("skip_lines", 0, Range::closed(0, 1e6)));
-  f.header = g.get_bool("header", true);
-  f.comment = g.get_string("comment", "#");
-  f.ignore_extra_fields = g.get_choice("extra_fields", "error", {"error", "ignore"}) == "ignore";
-  f.records_key = g.get_string("records_key", "");
-  f.time_column = column("time_column", "t");
-  const std::string unit = g.get_choice("time_unit", "s", {"s", "ms", "us", "ns"});
-  f.time_unit_ns = unit == "s" ? 1'000'000'000 : unit == "ms" ? 1'000'000 : unit == "us" ? 1'000 : 1;
-  f.time_origin = g.get_choice("time_origin", "as_written", {"as_written", "first_sample"}) == "first_sample"
-                      ? F::TimeOrigin::first_sample
-                      : F::TimeOrigin::as_written;
-  f.rotation = g.get_choice("rotation", "quaternion", {"quaternion", "euler"}) == "euler"
-                   ? F::Rotation::euler
-                   : F::Rotation::quaternion;
+  f.skip_lines = static_cast<int>(g.get_int("skip_lines", d.skip_lines, Range::closed(0, 1e6),
+                                            "lines before the header (or the data)"));
+  f.header = g.get_bool("header", d.header, "the first line names the columns");
+  f.comment = g.get_string("comment", d.comment, "prefix of lines to skip; \"\" for none");
+  f.ignore_extra_fields = g.get_enum("extra_fields", d.ignore_extra_fields, kExtraFieldNames,
+                                     "rows with more (or fewer) fields than the header (or, without one, the "
+                                     "first row)");
+  f.records_key = g.get_string("records_key", d.records_key,
+                               "json: key (dotted) of the array of records; a number picks an array element, "
+                               "counting from 0 (\"runs.0.samples\": the first run's samples)");
+  f.time_column = column("time_column", d.time_column, "a header name, \"$N\" (1-based field, N <= 1e6), or a JSON key");
+  f.time_unit_ns = g.get_enum("time_unit", d.time_unit_ns, kTimeUnitNames, "the time column's unit");
+  f.time_origin = g.get_enum("time_origin", d.time_origin, kTimeOriginNames,
+                             "as written, or first_sample: the first kept sample at 0");
+  f.rotation = g.get_enum("rotation", d.rotation, kRotationNames, "how the orientation is written");
   if (f.rotation == F::Rotation::quaternion && g.has("quat_order")) {
     // Four consecutive fields in a given order: the usual way to describe a headerless file.
+    const auto when = g.applies_when("rotation = \"quaternion\", instead of the q*_column keys");
     for (const char* k : {"qw_column", "qx_column", "qy_column", "qz_column"})
       if (g.has(k)) g.fail(k, "give either quat_order with quat_start_column, or the four q*_column keys");
-    const bool w_first = g.get_choice("quat_order", "wxyz", {"wxyz", "xyzw"}) == "wxyz";
-    const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6 - 3));  // to $1000000
+    const bool w_first = g.get_enum("quat_order", true, kQuatOrderNames,
+                                    "the quaternion as four consecutive fields in this order");
+    const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6 - 3),
+                                 "the first of the four fields (1-based)");  // to $1000000
     auto col = [&](std::int64_t k) { return "$" + std::to_string(start + k); };
     f.quat_columns = w_first ? std::array<std::string, 4>{col(0), col(1), col(2), col(3)}
                              : std::array<std::string, 4>{col(3), col(0), col(1), col(2)};
   } else if (f.rotation == F::Rotation::quaternion) {
-    f.quat_columns = {column("qw_column", "qw"), column("qx_column", "qx"), column("qy_column", "qy"),
-                      column("qz_column", "qz")};
+    const auto when = g.applies_when("rotation = \"quaternion\"");
+    f.quat_columns = {column("qw_column", d.quat_columns[0], "the quaternion's w column (in any file order)"),
+                      column("qx_column", d.quat_columns[1], "its x column"),
+                      column("qy_column", d.quat_columns[2], "its y column"),
+                      column("qz_column", d.quat_columns[3], "its z column")};
   } else {
-    f.euler_columns = {column("rx_column", "rx"), column("ry_column", "ry"), column("rz_column", "rz")};
-    f.euler_order = g.get_string("euler_order", "yxz");
-    f.degrees = g.get_choice("angle_unit", "deg", {"deg", "rad"}) == "deg";
-    f.wrapped = g.get_bool("wrapped", true);
-    const auto s = g.get_doubles("euler_signs", {1, 1, 1}, 3, Range::closed(-1, 1));
+    const auto when = g.applies_when("rotation = \"euler\"");
+    f.euler_columns = {column("rx_column", d.euler_columns[0], "the Euler angle about the file's x axis"),
+                       column("ry_column", d.euler_columns[1], "about its y axis"),
+                       column("rz_column", d.euler_columns[2], "about its z axis")};
+    f.euler_order = g.get_string("euler_order", d.euler_order, "q = R_first·R_second·R_third (intrinsic)");
+    f.degrees = g.get_enum("angle_unit", d.degrees, kAngleUnitNames, "the angles' unit");
+    f.wrapped = g.get_bool("wrapped", d.wrapped, "angles lie within ±360 deg; false: unwrapped angles");
+    const auto s = g.get_doubles("euler_signs", {d.euler_signs.begin(), d.euler_signs.end()}, 3,
+                                 Range::closed(-1, 1), "±1 for rx, ry, rz (sign conventions)");
     f.euler_signs = {s[0], s[1], s[2]};
   }
-  f.position_columns = {column("px_column", "", true), column("py_column", "", true),
-                        column("pz_column", "", true)};
-  f.position_scale = g.get_double("position_scale", 1.0, Range::positive());
+  f.position_columns = {column("px_column", d.position_columns[0], "position x column (all three or none)", true),
+                        column("py_column", d.position_columns[1], "position y column", true),
+                        column("pz_column", d.position_columns[2], "position z column", true)};
+  f.position_scale = g.get_double("position_scale", d.position_scale, Range::positive(),
+                                  "to metres (0.001 for mm)");
   f.axes = read_axes(m);
   try {
     tracking::check_format(f);
@@ -143,24 +181,39 @@ tracking::GenericFormat read_generic_format(const Table& m) {
 }
 
 // Reads every key of a trace's [motion] table; the file itself is read by the returned setup's load().
+enum class TraceFormat { nasrabadi, libsurvive, euroc, generic, mtpsim };
+constexpr EnumNames<TraceFormat, 5> kTraceFormatNames{{{TraceFormat::nasrabadi, "nasrabadi"},
+                                                       {TraceFormat::libsurvive, "libsurvive"},
+                                                       {TraceFormat::euroc, "euroc"},
+                                                       {TraceFormat::generic, "generic"},
+                                                       {TraceFormat::mtpsim, "mtpsim"}}};
+constexpr EnumNames<bool, 2> kOnTooShortNames{{{false, "error"}, {true, "hold"}}};
+
 MotionSetup read_trace(const Table& m, TimePoint end) {
-  const std::string format =
-      m.require_choice("format", {"nasrabadi", "libsurvive", "euroc", "generic", "mtpsim"});
-  const std::filesystem::path path = m.require_path("path");
+  const auto when_trace = m.applies_when("kind = \"trace\"");
+  const TraceFormat format_kind =
+      m.require_enum("format", kTraceFormatNames,
+                     "the trace's file format (tracking/traces/): Nasrabadi et al. 2019, libsurvive, EuRoC MAV, a "
+                     "generic text or JSON file described in [motion.generic], or mtpsim's own");
+  const std::string format(name_of(kTraceFormatNames, format_kind));
+  const std::filesystem::path path =
+      m.require_path("path", "the file (euroc: or its mav0 folder), relative to this file's folder; gzip is "
+                             "recognised by content");
+  const tracking::PoseHistoryOptions d;
   tracking::PoseHistoryOptions opt;
-  opt.interpolation = m.get_choice("interpolation", "slerp", {"slerp", "squad"}) == "squad"
-                          ? tracking::Interpolation::squad
-                          : tracking::Interpolation::slerp;
-  opt.extrapolation =
-      m.get_choice("extrapolation", "hold", {"hold", "constant_velocity"}) == "constant_velocity"
-          ? tracking::Extrapolation::constant_velocity
-          : tracking::Extrapolation::hold;
-  const double start_s = m.get_double("start_s", 0.0, Range::non_negative());
-  const bool hold_short = m.get_choice("on_too_short", "error", {"error", "hold"}) == "hold";
+  opt.interpolation = m.get_enum("interpolation", d.interpolation, tracking::kInterpolationNames,
+                                 "between samples: slerp, or squad (smooth)");
+  opt.extrapolation = m.get_enum("extrapolation", d.extrapolation, tracking::kExtrapolationNames,
+                                 "beyond the last sample: hold, or continue at constant velocity");
+  const double start_s = m.get_double("start_s", 0.0, Range::non_negative(),
+                                      "trace time (s after its first sample) put at run t = 0");
+  const bool hold_short = m.get_enum("on_too_short", false, kOnTooShortNames,
+                                     "the trace ends before the run does: an error, or hold its last pose");
   tracking::ValidationPolicy policy = read_policy(m);
-  std::optional<double> end_s;
-  if (m.has("end_s")) {
-    end_s = m.get_double("end_s", 0.0, Range::positive());
+  const std::optional<double> end_s = m.optional_double(
+      "end_s", Range::positive().described_as("> start_s"),
+      "trace time (s after its first sample) after which nothing is used, checked or kept (trims the trace)");
+  if (end_s) {
     if (*end_s <= start_s) m.fail("end_s", "must be after start_s");
     policy.window_end = Duration::from_seconds(*end_s);
   }
@@ -168,16 +221,19 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
   tracking::EurocOptions eo;
   std::optional<tracking::GenericFormat> generic;
   if (format == "libsurvive") {
-    lo.device = m.get_string("device", "");
+    const auto when = m.applies_when("format = \"libsurvive\"");
+    lo.device = m.get_string("device", lo.device, "the device's codename; \"\" = the only one with data");
     lo.world_axes = read_axes(m);
   } else if (format == "euroc") {
+    const auto when = m.applies_when("format = \"euroc\"");
     eo.world_axes = read_axes(m);
   } else if (format == "generic") {
+    const auto when = m.applies_when("format = \"generic\"");
     generic = read_generic_format(m);
   }
   // The path as the config wrote it (relative to the config's folder), so that results do not depend
   // on where the run was started from.
-  const std::string path_as_written = m.get_string("path", "");
+  const std::string path_as_written = m.as_written("path");
 
   MotionSetup setup;
   setup.inputs.push_back(path);
@@ -274,54 +330,96 @@ nlohmann::json to_json(const tracking::ValidationReport& r) {
   return j;
 }
 
+enum class MotionKind { constant_turn, sinusoid, min_jerk, random, tremor, trace };
+constexpr EnumNames<MotionKind, 6> kMotionKindNames{{{MotionKind::constant_turn, "constant_turn"},
+                                                     {MotionKind::sinusoid, "sinusoid"},
+                                                     {MotionKind::min_jerk, "min_jerk"},
+                                                     {MotionKind::random, "random"},
+                                                     {MotionKind::tremor, "tremor"},
+                                                     {MotionKind::trace, "trace"}}};
+
 MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
   const Table m = root.table("motion");
-  const std::string kind = m.get_choice(
-      "kind", "constant_turn", {"constant_turn", "sinusoid", "min_jerk", "random", "tremor", "trace"});
-  if (kind == "trace") return read_trace(m, end);
+  const MotionKind kind =
+      m.get_enum("kind", MotionKind::constant_turn, kMotionKindNames,
+                 "the true head motion: a constant turn, a sinusoid, minimum-jerk turns (Flash & Hogan), "
+                 "band-limited random motion, standing still with tremor, or a recorded trace");
+  if (kind == MotionKind::trace) return read_trace(m, end);
   MotionSetup setup;
-  if (kind == "constant_turn") {
-    const double speed = m.get_double("speed_deg_s", 100.0, Range::closed(-1e5, 1e5));
-    setup.truth = std::make_unique<tracking::ConstantTurn>(speed, read_axis(m));
-  } else if (kind == "sinusoid") {
-    const double amp = m.get_double("amplitude_deg", 20.0, Range::closed(0, 180));
-    const double f = m.get_double("frequency_hz", 0.5, Range::closed(0, 1000));
-    const double phase = m.get_double("phase_deg", 0.0);
-    setup.truth = std::make_unique<tracking::Sinusoid>(amp, f, phase, read_axis(m));
-  } else if (kind == "min_jerk") {
-    tracking::MinJerkConfig c;
-    c.amplitude_deg = m.get_double("amplitude_deg", 60.0, Range{0.0, 360.0, true, false});
-    c.peak_speed_deg_s = m.get_double("peak_speed_deg_s", 300.0, Range{0.0, 1e5, true, false});
-    c.dwell = m.get_ms("dwell_ms", 300.0);
-    c.random_targets = m.get_bool("random_targets", false);
-    c.axis = read_axis(m);
-    c.seed = seed;
-    setup.truth = std::make_unique<tracking::MinJerkTurns>(c);
-  } else if (kind == "random") {
-    tracking::BandLimitedConfig c;
-    c.yaw_rms_deg = m.get_double("yaw_rms_deg", 15.0, Range::closed(0, 180));
-    c.pitch_rms_deg = m.get_double("pitch_rms_deg", 8.0, Range::closed(0, 180));
-    c.roll_rms_deg = m.get_double("roll_rms_deg", 3.0, Range::closed(0, 180));
-    c.min_frequency_hz = m.get_double("min_frequency_hz", 0.05, Range{0.0, 1e4, true, false});
-    c.max_frequency_hz = m.get_double("max_frequency_hz", 2.0, Range{0.0, 1e4, true, false});
-    if (c.max_frequency_hz < c.min_frequency_hz) m.fail("max_frequency_hz", "must be >= min_frequency_hz");
-    c.components = static_cast<int>(m.get_int("components", 16, Range::closed(1, 1000)));
-    c.seed = seed;
-    setup.truth = std::make_unique<tracking::SineSumMotion>(tracking::band_limited_motion(c));
-  } else {
-    tracking::TremorConfig c;
-    c.sway_rms_deg = m.get_double("sway_rms_deg", 0.3, Range::closed(0, 30));
-    c.sway_max_frequency_hz = m.get_double("sway_max_frequency_hz", 0.5, Range::at_least(0.05));
-    c.tremor_rms_deg = m.get_double("tremor_rms_deg", 0.05, Range::closed(0, 30));
-    c.tremor_min_frequency_hz = m.get_double("tremor_min_frequency_hz", 8.0, Range{0.0, 1e4, true, false});
-    c.tremor_max_frequency_hz = m.get_double("tremor_max_frequency_hz", 12.0, Range{0.0, 1e4, true, false});
-    if (c.tremor_max_frequency_hz < c.tremor_min_frequency_hz)
-      m.fail("tremor_max_frequency_hz", "must be >= tremor_min_frequency_hz");
-    c.components = static_cast<int>(m.get_int("components", 8, Range::closed(1, 1000)));
-    c.seed = seed;
-    setup.truth = std::make_unique<tracking::SineSumMotion>(tracking::standing_tremor(c));
+  const auto when = m.applies_when("kind = \"" + std::string(name_of(kMotionKindNames, kind)) + "\"");
+  switch (kind) {
+    case MotionKind::constant_turn: {
+      const tracking::ConstantTurnConfig d;
+      const double speed = m.get_double("speed_deg_s", d.speed_deg_s, Range::closed(-1e5, 1e5), "angular speed");
+      setup.truth = std::make_unique<tracking::ConstantTurn>(speed, read_axis(m));
+      break;
+    }
+    case MotionKind::sinusoid: {
+      const tracking::SinusoidConfig d;
+      const double amp = m.get_double("amplitude_deg", d.amplitude_deg, Range::closed(0, 180), "peak angle");
+      const double f = m.get_double("frequency_hz", d.frequency_hz, Range::closed(0, 1000), "frequency");
+      const double phase = m.get_double("phase_deg", d.phase_deg, Range::any(), "phase at t = 0");
+      setup.truth = std::make_unique<tracking::Sinusoid>(amp, f, phase, read_axis(m));
+      break;
+    }
+    case MotionKind::min_jerk: {
+      const tracking::MinJerkConfig d;
+      tracking::MinJerkConfig c;
+      c.amplitude_deg = m.get_double("amplitude_deg", d.amplitude_deg, Range{0.0, 360.0, true, false},
+                                     "size of each turn (alternating ±amplitude/2)");
+      c.peak_speed_deg_s = m.get_double("peak_speed_deg_s", d.peak_speed_deg_s, Range{0.0, 1e5, true, false},
+                                        "every turn's peak speed (1.875·amplitude/duration)");
+      c.dwell = m.get_ms("dwell_ms", d.dwell.millis(), Range::non_negative(), "still time after each turn");
+      c.random_targets = m.get_bool("random_targets", d.random_targets,
+                                    "seeded random targets in ±amplitude/2 instead of alternating");
+      c.axis = read_axis(m);
+      c.seed = seed;
+      setup.truth = std::make_unique<tracking::MinJerkTurns>(c);
+      break;
+    }
+    case MotionKind::random: {
+      const tracking::BandLimitedConfig d;
+      tracking::BandLimitedConfig c;
+      c.yaw_rms_deg = m.get_double("yaw_rms_deg", d.yaw_rms_deg, Range::closed(0, 180), "RMS angle about +Y");
+      c.pitch_rms_deg = m.get_double("pitch_rms_deg", d.pitch_rms_deg, Range::closed(0, 180), "RMS angle about +X");
+      c.roll_rms_deg = m.get_double("roll_rms_deg", d.roll_rms_deg, Range::closed(0, 180), "RMS angle about +Z");
+      c.min_frequency_hz = m.get_double("min_frequency_hz", d.min_frequency_hz, Range{0.0, 1e4, true, false},
+                                        "the band's lower end");
+      c.max_frequency_hz = m.get_double("max_frequency_hz", d.max_frequency_hz,
+                                        Range{0.0, 1e4, true, false}.described_as(">= min_frequency_hz"),
+                                        "the band's upper end");
+      if (c.max_frequency_hz < c.min_frequency_hz) m.fail("max_frequency_hz", "must be >= min_frequency_hz");
+      c.components = static_cast<int>(m.get_int("components", d.components, Range::closed(1, 1000),
+                                                "sinusoids per axis (seeded frequencies and phases)"));
+      c.seed = seed;
+      setup.truth = std::make_unique<tracking::SineSumMotion>(tracking::band_limited_motion(c));
+      break;
+    }
+    case MotionKind::tremor: {
+      const tracking::TremorConfig d;
+      tracking::TremorConfig c;
+      c.sway_rms_deg = m.get_double("sway_rms_deg", d.sway_rms_deg, Range::closed(0, 30), "slow postural sway, per axis");
+      c.sway_max_frequency_hz = m.get_double("sway_max_frequency_hz", d.sway_max_frequency_hz, Range::at_least(0.05),
+                                             "the sway band is [0.05, this] Hz");
+      c.tremor_rms_deg = m.get_double("tremor_rms_deg", d.tremor_rms_deg, Range::closed(0, 30),
+                                      "physiological tremor, per axis");
+      c.tremor_min_frequency_hz = m.get_double("tremor_min_frequency_hz", d.tremor_min_frequency_hz,
+                                               Range{0.0, 1e4, true, false}, "the tremor band's lower end");
+      c.tremor_max_frequency_hz =
+          m.get_double("tremor_max_frequency_hz", d.tremor_max_frequency_hz,
+                       Range{0.0, 1e4, true, false}.described_as(">= tremor_min_frequency_hz"),
+                       "the tremor band's upper end");
+      if (c.tremor_max_frequency_hz < c.tremor_min_frequency_hz)
+        m.fail("tremor_max_frequency_hz", "must be >= tremor_min_frequency_hz");
+      c.components = static_cast<int>(m.get_int("components", d.components, Range::closed(1, 1000),
+                                                "sinusoids per band and axis"));
+      c.seed = seed;
+      setup.truth = std::make_unique<tracking::SineSumMotion>(tracking::standing_tremor(c));
+      break;
+    }
+    case MotionKind::trace: break;
   }
-  setup.report["kind"] = kind;
+  setup.report["kind"] = std::string(name_of(kMotionKindNames, kind));
   setup.report["source"] = setup.truth->describe();
   return setup;
 }

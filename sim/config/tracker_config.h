@@ -54,13 +54,19 @@
 namespace mtp::sim {
 
 enum class TrackerKind { ideal, imu_fusion, trace };
+inline constexpr EnumNames<TrackerKind, 3> kTrackerKindNames{
+    {{TrackerKind::ideal, "ideal"}, {TrackerKind::imu_fusion, "imu_fusion"}, {TrackerKind::trace, "trace"}}};
+inline const char* to_string(TrackerKind k) { return name_of(kTrackerKindNames, k).data(); }
 
+// The [tracker] table as read; its initial values are the keys' defaults.
 struct TrackerSettings {
   TrackerKind kind = TrackerKind::ideal;
   tracking::IdealTrackerConfig ideal;
   Duration trace_latency = Duration::zero();
-  tracking::ImuModelConfig imu;
+  // An experiment's IMU reports arrive 1 ms after their sample (USB polling) unless it says otherwise.
+  tracking::ImuModelConfig imu{.latency = Duration::ms(1)};
   tracking::FusionConfig fusion;
+  double madgwick_gain = 0.05;  // rad/s: [tracker.fusion] gain's default for filter = "madgwick"
 };
 
 TrackerSettings read_tracker_settings(const config::Table& root);

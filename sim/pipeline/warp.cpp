@@ -11,22 +11,10 @@ Pose ShownPose::at(int line, int lines) const {
   return p;
 }
 
-const char* to_string(WarpKind k) {
-  switch (k) {
-    case WarpKind::none:
-      return "none";
-    case WarpKind::orientation:
-      return "orientation";
-    case WarpKind::scanout_blend:
-      return "scanout_blend";
-  }
-  return "?";
-}
+const char* to_string(WarpKind k) { return name_of(kWarpKindNames, k).data(); }
 
 std::optional<WarpKind> parse_warp_kind(const std::string& s) {
-  for (WarpKind k : {WarpKind::none, WarpKind::orientation, WarpKind::scanout_blend})
-    if (s == to_string(k)) return k;
-  return std::nullopt;
+  return value_of(kWarpKindNames, s);
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "display/panel.h"
+#include "sim/core/enum_names.h"
 #include "sim/core/pose.h"
 #include "tracking/predictor.h"
 
@@ -45,9 +46,10 @@ struct ShownPose {
 };
 
 enum class WarpKind { none, orientation, scanout_blend };
+inline constexpr EnumNames<WarpKind, 3> kWarpKindNames{
+    {{WarpKind::none, "none"}, {WarpKind::orientation, "orientation"}, {WarpKind::scanout_blend, "scanout_blend"}}};
 const char* to_string(WarpKind k);
 std::optional<WarpKind> parse_warp_kind(const std::string& s);
-inline constexpr const char* kWarpKindNames = "none | orientation | scanout_blend";
 
 // What the warp can ask: the application's pose for a target time (the predictor behind it).
 using PoseQuery = std::function<ShownPose(TimePoint target)>;

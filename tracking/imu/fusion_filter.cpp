@@ -7,25 +7,10 @@
 
 namespace mtp::tracking {
 
-const char* to_string(FusionFilterKind k) {
-  switch (k) {
-    case FusionFilterKind::gyro_only:
-      return "gyro_only";
-    case FusionFilterKind::complementary:
-      return "complementary";
-    case FusionFilterKind::mahony:
-      return "mahony";
-    case FusionFilterKind::madgwick:
-      return "madgwick";
-  }
-  return "?";
-}
+const char* to_string(FusionFilterKind k) { return name_of(kFusionFilterNames, k).data(); }
 
 FusionFilterKind parse_fusion_filter(std::string_view name) {
-  for (auto k : {FusionFilterKind::gyro_only, FusionFilterKind::complementary, FusionFilterKind::mahony,
-                 FusionFilterKind::madgwick}) {
-    if (name == to_string(k)) return k;
-  }
+  if (const auto k = value_of(kFusionFilterNames, name)) return *k;
   throw std::invalid_argument("unknown fusion filter '" + std::string(name) +
                               "' (want gyro_only, complementary, mahony or madgwick)");
 }

@@ -5,9 +5,8 @@
 
 namespace mtp::tracking {
 
-const char* to_string(Interpolation i) {
-  return i == Interpolation::slerp ? "slerp" : "squad";
-}
+const char* to_string(Interpolation i) { return name_of(kInterpolationNames, i).data(); }
+const char* to_string(Extrapolation e) { return name_of(kExtrapolationNames, e).data(); }
 
 namespace {
 

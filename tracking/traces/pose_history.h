@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/enum_names.h"
 #include "tracking/motion_source.h"
 #include "tracking/traces/trace_data.h"
 
@@ -26,7 +27,12 @@ namespace mtp::tracking {
 
 enum class Interpolation { slerp, squad };
 enum class Extrapolation { hold, constant_velocity };
+inline constexpr EnumNames<Interpolation, 2> kInterpolationNames{
+    {{Interpolation::slerp, "slerp"}, {Interpolation::squad, "squad"}}};
+inline constexpr EnumNames<Extrapolation, 2> kExtrapolationNames{
+    {{Extrapolation::hold, "hold"}, {Extrapolation::constant_velocity, "constant_velocity"}}};
 const char* to_string(Interpolation i);
+const char* to_string(Extrapolation e);
 
 struct PoseHistoryOptions {
   Interpolation interpolation = Interpolation::slerp;

@@ -168,7 +168,7 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
 
   const config::Table e = root.table("experiment");
   s.name = e.get_string("name", file.stem().string(),
-                        "names the results folder, results/<name>; a plain name (no /, \\, .. or leading .)");
+                        "names the results folder, `results/<name>`; a plain name (no `/`, `\\`, `..` or leading `.`)");
   if (const std::string why = why_not_a_name(s.name); !why.empty())
     e.fail("name", "\"" + s.name + "\" " + why +
                        "; it names results/<name>, so it must be a plain name (use -o to choose another folder)");

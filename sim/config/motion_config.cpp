@@ -141,7 +141,7 @@ tracking::GenericFormat read_generic_format(const Table& m) {
     const auto when = g.applies_when("rotation = \"quaternion\", instead of the q*_column keys");
     for (const char* k : {"qw_column", "qx_column", "qy_column", "qz_column"})
       if (g.has(k)) g.fail(k, "give either quat_order with quat_start_column, or the four q*_column keys");
-    const bool w_first = g.get_enum("quat_order", true, kQuatOrderNames,
+    const bool w_first = g.require_enum("quat_order", kQuatOrderNames,
                                     "the quaternion as four consecutive fields in this order");
     const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6 - 3),
                                  "the first of the four fields (1-based)");  // to $1000000

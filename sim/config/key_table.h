@@ -1,0 +1,33 @@
+// key_table.h: every key of an experiment file, as the readers ask for it: what `mtpsim keys` prints and
+// README.md's key table holds.
+//
+// Models: the readers (sim/config/*_config.cpp) are the one source. Each getter call names its key, takes
+// its default from the config struct, states its range or choices and its meaning, and marks the
+// condition it is read under (config::Table::applies_when); with a config::Schema attached, each call is
+// recorded. experiment_keys() runs the readers over a set of small documents that between them select
+// every variant (each [motion] kind and trace format, each generic rotation, each render cost, tracker
+// kind and fusion filter, the FOV form of [metrics]), so kind-specific keys are listed with the condition
+// they apply under. Ignores: keys no such document reaches (a test checks that every key of the example
+// experiments and of the test corpus is listed).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/config/config.h"
+
+namespace mtp::sim {
+
+// Every key, grouped by table (a sub-table after its parent), in the order the readers ask for them.
+// Throws std::logic_error when a reader refuses one of the documents, or states one key in two ways.
+std::vector<config::KeySpec> experiment_keys();
+
+// The tables of `keys`, in their order ("experiment", ..., "motion.generic").
+std::vector<std::string> key_tables(const std::vector<config::KeySpec>& keys);
+
+// A Markdown table: | table | key | type | default | allowed | applies when | meaning |. With `table`,
+// only that table and its sub-tables ("motion" includes "motion.generic").
+std::string keys_markdown(const std::vector<config::KeySpec>& keys, std::string_view table = {});
+
+}  // namespace mtp::sim

@@ -1,25 +1,12 @@
 // experiment_config.h: an experiment from its TOML file: every table read, checked and turned into the
 // stages of a run (sim/pipeline/experiment.h).
 //
-// Keys of [experiment]: name (string, default the file's stem), duration_s (number, 10, > 0),
-// warmup_s (number, 0.2, >= 0, < duration_s), seed (integer, 1, >= 0).
-// Keys of [app]: render_time_ms (number, 8, in [0.001, 1e6]: the render cost's mean), image_count
-//   (integer, 2, 2..16).
-// [render_cost]: kind (string, "fixed": fixed | normal | log_normal | empirical); sd_ms (number, required
-//   for normal and log_normal, >= 0); min_ms (number, 0.001, the truncation, < render_time_ms); path
-//   (string, required for empirical: frame times in ms, relative to the config), column (string, "": a
-//   file of bare numbers; else the header's column), order (string, "shuffle": shuffle | sequence).
-// [predictor]: kind (string, "none": the newest report, held).
-// [compositor] warp (string, "orientation": none | orientation | scanout_blend), with the keys of
-//   sim/config/display_config.h.
-// [metrics]: pixels_per_degree (number, 15, > 0: the centre value, defining a symmetric FOV over the
-//   eye's resolution) or all four of fov_left_deg, fov_right_deg, fov_up_deg, fov_down_deg (numbers,
-//   the left eye's XrFovf in degrees: left and down negative; the right eye mirrors it); ipd_mm (number,
-//   0), neck_forward_mm and neck_up_mm (numbers, 0: the eyes' offset from the centre of rotation);
-//   depth_m (number, absent = infinitely far, > 0); lines (integer, 32, 0 = every line); columns
-//   (integer, 1, 1..64: points per measured line); frames_csv, rows_csv, bands_csv (bool, true).
-// The [motion], [display] (and presentation) and [tracker] tables: sim/config/motion_config.h,
-// sim/config/display_config.h, sim/config/tracker_config.h.
+// Reads [experiment], [app], [render_cost], [predictor], [compositor] warp and [metrics] here; [motion],
+// [display] (and presentation) and [tracker] in sim/config/motion_config.h, display_config.h and
+// tracker_config.h. [metrics] takes either pixels_per_degree (a symmetric FOV over the eye's resolution)
+// or all four fov_*_deg angles (the left eye's XrFovf; the right eye mirrors it). Each key's default is
+// its config struct's; every key, with its type, default, range, condition and meaning, is listed by
+// `mtpsim keys` (sim/config/key_table.h), printed from the getters themselves.
 #pragma once
 
 #include <cstdint>

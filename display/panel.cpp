@@ -9,7 +9,9 @@
 
 namespace mtp::display {
 
-const char* to_string(ScanoutOrder o) { return name_of(kScanoutOrderNames, o).data(); }
+const char* to_string(ScanoutOrder o) {
+  return name_of(kScanoutOrderNames, o).data();
+}
 
 const char* to_string(Eye e) {
   switch (e) {

@@ -47,11 +47,12 @@ enum class ScanoutOrder {
   left_to_right,  // a landscape panel shared by both eyes, scanned by columns, the left eye's first
 };
 // The config's names ([display] scanout); "rolling" is another name of top_to_bottom.
-inline constexpr EnumNames<ScanoutOrder, 5> kScanoutOrderNames{{{ScanoutOrder::top_to_bottom, "top_to_bottom"},
-                                                               {ScanoutOrder::bottom_to_top, "bottom_to_top"},
-                                                               {ScanoutOrder::global, "global"},
-                                                               {ScanoutOrder::left_to_right, "left_to_right"},
-                                                               {ScanoutOrder::top_to_bottom, "rolling"}}};
+inline constexpr EnumNames<ScanoutOrder, 5> kScanoutOrderNames{
+    {{ScanoutOrder::top_to_bottom, "top_to_bottom"},
+     {ScanoutOrder::bottom_to_top, "bottom_to_top"},
+     {ScanoutOrder::global, "global"},
+     {ScanoutOrder::left_to_right, "left_to_right"},
+     {ScanoutOrder::top_to_bottom, "rolling"}}};
 const char* to_string(ScanoutOrder o);
 
 enum class Eye { left, right, both };

@@ -7,7 +7,9 @@
 
 namespace mtp::display {
 
-const char* to_string(PresentMode m) { return name_of(kPresentModeNames, m).data(); }
+const char* to_string(PresentMode m) {
+  return name_of(kPresentModeNames, m).data();
+}
 
 Presenter::Presenter(const Panel& panel, PresentConfig config) : panel_(panel), config_(config) {
   if (config_.image_count < 2 || config_.image_count > 16)

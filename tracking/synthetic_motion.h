@@ -30,7 +30,7 @@ struct ConstantTurnConfig {
 struct SinusoidConfig {
   double amplitude_deg = 20;  // peak angle
   double frequency_hz = 0.5;
-  double phase_deg = 0;       // phase at t0
+  double phase_deg = 0;  // phase at t0
 };
 
 // Turns at a constant angular speed about `axis` (unit, world frame), from identity at t0.

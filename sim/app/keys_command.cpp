@@ -12,7 +12,8 @@ void add_keys_command(CLI::App& app, int& exit_code) {
   auto table = std::make_shared<std::string>();
   CLI::App* keys = app.add_subcommand(
       "keys", "Print the keys of an experiment file (type, default, allowed values, meaning) as Markdown");
-  keys->add_option("table", *table, "Only this TOML table and its sub-tables (e.g. display, motion, tracker.imu)");
+  keys->add_option("table", *table,
+                   "Only this TOML table and its sub-tables (e.g. display, motion, tracker.imu)");
   keys->callback([table, &exit_code] {
     try {
       const auto all = sim::experiment_keys();

@@ -327,8 +327,8 @@ std::string Range::schema_text() const {
 void Schema::add(KeySpec k) {
   k.when = when_;
   auto same_but_when = [&](const KeySpec& a) {
-    return a.table == k.table && a.key == k.key && a.type == k.type && a.def == k.def && a.allowed == k.allowed &&
-           a.meaning == k.meaning;
+    return a.table == k.table && a.key == k.key && a.type == k.type && a.def == k.def &&
+           a.allowed == k.allowed && a.meaning == k.meaning;
   };
   // The same key, stated the same way under another condition: one row, read under either.
   for (KeySpec& have : keys_) {
@@ -345,9 +345,9 @@ void Schema::add(KeySpec k) {
   for (const KeySpec& have : keys_) {
     if (have.table != k.table || have.key != k.key || have.when != k.when) continue;
     conflicts_.push_back("key '" + (k.table.empty() ? k.key : k.table + "." + k.key) + "'" +
-                         (k.when.empty() ? "" : " (" + k.when + ")") + " is asked for in two ways: " + k.type + " " +
-                         k.def + " " + k.allowed + " \"" + k.meaning + "\", and " + have.type + " " + have.def + " " +
-                         have.allowed + " \"" + have.meaning + "\"");
+                         (k.when.empty() ? "" : " (" + k.when + ")") + " is asked for in two ways: " +
+                         k.type + " " + k.def + " " + k.allowed + " \"" + k.meaning + "\", and " + have.type +
+                         " " + have.def + " " + have.allowed + " \"" + have.meaning + "\"");
     return;
   }
   keys_.push_back(std::move(k));
@@ -363,7 +363,9 @@ Table::When::~When() {
   if (schema_) schema_->when_ = previous_;
 }
 
-Table::When Table::applies_when(std::string_view condition) const { return When(doc_->schema_, condition); }
+Table::When Table::applies_when(std::string_view condition) const {
+  return When(doc_->schema_, condition);
+}
 
 void Table::note(std::string_view key, std::string_view type, std::string def, std::string allowed,
                  std::string_view doc) const {
@@ -378,8 +380,8 @@ void Table::note(std::string_view key, std::string_view type, std::string def, s
     table += "[]";
     while (i < path_.size() && path_[i] != ']') ++i;
   }
-  doc_->schema_->add({table, std::string(key), std::string(type), std::move(def), std::move(allowed), "",
-                      std::string(doc)});
+  doc_->schema_->add(
+      {table, std::string(key), std::string(type), std::move(def), std::move(allowed), "", std::string(doc)});
 }
 
 std::string Table::quoted_list(const std::string_view* choices, std::size_t n) {
@@ -512,7 +514,8 @@ std::string Table::get_choice(std::string_view key, std::string_view def,
 std::string Table::require_choice(std::string_view key, std::initializer_list<std::string_view> choices,
                                   std::string_view doc) const {
   note(key, "string", "required", join_choices(choices.begin(), choices.size()), doc);
-  if (!has(key)) fail(key, "missing required key (one of " + quoted_list(choices.begin(), choices.size()) + ")");
+  if (!has(key))
+    fail(key, "missing required key (one of " + quoted_list(choices.begin(), choices.size()) + ")");
   return choice(key, "", choices.begin(), choices.size());
 }
 
@@ -523,8 +526,8 @@ Duration Table::get_ms(std::string_view key, double def_ms, Range r, std::string
   return Duration::from_ms(ms);
 }
 
-std::vector<double> Table::get_doubles(std::string_view key, std::vector<double> def, std::size_t size, Range r,
-                                       std::string_view doc) const {
+std::vector<double> Table::get_doubles(std::string_view key, std::vector<double> def, std::size_t size,
+                                       Range r, std::string_view doc) const {
   std::string def_text = "[";
   for (std::size_t i = 0; i < def.size(); ++i) def_text += (i ? ", " : "") + format_number(def[i]);
   note(key, size ? "array of " + std::to_string(size) + " numbers" : "array of numbers", def_text + "]",
@@ -550,7 +553,8 @@ std::vector<double> Table::get_doubles(std::string_view key, std::vector<double>
   return v;
 }
 
-std::filesystem::path Table::get_path(std::string_view key, std::string_view def, std::string_view doc) const {
+std::filesystem::path Table::get_path(std::string_view key, std::string_view def,
+                                      std::string_view doc) const {
   note(key, "path", quote(def), "", doc);
   const std::string s = string(key, def);
   if (s.empty()) return {};

@@ -61,7 +61,7 @@ struct Range {
 
 // One key as a reader asks for it: a row of `mtpsim keys`.
 struct KeySpec {
-  std::string table;    // "display", "motion.generic"; "" for the document's root
+  std::string table;  // "display", "motion.generic"; "" for the document's root
   std::string key;
   std::string type;     // "number", "integer", "bool", "string", "path", "array of 3 numbers"
   std::string def;      // as TOML writes it (90, "rolling", true), or "required", or "none" (unset)
@@ -92,7 +92,8 @@ class Document;
 class Table {
  public:
   // Every getter's last argument, `doc`, is the key's meaning for the key tables (see Schema).
-  double get_double(std::string_view key, double def, Range r = Range::any(), std::string_view doc = {}) const;
+  double get_double(std::string_view key, double def, Range r = Range::any(),
+                    std::string_view doc = {}) const;
   double require_double(std::string_view key, Range r = Range::any(), std::string_view doc = {}) const;
   // A number that has no default: nullopt when absent.
   std::optional<double> optional_double(std::string_view key, Range r = Range::any(),
@@ -104,8 +105,8 @@ class Table {
   std::string get_string(std::string_view key, std::string_view def, std::string_view doc = {}) const;
   std::string require_string(std::string_view key, std::string_view doc = {}) const;
   // A string that must be one of `choices`.
-  std::string get_choice(std::string_view key, std::string_view def, std::initializer_list<std::string_view> choices,
-                         std::string_view doc = {}) const;
+  std::string get_choice(std::string_view key, std::string_view def,
+                         std::initializer_list<std::string_view> choices, std::string_view doc = {}) const;
   std::string require_choice(std::string_view key, std::initializer_list<std::string_view> choices,
                              std::string_view doc = {}) const;
   // An enum by its names (sim/core/enum_names.h): the choices are the table's names, in its order.
@@ -125,7 +126,8 @@ class Table {
     return *value_of(names, choice(key, "", choices.data(), N));
   }
   // A duration given in milliseconds (the key ends in _ms by convention), rounded to the nearest ns.
-  Duration get_ms(std::string_view key, double def_ms, Range r = Range::non_negative(), std::string_view doc = {}) const;
+  Duration get_ms(std::string_view key, double def_ms, Range r = Range::non_negative(),
+                  std::string_view doc = {}) const;
   // An array of numbers; `size` > 0 requires exactly that many.
   std::vector<double> get_doubles(std::string_view key, std::vector<double> def, std::size_t size = 0,
                                   Range r = Range::any(), std::string_view doc = {}) const;

@@ -19,8 +19,9 @@ display::PanelConfig read_panel_config(const config::Table& d) {
   c.refresh_hz = d.get_double("refresh_hz", def.refresh_hz, Range::closed(1.0, 10000.0),
                               "refresh rate, Hz (exact to 1 µHz)");
   const Duration period = display::shortest_period(c.refresh_hz);
-  c.vblank = d.get_ms("vblank_ms", def.vblank.millis(), Range::non_negative().described_as(">= 0, < the period"),
-                      "vertical blanking at the start of each refresh");
+  c.vblank =
+      d.get_ms("vblank_ms", def.vblank.millis(), Range::non_negative().described_as(">= 0, < the period"),
+               "vertical blanking at the start of each refresh");
   if (c.vblank >= period)
     d.fail("vblank_ms", "the vblank (" + ms(c.vblank) + ") must be shorter than the refresh period (" +
                             ms(period) + " at " + std::to_string(c.refresh_hz) + " Hz)");
@@ -33,10 +34,11 @@ display::PanelConfig read_panel_config(const config::Table& d) {
   c.rows = static_cast<int>(d.get_int("rows", def.rows, Range::closed(1, 100000), "pixel rows"));
   c.columns = static_cast<int>(d.get_int("columns", def.columns, Range::closed(1, 100000),
                                          "pixel columns (left_to_right: both eyes together)"));
-  c.order = d.get_enum("scanout", def.order, display::kScanoutOrderNames,
-                       "scanout order: rolling is top_to_bottom; global switches every pixel at once when the "
-                       "last line is loaded; left_to_right is a landscape panel shared by both eyes, scanned by "
-                       "columns, left eye first (its lines are its columns)");
+  c.order =
+      d.get_enum("scanout", def.order, display::kScanoutOrderNames,
+                 "scanout order: rolling is top_to_bottom; global switches every pixel at once when the "
+                 "last line is loaded; left_to_right is a landscape panel shared by both eyes, scanned by "
+                 "columns, left eye first (its lines are its columns)");
   if (c.order == display::ScanoutOrder::left_to_right && c.columns < 2)
     d.fail("columns", "a left_to_right panel shared by both eyes needs at least 2 columns");
   c.pixel_switch = d.get_ms("pixel_switch_ms", def.pixel_switch.millis(), Range::closed(0, 100),
@@ -68,9 +70,10 @@ void read_presentation_config(const config::Table& root, const display::PanelCon
   const Range below_period = Range::half_open(0.0, period_ms).described_as("in [0, period)");
 
   if (const auto p = root.optional_table("present")) {
-    loop.present_mode = p->get_enum("mode", def.present_mode, display::kPresentModeNames,
-                                    "how frames reach the panel: fifo (vsync, queue), mailbox (vsync, the newest "
-                                    "replaces the queued), immediate (vsync off: swaps tear)");
+    loop.present_mode =
+        p->get_enum("mode", def.present_mode, display::kPresentModeNames,
+                    "how frames reach the panel: fifo (vsync, queue), mailbox (vsync, the newest "
+                    "replaces the queued), immediate (vsync off: swaps tear)");
   }
   if (const auto c = root.optional_table("compositor")) {
     loop.compositor.enabled = c->get_bool("enabled", def.compositor.enabled,
@@ -83,9 +86,9 @@ void read_presentation_config(const config::Table& root, const display::PanelCon
   if (const auto p = root.optional_table("pacer")) {
     loop.pacer.enabled = p->get_bool("enabled", def.pacer.enabled,
                                      "an xrWaitFrame-like pacer starts the application's frames");
-    loop.pacer.history = static_cast<int>(
-        p->get_int("history_frames", def.pacer.history, Range::closed(1, 10000),
-                   "frames the render and compositor time estimates (their maximum) span"));
+    loop.pacer.history =
+        static_cast<int>(p->get_int("history_frames", def.pacer.history, Range::closed(1, 10000),
+                                    "frames the render and compositor time estimates (their maximum) span"));
     loop.pacer.safety =
         p->get_ms("safety_ms", def.pacer.safety.millis(), below_period, "slack kept before the deadline");
   }
@@ -97,9 +100,10 @@ void read_presentation_config(const config::Table& root, const display::PanelCon
                                                    Range::closed(1, lines).described_as("in [1, lines]"),
                                                    "horizontal slices per refresh; each renders for [app] "
                                                    "render_time_ms / slices"));
-    loop.beam.lead = b->get_ms("lead_ms", def.beam.lead.millis(), within_period,
-                               "a slice starts this long before it is due (1 ns before the beam reads its first "
-                               "line); a refresh whose scanout ends while the GPU is still busy is dropped");
+    loop.beam.lead =
+        b->get_ms("lead_ms", def.beam.lead.millis(), within_period,
+                  "a slice starts this long before it is due (1 ns before the beam reads its first "
+                  "line); a refresh whose scanout ends while the GPU is still busy is dropped");
     if (loop.beam_racing && loop.compositor.enabled)
       b->fail("enabled",
               "beam racing renders into the front buffer and cannot be combined with [compositor]");

@@ -13,16 +13,19 @@ namespace {
 using config::Range;
 
 void read_metric(const config::Table& m, ExperimentSpec& s) {
-  const MetricSpec def;
+  const ExperimentSpec d;
+  const MetricSpec& def = d.metric;
   MetricSpec& out = s.metric;
-  out.lines = static_cast<int>(m.get_int("lines", def.lines, Range::closed(0, 1e6),
-                                         "scanout lines measured per refresh (evenly spaced; 0 = every line)"));
+  out.lines =
+      static_cast<int>(m.get_int("lines", def.lines, Range::closed(0, 1e6),
+                                 "scanout lines measured per refresh (evenly spaced; 0 = every line)"));
   out.columns = static_cast<int>(m.get_int("columns", def.columns, Range::closed(1, 64),
                                            "points measured per line (evenly spaced across it)"));
-  s.frames_csv = m.get_bool("frames_csv", true, "write frames.csv (streamed as the run goes)");
-  s.rows_csv = m.get_bool("rows_csv", true, "write rows.csv");
-  s.bands_csv = m.get_bool("bands_csv", true,
-                           "write bands.csv (every band of lines of every refresh and the frame it shows; streamed)");
+  s.frames_csv = m.get_bool("frames_csv", d.frames_csv, "write frames.csv (streamed as the run goes)");
+  s.rows_csv = m.get_bool("rows_csv", d.rows_csv, "write rows.csv");
+  s.bands_csv =
+      m.get_bool("bands_csv", d.bands_csv,
+                 "write bands.csv (every band of lines of every refresh and the frame it shows; streamed)");
   const bool sideways = s.panel.order == display::ScanoutOrder::left_to_right;
   const int width = sideways ? s.panel.columns / 2 : s.panel.columns;
   const int height = s.panel.rows;
@@ -39,26 +42,32 @@ void read_metric(const config::Table& m, ExperimentSpec& s) {
       m.fail("pixels_per_degree", "give either pixels_per_degree or the four fov_*_deg angles, not both");
     const auto when = m.applies_when("all four fov_*_deg, instead of pixels_per_degree");
     const Range angle{-89.9, 89.9, false, false};
-    fov.angle_left = deg_to_rad(*m.optional_double("fov_left_deg", angle, "the left eye's XrFovf angleLeft (negative); the right eye mirrors the left"));
+    fov.angle_left = deg_to_rad(*m.optional_double(
+        "fov_left_deg", angle, "the left eye's XrFovf angleLeft (negative); the right eye mirrors the left"));
     fov.angle_right = deg_to_rad(*m.optional_double("fov_right_deg", angle, "the left eye's angleRight"));
     fov.angle_up = deg_to_rad(*m.optional_double("fov_up_deg", angle, "the left eye's angleUp"));
-    fov.angle_down = deg_to_rad(*m.optional_double("fov_down_deg", angle, "the left eye's angleDown (negative)"));
+    fov.angle_down =
+        deg_to_rad(*m.optional_double("fov_down_deg", angle, "the left eye's angleDown (negative)"));
     if (!(fov.angle_left < fov.angle_right)) m.fail("fov_right_deg", "must be greater than fov_left_deg");
     if (!(fov.angle_down < fov.angle_up)) m.fail("fov_up_deg", "must be greater than fov_down_deg");
   } else {
-    const double ppd = m.get_double("pixels_per_degree", def.pixels_per_degree, Range{0.0, 1e4, true, false},
-                                    "centre pixels per degree; defines a symmetric FOV over the eye's resolution");
+    const double ppd =
+        m.get_double("pixels_per_degree", def.pixels_per_degree, Range{0.0, 1e4, true, false},
+                     "centre pixels per degree; defines a symmetric FOV over the eye's resolution");
     // The centre density ppd: f = ppd · 180/π pixels per unit tangent, half the image either side.
     const double f = ppd * 180.0 / kPi;
     const double tx = std::atan(0.5 * width / f), ty = std::atan(0.5 * height / f);
     fov = {-tx, tx, ty, -ty};
   }
   const double ipd = m.get_double("ipd_mm", 0.0, Range::closed(0, 200),
-                                  "interpupillary distance (eyes at ±ipd/2 from the centre of rotation)") * 1e-3;
+                                  "interpupillary distance (eyes at ±ipd/2 from the centre of rotation)") *
+                     1e-3;
   const double forward = m.get_double("neck_forward_mm", 0.0, Range::closed(-500, 500),
-                                      "the eyes' offset forward from the centre of rotation") * 1e-3;
+                                      "the eyes' offset forward from the centre of rotation") *
+                         1e-3;
   const double up = m.get_double("neck_up_mm", 0.0, Range::closed(-500, 500),
-                                 "the eyes' offset up from the centre of rotation") * 1e-3;
+                                 "the eyes' offset up from the centre of rotation") *
+                    1e-3;
   const double depth = m.optional_double("depth_m", Range{0.0, 1e9, true, false},
                                          "depth of the scene points measured; none: infinitely far (a finite "
                                          "depth makes eye translation count)")
@@ -106,8 +115,9 @@ RenderCostSettings read_render_cost(const config::Table& root, Duration mean) {
     if (out.min >= mean) t.fail("min_ms", "must be below [app] render_time_ms (the mean)");
   } else if (out.kind == RenderCostKind::empirical) {
     const auto when = t.applies_when("kind = \"empirical\"");
-    out.path = t.require_path("path", "frame times in ms, one per line, or a CSV with a header; relative to "
-                                      "this file's folder");
+    out.path = t.require_path("path",
+                              "frame times in ms, one per line, or a CSV with a header; relative to "
+                              "this file's folder");
     out.column = t.get_string("column", def.column, "the header's column; \"\" = a file of bare numbers");
     out.sequence = t.get_enum("order", def.sequence, kFrameOrderNames,
                               "shuffle: draw with replacement; sequence: replay in order, cycling");
@@ -116,13 +126,15 @@ RenderCostSettings read_render_cost(const config::Table& root, Duration mean) {
 }
 
 std::function<std::unique_ptr<RenderCost>(std::uint64_t)> make_render_cost(const RenderCostSettings& c,
-                                                                           const config::Table& root, Duration mean,
+                                                                           const config::Table& root,
+                                                                           Duration mean,
                                                                            nlohmann::json& report) {
   std::function<std::unique_ptr<RenderCost>(std::uint64_t)> make;
   if (c.kind == RenderCostKind::fixed) {
     make = [mean](std::uint64_t) { return std::make_unique<FixedRenderCost>(mean); };
   } else if (c.kind == RenderCostKind::normal || c.kind == RenderCostKind::log_normal) {
-    const auto k = c.kind == RenderCostKind::normal ? RenderCostDistribution::normal : RenderCostDistribution::log_normal;
+    const auto k = c.kind == RenderCostKind::normal ? RenderCostDistribution::normal
+                                                    : RenderCostDistribution::log_normal;
     const Duration sd = c.sd, min = c.min;
     make = [=](std::uint64_t seed) {
       return std::make_unique<RandomRenderCost>(k, mean, sd, min, RandomStream::for_component(seed, "render_cost"));
@@ -167,21 +179,24 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
   s.file = file;
 
   const config::Table e = root.table("experiment");
-  s.name = e.get_string("name", file.stem().string(),
-                        "names the results folder, `results/<name>`; a plain name (no `/`, `\\`, `..` or leading `.`)");
+  s.name = e.get_string(
+      "name", file.stem().string(),
+      "names the results folder, `results/<name>`; a plain name (no `/`, `\\`, `..` or leading `.`)");
   if (const std::string why = why_not_a_name(s.name); !why.empty())
-    e.fail("name", "\"" + s.name + "\" " + why +
-                       "; it names results/<name>, so it must be a plain name (use -o to choose another folder)");
-  const double duration_s = e.get_double("duration_s", def.duration.seconds(), Range{0.0, 1e7, true, false},
-                                         "the simulated span");
+    e.fail("name",
+           "\"" + s.name + "\" " + why +
+               "; it names results/<name>, so it must be a plain name (use -o to choose another folder)");
+  const double duration_s =
+      e.get_double("duration_s", def.duration.seconds(), Range{0.0, 1e7, true, false}, "the simulated span");
   s.duration = Duration::from_seconds(duration_s);
-  const double warmup_s = e.get_double("warmup_s", def.warmup.seconds(),
-                                       Range::non_negative().described_as(">= 0, < duration_s"),
-                                       "refreshes before this are not measured");
+  const double warmup_s =
+      e.get_double("warmup_s", def.warmup.seconds(), Range::non_negative().described_as(">= 0, < duration_s"),
+                   "refreshes before this are not measured");
   if (warmup_s >= duration_s) e.fail("warmup_s", "the warm-up must be shorter than duration_s");
   s.warmup = Duration::from_seconds(warmup_s);
-  s.seed = static_cast<std::uint64_t>(e.get_int("seed", static_cast<std::int64_t>(def.seed), Range::non_negative(),
-                                                "seeds every random stream (--seed overrides it)"));
+  s.seed =
+      static_cast<std::uint64_t>(e.get_int("seed", static_cast<std::int64_t>(def.seed), Range::non_negative(),
+                                           "seeds every random stream (--seed overrides it)"));
   if (seed_override) s.seed = *seed_override;
 
   s.panel = read_panel_config(root.table("display"));
@@ -200,10 +215,11 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
   r.render_cost = read_render_cost(root, s.loop.render_time);
   s.stages.predictor = read_predictor(root, s.stages.report);
   if (const auto c = root.optional_table("compositor")) {
-    s.stages.warp = c->get_enum("warp", def.stages.warp, kWarpKindNames,
-                                "the late warp (sim/pipeline/warp.h): none; orientation: one orientation for the "
-                                "refresh, predicted for its middle line's photon time; scanout_blend: the first "
-                                "and last line's orientations, slerped per line");
+    s.stages.warp =
+        c->get_enum("warp", def.stages.warp, kWarpKindNames,
+                    "the late warp (sim/pipeline/warp.h): none; orientation: one orientation for the "
+                    "refresh, predicted for its middle line's photon time; scanout_blend: the first "
+                    "and last line's orientations, slerped per line");
   }
   if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
 
@@ -244,7 +260,9 @@ std::string why_not_a_name(const std::string& name) {
   return {};
 }
 
-void read_all_tables(config::Document& doc) { read_tables(doc, doc.file(), std::nullopt); }
+void read_all_tables(config::Document& doc) {
+  read_tables(doc, doc.file(), std::nullopt);
+}
 
 ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override) {
   auto doc = config::Document::load(file);

@@ -29,8 +29,10 @@ constexpr std::string_view kVariants[] = {
     "[motion]\nkind = \"trace\"\nformat = \"euroc\"\npath = \"mav0\"\n",
     "[motion]\nkind = \"trace\"\nformat = \"mtpsim\"\npath = \"t.csv\"\n",
     "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t.csv\"\n",
-    "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t.csv\"\n[motion.generic]\nquat_order = \"wxyz\"\n",
-    "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t.csv\"\n[motion.generic]\nrotation = \"euler\"\n",
+    "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t.csv\"\n[motion.generic]\nquat_order = "
+    "\"wxyz\"\n",
+    "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t.csv\"\n[motion.generic]\nrotation = "
+    "\"euler\"\n",
     "[tracker]\nkind = \"trace\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"madgwick\"\n",
@@ -52,7 +54,9 @@ std::string document(std::string_view variant) {
   return base + std::string(variant);
 }
 
-std::string root_of(const std::string& table) { return table.substr(0, table.find('.')); }
+std::string root_of(const std::string& table) {
+  return table.substr(0, table.find('.'));
+}
 
 std::string escape(std::string_view s) {
   std::string out;
@@ -63,7 +67,9 @@ std::string escape(std::string_view s) {
   return out;
 }
 
-std::string code(std::string_view s) { return s.empty() ? std::string() : "`" + escape(s) + "`"; }
+std::string code(std::string_view s) {
+  return s.empty() ? std::string() : "`" + escape(s) + "`";
+}
 
 }  // namespace
 
@@ -90,8 +96,9 @@ std::vector<config::KeySpec> experiment_keys() {
     const auto self = std::find(order.begin(), order.end(), table);
     return std::pair{root - order.begin(), self - order.begin()};
   };
-  std::stable_sort(keys.begin(), keys.end(),
-                   [&](const config::KeySpec& a, const config::KeySpec& b) { return rank(a.table) < rank(b.table); });
+  std::stable_sort(keys.begin(), keys.end(), [&](const config::KeySpec& a, const config::KeySpec& b) {
+    return rank(a.table) < rank(b.table);
+  });
   return keys;
 }
 
@@ -103,14 +110,15 @@ std::vector<std::string> key_tables(const std::vector<config::KeySpec>& keys) {
 }
 
 std::string keys_markdown(const std::vector<config::KeySpec>& keys, std::string_view table) {
-  std::string out = "| table | key | type | default | allowed | applies when | meaning |\n|---|---|---|---|---|---|---|\n";
+  std::string out =
+      "| table | key | type | default | allowed | applies when | meaning |\n|---|---|---|---|---|---|---|\n";
   std::string last;
   for (const auto& k : keys) {
     if (!table.empty() && k.table != table && root_of(k.table) != table) continue;
     const bool word = k.def == "required" || k.def == "none";
-    out += "| " + (k.table == last ? std::string() : "`[" + k.table + "]`") + " | `" + k.key + "` | " + k.type +
-           " | " + (word ? k.def : code(k.def)) + " | " + code(k.allowed) + " | " + escape(k.when) + " | " +
-           escape(k.meaning) + " |\n";
+    out += "| " + (k.table == last ? std::string() : "`[" + k.table + "]`") + " | `" + k.key + "` | " +
+           k.type + " | " + (word ? k.def : code(k.def)) + " | " + code(k.allowed) + " | " + escape(k.when) +
+           " | " + escape(k.meaning) + " |\n";
     last = k.table;
   }
   return out;

@@ -25,10 +25,14 @@ constexpr EnumNames<WorldAxis, 3> kWorldAxisNames{
     {{WorldAxis::yaw, "yaw"}, {WorldAxis::pitch, "pitch"}, {WorldAxis::roll, "roll"}}};
 
 Vec3 read_axis(const Table& t) {
-  switch (t.get_enum("axis", WorldAxis::yaw, kWorldAxisNames, "the world axis turned about: yaw +Y, pitch +X, roll +Z")) {
-    case WorldAxis::pitch: return {1, 0, 0};
-    case WorldAxis::roll: return {0, 0, 1};
-    case WorldAxis::yaw: break;
+  switch (t.get_enum("axis", WorldAxis::yaw, kWorldAxisNames,
+                     "the world axis turned about: yaw +Y, pitch +X, roll +Z")) {
+    case WorldAxis::pitch:
+      return {1, 0, 0};
+    case WorldAxis::roll:
+      return {0, 0, 1};
+    case WorldAxis::yaw:
+      break;
   }
   return {0, 1, 0};
 }
@@ -42,14 +46,17 @@ OnProblem on(const Table& m, const char* key, OnProblem def, std::string_view re
 tracking::ValidationPolicy read_policy(const Table& m) {
   const tracking::ValidationPolicy d;
   tracking::ValidationPolicy p;
-  p.non_finite = on(m, "on_non_finite", d.non_finite, "drop", "rows with NaN or infinity: an error, or dropped");
+  p.non_finite =
+      on(m, "on_non_finite", d.non_finite, "drop", "rows with NaN or infinity: an error, or dropped");
   p.time_backwards = on(m, "on_time_backwards", d.time_backwards, "drop", "rows whose time goes backwards");
-  p.time_repeat = on(m, "on_time_repeat", d.time_repeat, "drop", "rows repeating the previous time (the first is kept)");
+  p.time_repeat =
+      on(m, "on_time_repeat", d.time_repeat, "drop", "rows repeating the previous time (the first is kept)");
   p.non_unit = on(m, "on_non_unit", d.non_unit, "normalize", "quaternions with | |q| − 1 | > unit_tolerance");
   p.unit_tolerance = m.get_double("unit_tolerance", d.unit_tolerance, Range{0.0, 1.0, true, true},
                                   "how far |q| may be from 1");
   p.sign_flip = on(m, "on_sign_flip", d.sign_flip, "fix", "q·q_prev < 0 (fix: negated to continue)");
-  p.max_gap = m.get_ms("max_gap_ms", d.max_gap.millis(), Range::non_negative(), "longest interval between samples; 0 = no check");
+  p.max_gap = m.get_ms("max_gap_ms", d.max_gap.millis(), Range::non_negative(),
+                       "longest interval between samples; 0 = no check");
   p.gap = on(m, "on_gap", d.gap, "hold", "a longer interval (hold: keep, hold the pose across the gap)");
   p.max_speed_deg_s = m.get_double("max_speed_deg_s", d.max_speed_deg_s, Range::non_negative(),
                                    "implausible angular speed (over max(dt, 5 ms)); 0 = no check");
@@ -60,8 +67,8 @@ tracking::ValidationPolicy read_policy(const Table& m) {
 }
 
 tracking::AxisMap read_axes(const Table& m) {
-  const std::string s = m.get_string("axes", "x,y,z",
-                                     "our x,y,z from the file's axes, e.g. \"x,z,-y\" for a z-up world");
+  const std::string s =
+      m.get_string("axes", "x,y,z", "our x,y,z from the file's axes, e.g. \"x,z,-y\" for a z-up world");
   std::vector<std::string> names;
   std::size_t start = 0;
   for (;;) {
@@ -82,7 +89,8 @@ tracking::AxisMap read_axes(const Table& m) {
 
 tracking::GenericFormat read_generic_format(const Table& m) {
   using F = tracking::GenericFormat;
-  static constexpr EnumNames<F::Layout, 2> kLayoutNames{{{F::Layout::delimited, "delimited"}, {F::Layout::json, "json"}}};
+  static constexpr EnumNames<F::Layout, 2> kLayoutNames{
+      {{F::Layout::delimited, "delimited"}, {F::Layout::json, "json"}}};
   static constexpr EnumNames<std::int64_t, 4> kTimeUnitNames{
       {{1'000'000'000, "s"}, {1'000'000, "ms"}, {1'000, "us"}, {1, "ns"}}};
   static constexpr EnumNames<F::TimeOrigin, 2> kTimeOriginNames{
@@ -121,8 +129,8 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   } else {
     g.fail("delimiter", "must be one character, \"whitespace\" or \"tab\"");
   }
-  f.skip_lines = static_cast<int>(g.get_int("skip_lines", d.skip_lines, Range::closed(0, 1e6),
-                                            "lines before the header (or the data)"));
+  f.skip_lines = static_cast<int>(
+      g.get_int("skip_lines", d.skip_lines, Range::closed(0, 1e6), "lines before the header (or the data)"));
   f.header = g.get_bool("header", d.header, "the first line names the columns");
   f.comment = g.get_string("comment", d.comment, "prefix of lines to skip; \"\" for none");
   f.ignore_extra_fields = g.get_enum("extra_fields", d.ignore_extra_fields, kExtraFieldNames,
@@ -131,7 +139,8 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   f.records_key = g.get_string("records_key", d.records_key,
                                "json: key (dotted) of the array of records; a number picks an array element, "
                                "counting from 0 (\"runs.0.samples\": the first run's samples)");
-  f.time_column = column("time_column", d.time_column, "a header name, \"$N\" (1-based field, N <= 1e6), or a JSON key");
+  f.time_column =
+      column("time_column", d.time_column, "a header name, \"$N\" (1-based field, N <= 1e6), or a JSON key");
   f.time_unit_ns = g.get_enum("time_unit", d.time_unit_ns, kTimeUnitNames, "the time column's unit");
   f.time_origin = g.get_enum("time_origin", d.time_origin, kTimeOriginNames,
                              "as written, or first_sample: the first kept sample at 0");
@@ -142,7 +151,7 @@ tracking::GenericFormat read_generic_format(const Table& m) {
     for (const char* k : {"qw_column", "qx_column", "qy_column", "qz_column"})
       if (g.has(k)) g.fail(k, "give either quat_order with quat_start_column, or the four q*_column keys");
     const bool w_first = g.require_enum("quat_order", kQuatOrderNames,
-                                    "the quaternion as four consecutive fields in this order");
+                                        "the quaternion as four consecutive fields in this order");
     const auto start = g.get_int("quat_start_column", 2, Range::closed(1, 1e6 - 3),
                                  "the first of the four fields (1-based)");  // to $1000000
     auto col = [&](std::int64_t k) { return "$" + std::to_string(start + k); };
@@ -166,11 +175,12 @@ tracking::GenericFormat read_generic_format(const Table& m) {
                                  Range::closed(-1, 1), "±1 for rx, ry, rz (sign conventions)");
     f.euler_signs = {s[0], s[1], s[2]};
   }
-  f.position_columns = {column("px_column", d.position_columns[0], "position x column (all three or none)", true),
-                        column("py_column", d.position_columns[1], "position y column", true),
-                        column("pz_column", d.position_columns[2], "position z column", true)};
-  f.position_scale = g.get_double("position_scale", d.position_scale, Range::positive(),
-                                  "to metres (0.001 for mm)");
+  f.position_columns = {
+      column("px_column", d.position_columns[0], "position x column (all three or none)", true),
+      column("py_column", d.position_columns[1], "position y column", true),
+      column("pz_column", d.position_columns[2], "position z column", true)};
+  f.position_scale =
+      g.get_double("position_scale", d.position_scale, Range::positive(), "to metres (0.001 for mm)");
   f.axes = read_axes(m);
   try {
     tracking::check_format(f);
@@ -191,14 +201,15 @@ constexpr EnumNames<bool, 2> kOnTooShortNames{{{false, "error"}, {true, "hold"}}
 
 MotionSetup read_trace(const Table& m, TimePoint end) {
   const auto when_trace = m.applies_when("kind = \"trace\"");
-  const TraceFormat format_kind =
-      m.require_enum("format", kTraceFormatNames,
-                     "the trace's file format (tracking/traces/): Nasrabadi et al. 2019, libsurvive, EuRoC MAV, a "
-                     "generic text or JSON file described in [motion.generic], or mtpsim's own");
+  const TraceFormat format_kind = m.require_enum(
+      "format", kTraceFormatNames,
+      "the trace's file format (tracking/traces/): Nasrabadi et al. 2019, libsurvive, EuRoC MAV, a "
+      "generic text or JSON file described in [motion.generic], or mtpsim's own");
   const std::string format(name_of(kTraceFormatNames, format_kind));
   const std::filesystem::path path =
-      m.require_path("path", "the file (euroc: or its mav0 folder), relative to this file's folder; gzip is "
-                             "recognised by content");
+      m.require_path("path",
+                     "the file (euroc: or its mav0 folder), relative to this file's folder; gzip is "
+                     "recognised by content");
   const tracking::PoseHistoryOptions d;
   tracking::PoseHistoryOptions opt;
   opt.interpolation = m.get_enum("interpolation", d.interpolation, tracking::kInterpolationNames,
@@ -350,7 +361,8 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
   switch (kind) {
     case MotionKind::constant_turn: {
       const tracking::ConstantTurnConfig d;
-      const double speed = m.get_double("speed_deg_s", d.speed_deg_s, Range::closed(-1e5, 1e5), "angular speed");
+      const double speed =
+          m.get_double("speed_deg_s", d.speed_deg_s, Range::closed(-1e5, 1e5), "angular speed");
       setup.truth = std::make_unique<tracking::ConstantTurn>(speed, read_axis(m));
       break;
     }
@@ -381,8 +393,10 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
       const tracking::BandLimitedConfig d;
       tracking::BandLimitedConfig c;
       c.yaw_rms_deg = m.get_double("yaw_rms_deg", d.yaw_rms_deg, Range::closed(0, 180), "RMS angle about +Y");
-      c.pitch_rms_deg = m.get_double("pitch_rms_deg", d.pitch_rms_deg, Range::closed(0, 180), "RMS angle about +X");
-      c.roll_rms_deg = m.get_double("roll_rms_deg", d.roll_rms_deg, Range::closed(0, 180), "RMS angle about +Z");
+      c.pitch_rms_deg =
+          m.get_double("pitch_rms_deg", d.pitch_rms_deg, Range::closed(0, 180), "RMS angle about +X");
+      c.roll_rms_deg =
+          m.get_double("roll_rms_deg", d.roll_rms_deg, Range::closed(0, 180), "RMS angle about +Z");
       c.min_frequency_hz = m.get_double("min_frequency_hz", d.min_frequency_hz, Range{0.0, 1e4, true, false},
                                         "the band's lower end");
       c.max_frequency_hz = m.get_double("max_frequency_hz", d.max_frequency_hz,
@@ -398,9 +412,10 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
     case MotionKind::tremor: {
       const tracking::TremorConfig d;
       tracking::TremorConfig c;
-      c.sway_rms_deg = m.get_double("sway_rms_deg", d.sway_rms_deg, Range::closed(0, 30), "slow postural sway, per axis");
-      c.sway_max_frequency_hz = m.get_double("sway_max_frequency_hz", d.sway_max_frequency_hz, Range::at_least(0.05),
-                                             "the sway band is [0.05, this] Hz");
+      c.sway_rms_deg =
+          m.get_double("sway_rms_deg", d.sway_rms_deg, Range::closed(0, 30), "slow postural sway, per axis");
+      c.sway_max_frequency_hz = m.get_double("sway_max_frequency_hz", d.sway_max_frequency_hz,
+                                             Range::at_least(0.05), "the sway band is [0.05, this] Hz");
       c.tremor_rms_deg = m.get_double("tremor_rms_deg", d.tremor_rms_deg, Range::closed(0, 30),
                                       "physiological tremor, per axis");
       c.tremor_min_frequency_hz = m.get_double("tremor_min_frequency_hz", d.tremor_min_frequency_hz,
@@ -411,13 +426,14 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
                        "the tremor band's upper end");
       if (c.tremor_max_frequency_hz < c.tremor_min_frequency_hz)
         m.fail("tremor_max_frequency_hz", "must be >= tremor_min_frequency_hz");
-      c.components = static_cast<int>(m.get_int("components", d.components, Range::closed(1, 1000),
-                                                "sinusoids per band and axis"));
+      c.components = static_cast<int>(
+          m.get_int("components", d.components, Range::closed(1, 1000), "sinusoids per band and axis"));
       c.seed = seed;
       setup.truth = std::make_unique<tracking::SineSumMotion>(tracking::standing_tremor(c));
       break;
     }
-    case MotionKind::trace: break;
+    case MotionKind::trace:
+      break;
   }
   setup.report["kind"] = std::string(name_of(kMotionKindNames, kind));
   setup.report["source"] = setup.truth->describe();

@@ -33,7 +33,9 @@ namespace mtp::sim {
 enum class TrackerKind { ideal, imu_fusion, trace };
 inline constexpr EnumNames<TrackerKind, 3> kTrackerKindNames{
     {{TrackerKind::ideal, "ideal"}, {TrackerKind::imu_fusion, "imu_fusion"}, {TrackerKind::trace, "trace"}}};
-inline const char* to_string(TrackerKind k) { return name_of(kTrackerKindNames, k).data(); }
+inline const char* to_string(TrackerKind k) {
+  return name_of(kTrackerKindNames, k).data();
+}
 
 // The [tracker] table as read; its initial values are the keys' defaults.
 struct TrackerSettings {

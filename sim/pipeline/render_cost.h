@@ -48,11 +48,14 @@ enum class RenderCostDistribution { normal, log_normal };
 
 // The render cost stages, as the config names them ([render_cost] kind).
 enum class RenderCostKind { fixed, normal, log_normal, empirical };
-inline constexpr EnumNames<RenderCostKind, 4> kRenderCostKindNames{{{RenderCostKind::fixed, "fixed"},
-                                                                   {RenderCostKind::normal, "normal"},
-                                                                   {RenderCostKind::log_normal, "log_normal"},
-                                                                   {RenderCostKind::empirical, "empirical"}}};
-inline const char* to_string(RenderCostKind k) { return name_of(kRenderCostKindNames, k).data(); }
+inline constexpr EnumNames<RenderCostKind, 4> kRenderCostKindNames{
+    {{RenderCostKind::fixed, "fixed"},
+     {RenderCostKind::normal, "normal"},
+     {RenderCostKind::log_normal, "log_normal"},
+     {RenderCostKind::empirical, "empirical"}}};
+inline const char* to_string(RenderCostKind k) {
+  return name_of(kRenderCostKindNames, k).data();
+}
 
 // Normal with the given mean and standard deviation, or log-normal with that mean and standard deviation
 // (of the time itself, not of its logarithm); draws below `min` are redrawn (truncation, not clamping,

@@ -46,8 +46,9 @@ struct ShownPose {
 };
 
 enum class WarpKind { none, orientation, scanout_blend };
-inline constexpr EnumNames<WarpKind, 3> kWarpKindNames{
-    {{WarpKind::none, "none"}, {WarpKind::orientation, "orientation"}, {WarpKind::scanout_blend, "scanout_blend"}}};
+inline constexpr EnumNames<WarpKind, 3> kWarpKindNames{{{WarpKind::none, "none"},
+                                                        {WarpKind::orientation, "orientation"},
+                                                        {WarpKind::scanout_blend, "scanout_blend"}}};
 const char* to_string(WarpKind k);
 std::optional<WarpKind> parse_warp_kind(const std::string& s);
 

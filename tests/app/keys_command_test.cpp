@@ -18,8 +18,9 @@ TEST_CASE("README.md's key table is exactly what mtpsim keys prints", "[app]") {
   REQUIRE(e != std::string::npos);
   const std::string block = readme.substr(body, e - body);
   const std::string generated = mtp::sim::keys_markdown(mtp::sim::experiment_keys());
-  INFO("README.md's key table differs from `mtpsim keys`: run scripts/update-readme-keys.sh (after building "
-       "mtpsim) and commit README.md");
+  INFO(
+      "README.md's key table differs from `mtpsim keys`: run scripts/update-readme-keys.sh (after building "
+      "mtpsim) and commit README.md");
   CHECK(block == generated);
 }
 

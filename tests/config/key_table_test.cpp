@@ -42,7 +42,8 @@ TEST_CASE("Every key the readers ask for states its type, default and meaning", 
   }
 }
 
-TEST_CASE("The key table states the defaults the readers use and the conditions they read keys under", "[config]") {
+TEST_CASE("The key table states the defaults the readers use and the conditions they read keys under",
+          "[config]") {
   const auto keys = sim::experiment_keys();
   // Values as the model notes and headers give them.
   const auto* refresh = find_key(keys, "display", "refresh_hz");
@@ -82,14 +83,17 @@ TEST_CASE("The key table states the defaults the readers use and the conditions 
   CHECK(find_key(keys, "motion", "amplitude_deg", "min_jerk")->def == "60");
 }
 
-TEST_CASE("An empty experiment reads every unconditional key at the default the key table states", "[config]") {
+TEST_CASE("An empty experiment reads every unconditional key at the default the key table states",
+          "[config]") {
   const auto keys = sim::experiment_keys();
-  auto doc = config::Document::parse("[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n", "<stem>.toml");
+  auto doc =
+      config::Document::parse("[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n", "<stem>.toml");
   sim::read_all_tables(*doc);
   const nlohmann::json& read = doc->as_read();
   int checked = 0;
   for (const auto& k : keys) {
-    if (!k.when.empty() || k.def == "required" || k.def == "none" || k.table.find('.') != std::string::npos) continue;
+    if (!k.when.empty() || k.def == "required" || k.def == "none" || k.table.find('.') != std::string::npos)
+      continue;
     INFO("[" << k.table << "] " << k.key);
     REQUIRE(read.contains(k.table));
     REQUIRE(read[k.table].contains(k.key));

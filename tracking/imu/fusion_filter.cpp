@@ -7,7 +7,9 @@
 
 namespace mtp::tracking {
 
-const char* to_string(FusionFilterKind k) { return name_of(kFusionFilterNames, k).data(); }
+const char* to_string(FusionFilterKind k) {
+  return name_of(kFusionFilterNames, k).data();
+}
 
 FusionFilterKind parse_fusion_filter(std::string_view name) {
   if (const auto k = value_of(kFusionFilterNames, name)) return *k;

@@ -30,10 +30,11 @@ namespace mtp::tracking {
 
 enum class FusionFilterKind { gyro_only, complementary, mahony, madgwick };
 // The config's names ([tracker.fusion] filter), in the order its error messages list them.
-inline constexpr EnumNames<FusionFilterKind, 4> kFusionFilterNames{{{FusionFilterKind::complementary, "complementary"},
-                                                                   {FusionFilterKind::mahony, "mahony"},
-                                                                   {FusionFilterKind::madgwick, "madgwick"},
-                                                                   {FusionFilterKind::gyro_only, "gyro_only"}}};
+inline constexpr EnumNames<FusionFilterKind, 4> kFusionFilterNames{
+    {{FusionFilterKind::complementary, "complementary"},
+     {FusionFilterKind::mahony, "mahony"},
+     {FusionFilterKind::madgwick, "madgwick"},
+     {FusionFilterKind::gyro_only, "gyro_only"}}};
 const char* to_string(FusionFilterKind k);
 // "gyro_only" | "complementary" | "mahony" | "madgwick"; throws std::invalid_argument otherwise.
 FusionFilterKind parse_fusion_filter(std::string_view name);

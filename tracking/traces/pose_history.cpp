@@ -5,8 +5,12 @@
 
 namespace mtp::tracking {
 
-const char* to_string(Interpolation i) { return name_of(kInterpolationNames, i).data(); }
-const char* to_string(Extrapolation e) { return name_of(kExtrapolationNames, e).data(); }
+const char* to_string(Interpolation i) {
+  return name_of(kInterpolationNames, i).data();
+}
+const char* to_string(Extrapolation e) {
+  return name_of(kExtrapolationNames, e).data();
+}
 
 namespace {
 

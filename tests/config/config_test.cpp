@@ -129,3 +129,44 @@ TEST_CASE("Input that would exhaust the TOML parser is refused before it, naming
   CHECK(error(fine) == "no error");
   CHECK(error("x = [" + std::string(60, '[') + std::string(60, ']') + "]\n") == "no error");
 }
+
+TEST_CASE("A key stated in two ways under one condition is a conflict in the schema", "[config]") {
+  mtp::config::Schema schema;
+  auto doc = mtp::config::Document::parse("", "x.toml");
+  doc->record_schema(&schema);
+  const auto t = doc->root().table("a");
+  t.get_double("k", 1.0, mtp::config::Range::positive(), "a key");
+  t.get_double("k", 1.0, mtp::config::Range::positive(), "a key");
+  CHECK(schema.conflicts().empty());
+  t.get_double("k", 2.0, mtp::config::Range::positive(), "a key");
+  REQUIRE(schema.conflicts().size() == 1);
+  CHECK_THAT(schema.conflicts()[0], Contains("key 'a.k'"));
+  {
+    const auto when = t.applies_when("mode = \"b\"");
+    t.get_double("k", 2.0, mtp::config::Range::positive(), "a key");
+  }
+  CHECK(schema.conflicts().size() == 1);
+  REQUIRE(schema.keys().size() == 2);
+  CHECK(schema.keys()[1].when == "mode = \"b\"");
+}
+
+TEST_CASE("An enum is read by its names table and recorded with those names as its choices", "[config]") {
+  enum class Mode { slow, fast };
+  constexpr mtp::EnumNames<Mode, 2> names{{{Mode::slow, "slow"}, {Mode::fast, "fast"}}};
+  mtp::config::Schema schema;
+  auto doc = Document::parse("[a]\nmode = \"fast\"\n", "x.toml");
+  doc->record_schema(&schema);
+  const auto t = doc->root().table("a");
+  CHECK(t.get_enum("mode", Mode::slow, names, "how fast") == Mode::fast);
+  CHECK_FALSE(t.optional_double("depth_m", Range::positive(), "a depth").has_value());
+  REQUIRE(schema.keys().size() == 2);
+  CHECK(schema.keys()[0].def == "\"slow\"");
+  CHECK(schema.keys()[0].allowed == "slow | fast");
+  CHECK(schema.keys()[0].meaning == "how fast");
+  CHECK(schema.keys()[1].def == "none");
+  CHECK(schema.keys()[1].allowed == "> 0");
+  const std::string msg = error_of("[a]\nmode = \"medium\"\n", [&](mtp::config::Table root) {
+    root.table("a").get_enum("mode", Mode::slow, names);
+  });
+  CHECK_THAT(msg, Contains("key 'a.mode': \"medium\" is not one of \"slow\", \"fast\""));
+}

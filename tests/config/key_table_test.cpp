@@ -128,26 +128,6 @@ TEST_CASE("Every key the example experiments use is in the key table", "[config]
   CHECK(files >= 8);
 }
 
-TEST_CASE("A key stated in two ways under one condition is a conflict in the schema", "[config]") {
-  config::Schema schema;
-  auto doc = config::Document::parse("", "x.toml");
-  doc->record_schema(&schema);
-  const auto t = doc->root().table("a");
-  t.get_double("k", 1.0, config::Range::positive(), "a key");
-  t.get_double("k", 1.0, config::Range::positive(), "a key");
-  CHECK(schema.conflicts().empty());
-  t.get_double("k", 2.0, config::Range::positive(), "a key");
-  REQUIRE(schema.conflicts().size() == 1);
-  CHECK_THAT(schema.conflicts()[0], Catch::Matchers::Contains("key 'a.k'"));
-  {
-    const auto when = t.applies_when("mode = \"b\"");
-    t.get_double("k", 2.0, config::Range::positive(), "a key");
-  }
-  CHECK(schema.conflicts().size() == 1);
-  REQUIRE(schema.keys().size() == 2);
-  CHECK(schema.keys()[1].when == "mode = \"b\"");
-}
-
 TEST_CASE("Each enum's config names are its to_string names, and the reader takes each of them", "[config]") {
   CHECK(std::string(to_string(display::ScanoutOrder::top_to_bottom)) == "top_to_bottom");
   CHECK(std::string(to_string(display::ScanoutOrder::left_to_right)) == "left_to_right");

@@ -66,7 +66,7 @@ struct KeySpec {
   std::string type;     // "number", "integer", "bool", "string", "path", "array of 3 numbers"
   std::string def;      // as TOML writes it (90, "rolling", true), or "required", or "none" (unset)
   std::string allowed;  // "in [1, 10000]", "fifo | mailbox | immediate"; "" for any value of its type
-  std::string when;     // the condition under which it is read ("kind = \"trace\""); "" for always
+  std::string when;     // the condition under which it is read (kind = "trace"); "" for always
   std::string meaning;  // the reader's doc; "" when it gave none
   bool operator==(const KeySpec&) const = default;
 };

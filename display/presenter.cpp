@@ -8,15 +8,7 @@
 namespace mtp::display {
 
 const char* to_string(PresentMode m) {
-  switch (m) {
-    case PresentMode::fifo:
-      return "fifo";
-    case PresentMode::mailbox:
-      return "mailbox";
-    case PresentMode::immediate:
-      return "immediate";
-  }
-  return "?";
+  return name_of(kPresentModeNames, m).data();
 }
 
 Presenter::Presenter(const Panel& panel, PresentConfig config) : panel_(panel), config_(config) {

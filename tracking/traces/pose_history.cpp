@@ -6,7 +6,10 @@
 namespace mtp::tracking {
 
 const char* to_string(Interpolation i) {
-  return i == Interpolation::slerp ? "slerp" : "squad";
+  return name_of(kInterpolationNames, i).data();
+}
+const char* to_string(Extrapolation e) {
+  return name_of(kExtrapolationNames, e).data();
 }
 
 namespace {

@@ -68,6 +68,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
                                                              : std::filesystem::path(opt->out_dir);
       sim::ResultsDir out(dir, spec.inputs);
+      if (spec.stages.record_live) spec.stages.record_live(out.staged(sim::StageFactory::live_capture));
       // Progress on stderr once a run has taken more than a second, at most twice a second; none with
       // -q, which prints nothing on success.
       auto last = t0;

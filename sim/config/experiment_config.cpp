@@ -179,8 +179,9 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
 
   // Every key is checked before any trace is read: a misspelt key fails at once, not after a long load.
   doc->check_all_used();
+  s.motion.want_imu = tracker.kind == TrackerKind::trace_imu;
   load_motion(s.motion);
-  s.stages.tracker = make_tracker_factory(tracker, root, *s.motion.truth, s.seed);
+  s.stages.tracker = make_tracker_factory(tracker, root, *s.motion.truth, s.seed, &s.motion, &s.stages.record_live);
   s.stages.report["tracker"] = describe_tracker(tracker);
   s.stages.report["tracker"]["describe"] = s.stages.tracker(*s.motion.truth)->describe();
   s.inputs.push_back(file);
@@ -189,6 +190,7 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
     s.stages.report.erase("render_cost_input");
   }
   for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
+  if (tracker.kind == TrackerKind::capture) s.inputs.push_back(tracker.capture);
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
   return s;

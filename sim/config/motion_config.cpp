@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "tracking/traces/canonical_trace.h"
 #include "tracking/traces/pose_history.h"
@@ -142,6 +143,59 @@ tracking::GenericFormat read_generic_format(const Table& m) {
   return f;
 }
 
+// A libsurvive recording's IMU samples (in SI, per the reader's HMD scale), calibrated by the device's
+// CONFIG (bias, scale, and the IMU's axes turned into the head frame POSE lines describe) where it has
+// one, flagged where a gyro axis sat at ±32767 (matched to the raw lines by source line: validation may
+// have dropped some).
+std::shared_ptr<tracking::RecordedImu> recorded_libsurvive_imu(const tracking::LibsurviveRecording& rec,
+                                                               const std::filesystem::path& path) {
+  auto out = std::make_shared<tracking::RecordedImu>();
+  std::unordered_set<std::int64_t> saturated;
+  for (const auto& r : rec.imu_raw)
+    if (std::abs(r.gyro[0]) >= 32767 || std::abs(r.gyro[1]) >= 32767 || std::abs(r.gyro[2]) >= 32767)
+      saturated.insert(r.line);
+  out->samples.reserve(rec.imu.samples.size());
+  for (std::size_t i = 0; i < rec.imu.samples.size(); ++i) {
+    const auto& x = rec.imu.samples[i];
+    tracking::ImuSample s;
+    s.sample_time = s.arrival_time = x.t;
+    s.gyro_rad_s = x.gyro_rad_s;
+    s.accel_m_s2 = x.accel_m_s2;
+    if (const auto& c = rec.imu_calibration) {
+      s.gyro_rad_s = c->imu_to_head * (c->gyro_scale * s.gyro_rad_s - c->gyro_bias);
+      s.accel_m_s2 = c->imu_to_head * (c->acc_scale * s.accel_m_s2 - c->acc_bias);
+    }
+    s.gyro_saturated = saturated.count(rec.imu.lines[i]) > 0;
+    s.sequence = i;
+    if (s.gyro_saturated) ++out->gyro_saturated;
+    out->samples.push_back(s);
+  }
+  out->source = "libsurvive IMU of " + rec.device + " in " + path.filename().string() +
+                (!rec.imu_calibration                 ? " (no CONFIG calibration)"
+                 : rec.imu_calibration->has_placement ? " (CONFIG calibration and placement)"
+                                                      : " (CONFIG calibration, no placement)");
+  return out;
+}
+
+// A EuRoC folder's imu0/data.csv: beside the ground truth's folder where `path` is its CSV.
+std::shared_ptr<tracking::RecordedImu> recorded_euroc_imu(const std::filesystem::path& path,
+                                                          const tracking::ValidationPolicy& policy) {
+  const std::filesystem::path where =
+      std::filesystem::is_directory(path) ? path : path.parent_path().parent_path() / "imu0" / "data.csv";
+  const tracking::ImuTrace t = tracking::read_euroc_imu(where, policy);
+  auto out = std::make_shared<tracking::RecordedImu>();
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    tracking::ImuSample s;
+    s.sample_time = s.arrival_time = t.samples[i].t;
+    s.gyro_rad_s = t.samples[i].gyro_rad_s;
+    s.accel_m_s2 = t.samples[i].accel_m_s2;
+    s.sequence = i;
+    out->samples.push_back(s);
+  }
+  out->source = "EuRoC IMU " + where.string();
+  return out;
+}
+
 // Reads every key of a trace's [motion] table; the file itself is read by the returned setup's load().
 MotionSetup read_trace(const Table& m, TimePoint end) {
   const std::string format =
@@ -179,10 +233,13 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
   // on where the run was started from.
   const std::string path_as_written = m.get_string("path", "");
 
+  const tracking::AxisMap axes = format == "libsurvive" ? lo.world_axes : format == "euroc" ? eo.world_axes
+                                                                                              : tracking::AxisMap{};
   MotionSetup setup;
   setup.inputs.push_back(path);
   setup.load = [=](MotionSetup& out) {
     tracking::PoseTrace trace;
+    std::shared_ptr<tracking::RecordedImu> imu;
     std::string device;
     nlohmann::json skipped;  // libsurvive: lines of other types, and the IMU stream, not used as ground truth
     try {
@@ -190,6 +247,7 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
         trace = tracking::read_nasrabadi(path, policy);
       } else if (format == "libsurvive") {
         auto rec = tracking::read_libsurvive(path, policy, policy, lo);
+        if (out.want_imu) imu = recorded_libsurvive_imu(rec, path);
         if (rec.poses.samples.empty())
           m.fail("path", path.string() + ": device " + rec.device + " has no POSE lines (IMU only)");
         device = rec.device;
@@ -199,6 +257,7 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
         trace = std::move(rec.poses);
       } else if (format == "euroc") {
         trace = tracking::read_euroc_groundtruth(path, policy, eo);
+        if (out.want_imu) imu = recorded_euroc_imu(path, policy);
       } else if (format == "generic") {
         trace = tracking::read_generic(path, *generic, policy);
       } else {
@@ -224,6 +283,21 @@ MotionSetup read_trace(const Table& m, TimePoint end) {
       m.fail("start_s", "starts at or after the trace's end (" + to_string(last - first) + " long)");
     const Duration shift = TimePoint::origin() - (first + start);
     tracking::shift_time(trace, shift);
+    if (out.want_imu) {
+      if (!imu || imu->samples.empty())
+        m.fail("path", path.string() + ": [tracker] kind = \"trace_imu\" replays the trace's IMU stream, and " +
+                           (format == "libsurvive" || format == "euroc"
+                                ? std::string("this trace has no IMU samples")
+                                : "format \"" + format + "\" has none (libsurvive i lines, EuRoC imu0)"));
+      for (auto& x : imu->samples) {
+        x.sample_time += shift;
+        x.arrival_time += shift;
+      }
+      out.imu = std::move(imu);
+      out.axes = axes;
+      out.report["imu_samples"] = out.imu->samples.size();
+      out.report["imu_gyro_saturated"] = out.imu->gyro_saturated;
+    }
     const Duration covered = trace.samples.back().t - TimePoint::origin();
     const Duration wanted = end - TimePoint::origin();
     if (covered < wanted && !hold_short)

@@ -1,6 +1,11 @@
 #include "sim/config/tracker_config.h"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "tracking/hid/live_hid_tracker.h"
+#include "tracking/hid/vive_capture.h"
+#include "tracking/imu/recorded_imu_tracker.h"
 
 #include "tracking/imu/fusion_tracker.h"
 #include "tracking/ideal_tracker.h"
@@ -9,18 +14,78 @@
 
 namespace mtp::sim {
 
+namespace {
+
+tracking::FusionConfig read_fusion(const config::Table& tracker) {
+  using config::Range;
+  tracking::FusionConfig f;
+  const config::Table fusion = tracker.table("fusion");
+  const std::string filter =
+      fusion.get_choice("filter", "complementary", {"complementary", "mahony", "madgwick", "gyro_only"});
+  f.filter = tracking::parse_fusion_filter(filter);
+  const bool madgwick = f.filter == tracking::FusionFilterKind::madgwick;
+  f.gain = fusion.get_double("gain", madgwick ? 0.05 : 0.5, Range::non_negative());
+  if (fusion.has("integral_gain") && f.filter != tracking::FusionFilterKind::mahony) {
+    fusion.fail("integral_gain", "applies only with filter = \"mahony\"");
+  }
+  f.integral_gain = fusion.get_double("integral_gain", 0.0, Range::non_negative());
+  f.accel_gate_g = fusion.get_double("accel_gate_g", 0.1, Range::positive());
+  return f;
+}
+
+tracking::AxisMap read_imu_axes(const config::Table& t) {
+  const std::string s = t.get_string("imu_axes", "x,y,z");
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = s.find(',', start);
+    std::string n = s.substr(start, c == std::string::npos ? std::string::npos : c - start);
+    n.erase(0, n.find_first_not_of(' '));
+    n.erase(n.find_last_not_of(' ') + 1);
+    names.push_back(n);
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  try {
+    if (names.size() != 3) throw std::invalid_argument("needs three axes, e.g. \"y,-x,z\"");
+    return tracking::AxisMap::parse(names);
+  } catch (const std::invalid_argument& e) {
+    t.fail("imu_axes", e.what());
+  }
+  return {};
+}
+
+void check_device(const config::Table& t, const std::string& device) {
+  try {
+    tracking::DeviceSelector::parse(device);
+  } catch (const tracking::HidError& e) {
+    t.fail("device", e.what());
+  }
+}
+
+}  // namespace
+
 TrackerSettings read_tracker_settings(const config::Table& root) {
   using config::Range;
   TrackerSettings s;
   const auto tracker = root.optional_table("tracker");
   if (!tracker) return s;
-  const std::string kind = tracker->get_choice("kind", "ideal", {"ideal", "imu_fusion", "trace"});
-  if (kind != "imu_fusion")
-    for (const char* sub : {"imu", "fusion"})
-      if (tracker->has(sub)) tracker->fail(sub, "applies only with kind = \"imu_fusion\"");
+  const std::string kind =
+      tracker->get_choice("kind", "ideal", {"ideal", "imu_fusion", "trace", "trace_imu", "capture", "hid"});
+  const bool fused = kind == "imu_fusion" || kind == "trace_imu" || kind == "capture" || kind == "hid";
+  if (kind != "imu_fusion" && tracker->has("imu")) tracker->fail("imu", "applies only with kind = \"imu_fusion\"");
+  if (!fused && tracker->has("fusion"))
+    tracker->fail("fusion", "applies only with kind = \"imu_fusion\", \"trace_imu\", \"capture\" or \"hid\"");
   if (kind != "ideal" && tracker->has("rate_hz")) tracker->fail("rate_hz", "applies only with kind = \"ideal\"");
   if (kind == "imu_fusion" && tracker->has("latency_ms"))
     tracker->fail("latency_ms", "with kind = \"imu_fusion\" the latency is [tracker.imu] latency_ms");
+  if ((kind == "capture" || kind == "hid") && tracker->has("latency_ms"))
+    tracker->fail("latency_ms", "with kind = \"" + kind + "\" a sample arrives when the host received it");
+  if (kind != "trace_imu" && tracker->has("imu_axes")) tracker->fail("imu_axes", "applies only with kind = \"trace_imu\"");
+  if (kind != "capture" && tracker->has("capture")) tracker->fail("capture", "applies only with kind = \"capture\"");
+  if (kind != "capture" && kind != "hid" && tracker->has("device"))
+    tracker->fail("device", "applies only with kind = \"capture\" or \"hid\"");
+  if (kind != "hid" && tracker->has("backend")) tracker->fail("backend", "applies only with kind = \"hid\"");
   if (kind == "ideal") {
     s.ideal.rate_hz = tracker->get_double("rate_hz", s.ideal.rate_hz, Range{0.0, 1e6, true, false});
     s.ideal.latency = tracker->get_ms("latency_ms", 0.0, Range::closed(0, 1e4));
@@ -29,6 +94,29 @@ TrackerSettings read_tracker_settings(const config::Table& root) {
   if (kind == "trace") {
     s.kind = TrackerKind::trace;
     s.trace_latency = tracker->get_ms("latency_ms", 0.0, Range::closed(0, 1e4));
+    return s;
+  }
+  if (kind == "trace_imu") {
+    s.kind = TrackerKind::trace_imu;
+    s.trace_latency = tracker->get_ms("latency_ms", 0.0, Range::closed(0, 1e4));
+    s.imu_axes = read_imu_axes(*tracker);
+    s.fusion = read_fusion(*tracker);
+    return s;
+  }
+  if (kind == "capture") {
+    s.kind = TrackerKind::capture;
+    s.capture = tracker->require_path("capture");
+    s.device = tracker->get_string("device", s.device);
+    check_device(*tracker, s.device);
+    s.fusion = read_fusion(*tracker);
+    return s;
+  }
+  if (kind == "hid") {
+    s.kind = TrackerKind::hid;
+    s.device = tracker->get_string("device", s.device);
+    check_device(*tracker, s.device);
+    s.backend = tracker->get_choice("backend", "hidapi", {"hidapi", "libusb"});
+    s.fusion = read_fusion(*tracker);
     return s;
   }
   s.kind = TrackerKind::imu_fusion;
@@ -47,23 +135,14 @@ TrackerSettings read_tracker_settings(const config::Table& root) {
   c.jitter = imu.get_ms("jitter_ms", 0.0);
   c.drop_probability = imu.get_double("drop_probability", 0.0, Range::half_open(0.0, 1.0));
   c.latency = imu.get_ms("latency_ms", 1.0);
-
-  const config::Table fusion = tracker->table("fusion");
-  const std::string filter =
-      fusion.get_choice("filter", "complementary", {"complementary", "mahony", "madgwick", "gyro_only"});
-  s.fusion.filter = tracking::parse_fusion_filter(filter);
-  const bool madgwick = s.fusion.filter == tracking::FusionFilterKind::madgwick;
-  s.fusion.gain = fusion.get_double("gain", madgwick ? 0.05 : 0.5, Range::non_negative());
-  if (fusion.has("integral_gain") && s.fusion.filter != tracking::FusionFilterKind::mahony) {
-    fusion.fail("integral_gain", "applies only with filter = \"mahony\"");
-  }
-  s.fusion.integral_gain = fusion.get_double("integral_gain", 0.0, Range::non_negative());
-  s.fusion.accel_gate_g = fusion.get_double("accel_gate_g", 0.1, Range::positive());
+  s.fusion = read_fusion(*tracker);
   return s;
 }
 
 TrackerFactory make_tracker_factory(const TrackerSettings& s, const config::Table& root,
-                                    const tracking::MotionSource& truth, std::uint64_t seed) {
+                                    const tracking::MotionSource& truth, std::uint64_t seed,
+                                    const MotionSetup* motion,
+                                    std::function<void(const std::filesystem::path&)>* record_live) {
   const auto tracker = root.optional_table("tracker");
   const TimePoint begin = truth.begin() == TimePoint::min() ? TimePoint::origin() : truth.begin();
   switch (s.kind) {
@@ -88,6 +167,70 @@ TrackerFactory make_tracker_factory(const TrackerSettings& s, const config::Tabl
       return [s, seed, begin](const tracking::MotionSource& t) {
         return std::make_unique<tracking::FusionTracker>(t, s.imu, s.fusion, seed, begin);
       };
+    case TrackerKind::trace_imu: {
+      if (!motion || !motion->imu)
+        tracker->fail("kind", "\"trace_imu\" fuses a recording's own IMU samples: it needs [motion] kind = "
+                              "\"trace\" with format \"libsurvive\" (i lines) or \"euroc\" (imu0)");
+      // The IMU's vectors into the trace's head axes (imu_axes), then into ours as the poses were ([motion] axes).
+      auto mapped = std::make_shared<tracking::RecordedImu>(*motion->imu);
+      for (auto& x : mapped->samples) {
+        x.gyro_rad_s = motion->axes.apply_axial(s.imu_axes.apply_axial(x.gyro_rad_s));
+        x.accel_m_s2 = motion->axes.apply(s.imu_axes.apply(x.accel_m_s2));
+      }
+      const TimePoint from = std::max(begin, TimePoint::origin());
+      const auto first = std::find_if(mapped->samples.begin(), mapped->samples.end(),
+                                      [&](const tracking::ImuSample& x) { return x.sample_time >= from; });
+      if (first == mapped->samples.end()) tracker->fail("kind", "the trace has no IMU sample after the run's start");
+      const Quat initial = truth.pose_at(first->sample_time).pose.orientation;
+      const std::shared_ptr<const tracking::RecordedImu> imu = mapped;
+      const tracking::FusionConfig fusion = s.fusion;
+      const Duration latency = s.trace_latency;
+      return [imu, fusion, initial, from, latency](const tracking::MotionSource&) {
+        return std::make_unique<tracking::RecordedImuTracker>(imu, fusion, initial, from, latency);
+      };
+    }
+    case TrackerKind::capture: {
+      tracking::ViveCaptureImu decoded;
+      try {
+        decoded = tracking::decode_vive_capture(s.capture, tracking::DeviceSelector::parse(s.device));
+      } catch (const std::exception& e) {
+        tracker->fail("capture", e.what());
+      }
+      if (decoded.imu.samples.empty())
+        tracker->fail("capture", s.capture.string() + ": device " + s.device + " has no IMU samples in the capture (" +
+                                     std::to_string(decoded.reports) + " input reports)");
+      // The run's time origin is the capture's first sample (its sensor time).
+      auto imu = std::make_shared<tracking::RecordedImu>(std::move(decoded.imu));
+      const Duration shift = TimePoint::origin() - imu->samples.front().sample_time;
+      for (auto& x : imu->samples) {
+        x.sample_time += shift;
+        x.arrival_time += shift;
+      }
+      const Quat initial = truth.pose_at(TimePoint::origin()).pose.orientation;
+      const std::shared_ptr<const tracking::RecordedImu> shared = imu;
+      const tracking::FusionConfig fusion = s.fusion;
+      return [shared, fusion, initial](const tracking::MotionSource&) {
+        return std::make_unique<tracking::RecordedImuTracker>(shared, fusion, initial, TimePoint::origin());
+      };
+    }
+    case TrackerKind::hid: {
+      std::shared_ptr<tracking::HidTransport> device;
+      try {
+        device = tracking::open_hid(tracking::parse_hid_backend(s.backend), tracking::DeviceSelector::parse(s.device));
+      } catch (const tracking::HidError& e) {
+        tracker->fail("device", "no live headset: found no HID device " + s.device + " through " + s.backend + " (" +
+                                    e.what() + "); replay a recording with kind = \"capture\"");
+      }
+      const tracking::FusionConfig fusion = s.fusion;
+      const Quat initial = truth.pose_at(TimePoint::origin()).pose.orientation;
+      auto record = std::make_shared<std::filesystem::path>();
+      if (record_live) *record_live = [record](const std::filesystem::path& p) { *record = p; };
+      return [device, fusion, initial, record](const tracking::MotionSource&) -> std::unique_ptr<tracking::Tracker> {
+        auto t = std::make_unique<tracking::LiveHidTracker>(device, fusion, initial);
+        t->record_to(*record);
+        return t;
+      };
+    }
   }
   return nullptr;
 }
@@ -100,6 +243,17 @@ nlohmann::json describe_tracker(const TrackerSettings& s) {
       return {{"kind", "trace"}, {"latency_ms", s.trace_latency.millis()}};
     case TrackerKind::imu_fusion:
       return {{"kind", "imu_fusion"}, {"rate_hz", s.imu.rate_hz}, {"filter", tracking::to_string(s.fusion.filter)}};
+    case TrackerKind::trace_imu:
+      return {{"kind", "trace_imu"},
+              {"latency_ms", s.trace_latency.millis()},
+              {"imu_axes", s.imu_axes.describe()},
+              {"filter", tracking::to_string(s.fusion.filter)}};
+    case TrackerKind::capture:
+      return {{"kind", "capture"}, {"capture", s.capture.filename().string()}, {"device", s.device},
+              {"filter", tracking::to_string(s.fusion.filter)}};
+    case TrackerKind::hid:
+      return {{"kind", "hid"}, {"device", s.device}, {"backend", s.backend},
+              {"filter", tracking::to_string(s.fusion.filter)}};
   }
   return {};
 }

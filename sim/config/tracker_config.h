@@ -40,8 +40,13 @@
 #include <cstdint>
 #include <memory>
 
-#include "sim/config/config.h"
+#include <filesystem>
 #include <functional>
+#include <string>
+
+#include "sim/config/config.h"
+#include "sim/pipeline/motion_setup.h"
+#include "tracking/traces/trace_axes.h"
 
 #include <nlohmann/json.hpp>
 
@@ -53,7 +58,7 @@
 
 namespace mtp::sim {
 
-enum class TrackerKind { ideal, imu_fusion, trace };
+enum class TrackerKind { ideal, imu_fusion, trace, trace_imu, capture, hid };
 
 struct TrackerSettings {
   TrackerKind kind = TrackerKind::ideal;
@@ -61,6 +66,10 @@ struct TrackerSettings {
   Duration trace_latency = Duration::zero();
   tracking::ImuModelConfig imu;
   tracking::FusionConfig fusion;
+  tracking::AxisMap imu_axes;          // trace_imu: the head's axes from the IMU's (before [motion] axes)
+  std::filesystem::path capture;       // capture: the usbmon file (resolved against the config's folder)
+  std::string device = "28de:2000";    // capture, hid: the device, as `mtpsim hid record --device`
+  std::string backend = "hidapi";      // hid: hidapi | libusb
 };
 
 TrackerSettings read_tracker_settings(const config::Table& root);
@@ -68,8 +77,13 @@ TrackerSettings read_tracker_settings(const config::Table& root);
 using TrackerFactory = std::function<std::unique_ptr<tracking::Tracker>(const tracking::MotionSource& truth)>;
 // The tracker of each run, over `truth` (loaded). Config problems that need the truth (kind = "trace"
 // without a trace; an IMU config the model refuses) surface as ConfigError at their key.
+// `motion`: the loaded [motion] setup, whose IMU stream kind = "trace_imu" replays (set its want_imu
+// before loading it). kind = "capture" decodes the capture here; kind = "hid" opens the device here and
+// sets `record_live` (where given) to the function that names the capture file its runs record into.
 TrackerFactory make_tracker_factory(const TrackerSettings& settings, const config::Table& root,
-                                    const tracking::MotionSource& truth, std::uint64_t seed);
+                                    const tracking::MotionSource& truth, std::uint64_t seed,
+                                    const MotionSetup* motion = nullptr,
+                                    std::function<void(const std::filesystem::path&)>* record_live = nullptr);
 nlohmann::json describe_tracker(const TrackerSettings& settings);
 
 }  // namespace mtp::sim

@@ -50,6 +50,10 @@ struct StageFactory {
   std::function<std::unique_ptr<tracking::Predictor>()> predictor;
   std::function<std::unique_ptr<RenderCost>(std::uint64_t seed)> render_cost;
   WarpKind warp = WarpKind::orientation;  // compositor only
+  // A live tracker ([tracker] kind = "hid") records what it receives: told the file (in the results
+  // folder, named live_capture) before a run. Empty for every other tracker.
+  std::function<void(const std::filesystem::path& file)> record_live;
+  static constexpr const char* live_capture = "hid_capture.pcap";
   nlohmann::json report = nlohmann::json::object();  // what each stage is, for summary.json
 };
 

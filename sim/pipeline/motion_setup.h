@@ -12,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tracking/imu/recorded_imu.h"
 #include "tracking/motion_source.h"
+#include "tracking/traces/trace_axes.h"
 
 namespace mtp::sim {
 
@@ -23,6 +25,13 @@ struct MotionSetup {
   // The file reading still to do (a trace), run by load_motion once every key of the config is known
   // to be valid, so that a misspelt key is reported before a long load.
   std::function<void(MotionSetup&)> load;
+  // Set before load() by a tracker that replays the trace's own IMU stream ([tracker] kind =
+  // "trace_imu"): load() then also reads it (libsurvive i lines, EuRoC imu0) into `imu`, on the same time
+  // shift as the poses, in the trace's own IMU axes, and sets `axes` to the [motion] axes the poses were
+  // mapped by (the tracker maps the IMU's vectors by them too).
+  bool want_imu = false;
+  std::shared_ptr<const tracking::RecordedImu> imu;
+  tracking::AxisMap axes;
 };
 
 }  // namespace mtp::sim

@@ -1,11 +1,16 @@
 // The [tracker] table: defaults, every key, located errors, and the tracker it builds.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <optional>
 #include <string>
 
 #include "sim/config/config.h"
+#include "sim/config/experiment_config.h"
 #include "sim/config/tracker_config.h"
+#include "test_support.h"
 #include "tracking/imu/fusion_tracker.h"
+#include "tracking/imu/recorded_imu_tracker.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;
@@ -139,4 +144,102 @@ TEST_CASE("Bad [tracker] values are located errors", "[sim]") {
              Contains("tracker.fusion.integral_gain") && Contains("mahony"));
   CHECK_THAT(error_of("[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"ekf\"\n"),
              Contains("tracker.fusion.filter"));
+}
+
+namespace {
+// An experiment over the public Valve Index recording with the given [tracker] table, loaded.
+std::optional<sim::ExperimentSpec> index_experiment(const test::ScratchDir& dir, const std::string& tracker) {
+  const auto rec = test::shared_file("traces/public/libsurvive-extras-data/tests/index-yank-up-down.rec.gz");
+  if (!rec) return std::nullopt;
+  test::write_text(dir.path() / "exp.toml",
+                   "[experiment]\nduration_s = 6.5\n[motion]\nkind = \"trace\"\nformat = \"libsurvive\"\npath = " +
+                       test::quoted(*rec) + "\naxes = \"x,z,-y\"\non_time_repeat = \"drop\"\n" + tracker);
+  return sim::load_experiment(dir.path() / "exp.toml");
+}
+}  // namespace
+
+// Measures each report against the recorded pose at its sensor time.
+struct AgainstTruth final : tracking::ReportObserver {
+  const tracking::MotionSource& truth;
+  explicit AgainstTruth(const tracking::MotionSource& t) : truth(t) {}
+  std::uint64_t n = 0;
+  TimePoint last = TimePoint::min();
+  bool increasing = true;
+  double max_quiet_deg = 0, max_deg = 0;  // quiet: before the first yank (run time < 2.1 s)
+  void observe(const tracking::TrackerReport& r) override {
+    ++n;
+    increasing = increasing && r.sensor_time > last;
+    last = r.sensor_time;
+    const double e = rad_to_deg(angle_between(r.pose.orientation, truth.pose_at(r.sensor_time).pose.orientation));
+    if (r.sensor_time < TimePoint::from_seconds(2.1)) max_quiet_deg = std::max(max_quiet_deg, e);
+    max_deg = std::max(max_deg, e);
+  }
+};
+
+TEST_CASE("A libsurvive recording's own IMU samples through fusion follow its recorded pose", "[config]") {
+  test::ScratchDir dir("trace_imu_index");
+  auto spec = index_experiment(dir, "[tracker]\nkind = \"trace_imu\"\n");
+  if (!spec) return;
+  REQUIRE(spec->motion.imu);
+  CHECK(spec->motion.imu->samples.size() == 7105);  // the README's count of i lines
+  auto tr = spec->stages.tracker(*spec->motion.truth);
+  auto* fused = dynamic_cast<tracking::RecordedImuTracker*>(tr.get());
+  REQUIRE(fused);
+  CHECK_THAT(tr->describe(), Contains("CONFIG calibration and placement"));
+  // The run starts at the first POSE line (file time 1.761 s); the IMU ran from 1.236 s.
+  CHECK(fused->start_time() >= TimePoint::origin());
+  CHECK(fused->start_time() < TimePoint::from_ns(1'000'000));
+  AgainstTruth obs(*spec->motion.truth);
+  tr->deliver(TimePoint::from_seconds(6.5), obs);
+  CHECK(obs.increasing);
+  // 1 kHz over 6.5 s: one report per sample from the start (measured 6418).
+  CHECK(obs.n == tr->reports());
+  CHECK(obs.n > 6400);
+  CHECK(obs.n < 6500);
+  // Until the first yank (|gyro| < 60 deg/s) the fused orientation stays within 3.5 deg of libsurvive's
+  // optical-inertial pose (measured 3.19 deg: the complementary filter's tilt lag behind the gyro's
+  // residual bias). Through the yanks the IMU leaves its range (gyro ±500 deg/s clipped, accel past 4 g)
+  // and libsurvive's pose makes a 7.6 deg correction, so over the recording the bound is 35 deg
+  // (measured 33.1 deg).
+  CHECK(obs.max_quiet_deg < 3.5);
+  CHECK(obs.max_deg < 35.0);
+  CHECK(obs.max_deg > obs.max_quiet_deg);
+}
+
+TEST_CASE("The recording's 63 saturated gyro samples are counted as the fusion sees them", "[config]") {
+  test::ScratchDir dir("trace_imu_saturated");
+  auto spec = index_experiment(dir, "[tracker]\nkind = \"trace_imu\"\nlatency_ms = 2\n[tracker.fusion]\nfilter = \"gyro_only\"\n");
+  if (!spec) return;
+  CHECK(spec->motion.report["imu_gyro_saturated"] == 63);
+  auto tr = spec->stages.tracker(*spec->motion.truth);
+  auto* fused = dynamic_cast<tracking::RecordedImuTracker*>(tr.get());
+  REQUIRE(fused);
+  // The first clipped sample is at run time 2.945 s: none yet at 2.9 s, all 63 by the end.
+  tr->newest(TimePoint::from_seconds(2.9));
+  CHECK(fused->gyro_saturated() == 0);
+  const auto r = tr->newest(TimePoint::from_seconds(6.5));
+  CHECK(fused->gyro_saturated() == 63);
+  REQUIRE(r);
+  CHECK(r->arrival - r->sensor_time == Duration::ms(2));
+  CHECK(fused->fusion_stats().corrections == 0);  // gyro_only
+}
+
+TEST_CASE("A trace_imu tracker needs a trace with an IMU stream, at a located key", "[config]") {
+  test::ScratchDir dir("trace_imu_bad");
+  test::write_text(dir.path() / "synthetic.toml", "[tracker]\nkind = \"trace_imu\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "synthetic.toml"),
+                    Contains("synthetic.toml:2") && Contains("tracker.kind") && Contains("libsurvive"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"trace_imu\"\nimu_axes = \"x,x,z\"\n"),
+             Contains("exp.toml:3") && Contains("tracker.imu_axes"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"trace\"\nimu_axes = \"x,y,z\"\n"),
+             Contains("tracker.imu_axes") && Contains("only with kind = \"trace_imu\""));
+  CHECK_THAT(error_of("[tracker]\nkind = \"trace\"\n[tracker.fusion]\ngain = 1\n"),
+             Contains("tracker.fusion") && Contains("trace_imu"));
+  const auto trace = test::shared_file("traces/public/nasrabadi2019/Traces/322SAJ/322SAJ_4.csv");
+  if (!trace) return;
+  test::write_text(dir.path() / "nasrabadi.toml",
+                   "[experiment]\nduration_s = 5\n[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = " +
+                       test::quoted(*trace) + "\n[tracker]\nkind = \"trace_imu\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "nasrabadi.toml"),
+                    Contains("motion.path") && Contains("\"nasrabadi\" has none"));
 }

@@ -214,3 +214,26 @@ TEST_CASE("A libsurvive host time beyond 146 years is a located error", "[tracki
   CHECK_THROWS_WITH(read_libsurvive(p, {}, {}, {}),
                     Catch::Matchers::Contains("far.rec:2: time field '9.2e9' is out of range (more than 146 years)"));
 }
+
+TEST_CASE("The Index recording's CONFIG gives its IMU calibration and the IMU's axes in the head frame",
+          "[tracking]") {
+  const auto path = test::shared_file("traces/public/libsurvive-extras-data/tests/index-yank-up-down.rec.gz");
+  if (!path) return;
+  ValidationPolicy pose_policy;
+  pose_policy.time_repeat = OnProblem::repair;
+  const LibsurviveRecording rec = read_libsurvive(*path, pose_policy);
+  REQUIRE(rec.imu_calibration);
+  const auto& c = *rec.imu_calibration;
+  // The values of the CONFIG line's "imu" block.
+  CHECK(c.gyro_bias == Vec3(-0.0149721177, -0.00385834742, 0.0266171675));
+  CHECK(c.acc_scale == Vec3(0.999282241, 0.998573601, 1.00038922));
+  CHECK(c.gyro_scale == Vec3(1, 1, 1));  // absent: unit scale
+  REQUIRE(c.has_placement);
+  // imu.plus_x = −y_dev, imu.plus_z = +z_dev; head.plus_x = −x_dev, head.plus_z = −z_dev: so in the head
+  // frame the IMU's x is −y, its y is −x and its z is −z.
+  CHECK(glm::length(c.imu_to_head * Vec3(1, 0, 0) - Vec3(0, -1, 0)) < 1e-6);
+  CHECK(glm::length(c.imu_to_head * Vec3(0, 1, 0) - Vec3(-1, 0, 0)) < 1e-6);
+  CHECK(glm::length(c.imu_to_head * Vec3(0, 0, 1) - Vec3(0, 0, -1)) < 1e-6);
+  // A recording without a CONFIG line has none.
+  CHECK_FALSE(read_libsurvive(corpus("libsurvive_ok.rec")).imu_calibration);
+}

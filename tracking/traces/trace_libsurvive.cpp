@@ -6,6 +6,9 @@
 #include <cmath>
 #include <set>
 
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
 #include "tracking/traces/text_input.h"
 #include "tracking/traces/trace_error.h"
 
@@ -19,6 +22,50 @@ double number(TextInput& in, std::string_view f, const char* what) {
   const auto d = parse_double(f);
   if (!d) in.fail(std::string(what) + " '" + std::string(f) + "' is not a number");
   return *d;
+}
+
+// A frame's axes from its plus_x and plus_z (in the device frame), orthonormalized: columns x, y, z.
+std::optional<glm::dmat3> frame_of(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("plus_x") || !j.contains("plus_z")) return std::nullopt;
+  const auto px = j["plus_x"].get<std::vector<double>>(), pz = j["plus_z"].get<std::vector<double>>();
+  if (px.size() != 3 || pz.size() != 3) return std::nullopt;
+  Vec3 x(px[0], px[1], px[2]), z(pz[0], pz[1], pz[2]);
+  if (!(glm::length(x) > 0.5 && glm::length(z) > 0.5)) return std::nullopt;
+  z = glm::normalize(z);
+  x = glm::normalize(x - z * glm::dot(x, z));
+  const Vec3 y = glm::cross(z, x);
+  return glm::dmat3(x, y, z);
+}
+
+Vec3 vec3_of(const nlohmann::json& j, const char* key, Vec3 def) {
+  if (!j.contains(key)) return def;
+  const auto v = j[key].get<std::vector<double>>();
+  if (v.size() != 3) return def;
+  return Vec3(v[0], v[1], v[2]);
+}
+
+// The IMU block of a CONFIG line's JSON; nullopt when it has none or is not JSON (a CONFIG line is
+// counted and otherwise skipped, so a malformed one is not an error).
+std::optional<LibsurviveImuCalibration> imu_calibration_of(std::string_view json_text) {
+  try {
+    const auto j = nlohmann::json::parse(json_text);
+    if (!j.contains("imu") || !j["imu"].is_object()) return std::nullopt;
+    const auto& imu = j["imu"];
+    LibsurviveImuCalibration c;
+    c.acc_bias = vec3_of(imu, "acc_bias", c.acc_bias);
+    c.acc_scale = vec3_of(imu, "acc_scale", c.acc_scale);
+    c.gyro_bias = vec3_of(imu, "gyro_bias", c.gyro_bias);
+    c.gyro_scale = vec3_of(imu, "gyro_scale", c.gyro_scale);
+    const auto fi = frame_of(imu);
+    const auto fh = j.contains("head") ? frame_of(j["head"]) : std::nullopt;
+    if (fi && fh) {
+      c.imu_to_head = glm::normalize(glm::quat_cast(glm::transpose(*fh) * *fi));
+      c.has_placement = true;
+    }
+    return c;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
 }
 
 struct PendingPose {
@@ -36,6 +83,7 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
   std::vector<std::pair<LibsurviveImuRaw, std::string>> imus;
   std::vector<std::pair<LibsurviveVelocity, std::string>> vels;
   std::set<std::string> devices;
+  std::map<std::string, std::string> configs;  // each device's CONFIG JSON
   std::vector<std::string_view> f;
   std::string_view line;
   while (in.next(line)) {
@@ -51,6 +99,10 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
     if (f[1] == "OPTION" || f[1] == "INFO") {
       ++rec.skipped_lines[std::string(f[1])];
       continue;
+    }
+    if (type == "CONFIG") {
+      const auto brace = line.find('{');
+      if (brace != std::string_view::npos) configs[std::string(f[1])] = std::string(line.substr(brace));
     }
     if (type != "POSE" && type != "i" && type != "VELOCITY") {
       // Record types are words (POSE, LH_POSE, B, W...). A number or a codename in the type's place is a
@@ -188,6 +240,7 @@ LibsurviveRecording read_libsurvive(const std::filesystem::path& file, const Val
     raw_imu.push_back(s);
   }
   if (!raw_imu.empty()) rec.imu = validate_imu(raw_imu, imu_policy, file, "libsurvive");
+  if (const auto c = configs.find(rec.device); c != configs.end()) rec.imu_calibration = imu_calibration_of(c->second);
   return rec;
 }
 

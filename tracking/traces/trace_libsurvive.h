@@ -13,7 +13,8 @@
 //  - VELOCITY vx vy vz wx wy wz: the fused state's velocity (m/s) and angular velocity (rad/s), world
 //    frame; kept for cross-checks (the poses' own rate matches it, which pins the quaternion order).
 // Other line types (W, B, Y light and sync events, CONFIG, LH_POSE, OPTION, INFO) are counted by type
-// and skipped. Time on POSE lines is the host time, which repeats: the strict policy rejects
+// and skipped; the device's CONFIG JSON is read only for its IMU calibration (imu_calibration; the
+// samples in `imu` stay uncalibrated, as libsurvive's raw scale gives them). Time on POSE lines is the host time, which repeats: the strict policy rejects
 // that, on_time_repeat = "drop" keeps the first of each. Ignores: lighthouse data, the CONFIG JSON.
 #pragma once
 
@@ -21,6 +22,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,16 @@ struct LibsurviveVelocity {
   std::int64_t line = 0;
 };
 
+// The device's IMU calibration from its CONFIG line's JSON (Valve's format, as ViveImuParser reads it):
+// calibrated = scale ⊙ raw_SI − bias (accel in m/s², gyro in rad/s, IMU axes, as Monado's vive driver),
+// and the IMU's axes in the frame POSE lines describe, from imu.plus_x/plus_z and head.plus_x/plus_z (each
+// in the device's tracking frame; POSE is the head's pose).
+struct LibsurviveImuCalibration {
+  Vec3 acc_bias{0, 0, 0}, acc_scale{1, 1, 1}, gyro_bias{0, 0, 0}, gyro_scale{1, 1, 1};
+  Quat imu_to_head{1, 0, 0, 0};
+  bool has_placement = false;  // both plus_x/plus_z pairs were present (else imu_to_head is identity)
+};
+
 struct LibsurviveRecording {
   std::string device;
   PoseTrace poses;                                    // empty samples when the device has no POSE line
@@ -60,6 +72,7 @@ struct LibsurviveRecording {
   std::vector<LibsurviveImuRaw> imu_raw;              // as written, in file order
   std::vector<LibsurviveVelocity> velocities;         // VELOCITY lines, as written, in file order
   std::int64_t gyro_saturated = 0;                    // IMU samples with a gyro axis at ±32767
+  std::optional<LibsurviveImuCalibration> imu_calibration;  // from the device's CONFIG "imu" block, if any
   std::map<std::string, std::int64_t> skipped_lines;  // by type
 };
 

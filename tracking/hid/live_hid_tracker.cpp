@@ -1,0 +1,130 @@
+#include "tracking/hid/live_hid_tracker.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <stdexcept>
+
+namespace mtp::tracking {
+
+namespace {
+// CLOCK_REALTIME − CLOCK_MONOTONIC: captures are stamped in Unix time, as usbmon's are.
+Duration monotonic_to_epoch() {
+  timespec rt{}, mono{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  return Duration::ns((static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec));
+}
+
+// Records the feature reports the calibration readout asks for.
+class RecordingFeatures final : public HidTransport {
+ public:
+  RecordingFeatures(HidTransport& inner, UsbmonWriter* w, Duration to_epoch) : inner_(inner), w_(w), to_epoch_(to_epoch) {}
+  std::optional<HidReport> read(Duration timeout) override { return inner_.read(timeout); }
+  std::vector<std::uint8_t> get_feature_report(std::uint8_t id, std::size_t max_len) override {
+    auto r = inner_.get_feature_report(id, max_len);
+    if (w_)
+      w_->write_feature_report(host_now() + to_epoch_, id,
+                               static_cast<std::uint16_t>(std::max(0, inner_.info().interface_number)), r);
+    return r;
+  }
+  const HidDeviceInfo& info() const override { return inner_.info(); }
+  bool ended() const override { return inner_.ended(); }
+  SkippedTransfers skipped() const override { return inner_.skipped(); }
+
+ private:
+  HidTransport& inner_;
+  UsbmonWriter* w_;
+  Duration to_epoch_;
+};
+}  // namespace
+
+LiveHidTracker::LiveHidTracker(std::shared_ptr<HidTransport> device, const FusionConfig& fusion, const Quat& initial)
+    : device_(std::move(device)), fusion_cfg_(fusion), filter_(fusion, initial) {
+  if (!device_) throw std::invalid_argument("live HID tracker: no device");
+}
+
+LiveHidTracker::~LiveHidTracker() {
+  if (writer_) writer_->flush();
+}
+
+void LiveHidTracker::record_to(const std::filesystem::path& capture) { record_path_ = capture; }
+
+void LiveHidTracker::start() {
+  const Duration to_epoch = monotonic_to_epoch();
+  if (!record_path_.empty()) {
+    unsigned bus = 1, dev = 1;
+    if (std::sscanf(device_->info().path.c_str(), "usb:%u:%u", &bus, &dev) != 2) bus = dev = 1;
+    writer_ = std::make_unique<UsbmonWriter>(record_path_, static_cast<std::uint16_t>(bus), static_cast<std::uint8_t>(dev));
+    writer_->write_device_descriptor(host_now() + to_epoch, device_->info().vendor_id, device_->info().product_id);
+  }
+  RecordingFeatures rf(*device_, writer_.get(), to_epoch);
+  parser_.emplace(read_vive_config(rf));
+  wall0_ = host_now();
+}
+
+void LiveHidTracker::pace(TimePoint t) {
+  const Duration to_epoch = writer_ ? monotonic_to_epoch() : Duration::zero();
+  std::vector<ImuSample> out;
+  for (;;) {
+    const Duration ahead = (t - TimePoint::origin()) - (host_now() - wall0_);
+    if (ahead < Duration::zero()) {
+      lag_ = Duration::zero() - ahead;
+      break;
+    }
+    auto r = device_->read(std::min(ahead, Duration::ms(100)));
+    if (!r) continue;
+    if (writer_) {
+      HidReport stamped = *r;
+      stamped.host_time += to_epoch;
+      writer_->write_input_report(stamped);
+    }
+    out.clear();
+    parser_->decode(*r, out);
+    for (auto s : out) {
+      s.sample_time = TimePoint::origin() + (s.sample_time - wall0_);
+      s.arrival_time = TimePoint::origin() + (s.arrival_time - wall0_);
+      pending_.push_back(s);
+    }
+  }
+}
+
+void LiveHidTracker::step_to(TimePoint t, ReportObserver* to) {
+  if (t < asked_) throw std::logic_error("live HID tracker: asked for an earlier time than before");
+  asked_ = t;
+  if (!parser_) start();
+  pace(t);
+  while (!pending_.empty()) {
+    const ImuSample s = pending_.front();
+    const TimePoint arrival = newest_ ? std::max(s.arrival_time, newest_->arrival) : s.arrival_time;
+    if (arrival > t) break;
+    pending_.pop_front();
+    filter_.update(s);
+    TrackerReport r;
+    r.sensor_time = s.sample_time;
+    r.arrival = arrival;
+    r.pose.orientation = filter_.orientation();
+    r.angular_velocity_rad_s = filter_.angular_velocity_world();
+    r.gyro_rad_s = s.gyro_rad_s;
+    r.accel_m_s2 = s.accel_m_s2;
+    r.sequence = reports_++;
+    newest_ = r;
+    if (to) to->observe(r);
+  }
+}
+
+std::optional<TrackerReport> LiveHidTracker::newest(TimePoint t) {
+  step_to(t, nullptr);
+  return newest_;
+}
+
+void LiveHidTracker::deliver(TimePoint t, ReportObserver& to) { step_to(t, &to); }
+
+std::string LiveHidTracker::describe() const {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "live HID device %04x:%04x through fusion (%s, gain %g), paced to the wall clock",
+                device_->info().vendor_id, device_->info().product_id, to_string(fusion_cfg_.filter), fusion_cfg_.gain);
+  return buf + (record_path_.empty() ? std::string() : ", recorded to " + record_path_.filename().string());
+}
+
+}  // namespace mtp::tracking

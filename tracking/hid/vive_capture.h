@@ -1,0 +1,35 @@
+// vive_capture.h: an HTC Vive HMD's IMU samples from a usbmon capture, decoded as the device sent them.
+//
+// Models: what `mtpsim hid record --replay FILE --device SEL` decodes: the capture loaded
+// (usbmon_capture.h), the device's input reports replayed in capture order (usbmon_replay.h), its
+// calibration read from the captured feature reports 0x10/0x11, and every report through one
+// ViveImuParser (vive_imu.h), with finish() at the end: the same samples, in the same order, each with
+// its sensor time from the device ticks and its arrival time the capture's (host) time of its report. A
+// disconnect in the capture ends the stream (what came before it is kept, and `lost` says so).
+// Ignores: the lighthouse reports, pacing (everything is read at once).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "tracking/hid/hid_transport.h"
+#include "tracking/hid/vive_imu.h"
+#include "tracking/imu/recorded_imu.h"
+
+namespace mtp::tracking {
+
+struct ViveCaptureImu {
+  RecordedImu imu;           // samples in decode order; source "Vive IMU of VID:PID in FILE"
+  ViveImuStats stats;        // the parser's
+  ViveImuConfig config;      // the calibration read from the capture
+  HidDeviceInfo device;      // the device replayed
+  std::uint64_t reports = 0;  // input reports read
+  std::string lost;          // the disconnect's message, where the capture ends with one
+};
+
+// Throws HidError (or ViveError) whose message names `file` and the problem: not a capture, no device
+// matching `sel`, no Vive configuration in it, a malformed IMU report (with its number).
+ViveCaptureImu decode_vive_capture(const std::filesystem::path& file, const DeviceSelector& sel);
+
+}  // namespace mtp::tracking

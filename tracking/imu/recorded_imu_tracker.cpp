@@ -1,0 +1,65 @@
+#include "tracking/imu/recorded_imu_tracker.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mtp::tracking {
+
+RecordedImuTracker::RecordedImuTracker(std::shared_ptr<const RecordedImu> imu, const FusionConfig& fusion,
+                                       const Quat& initial, TimePoint begin, Duration latency)
+    : imu_(std::move(imu)), fusion_cfg_(fusion), filter_(fusion, initial), latency_(latency) {
+  if (!imu_) throw std::invalid_argument("recorded IMU tracker: no samples");
+  if (latency < Duration::zero()) throw std::invalid_argument("recorded IMU tracker: latency must be >= 0");
+  const auto& s = imu_->samples;
+  first_ = static_cast<std::size_t>(
+      std::find_if(s.begin(), s.end(), [&](const ImuSample& x) { return x.sample_time >= begin; }) - s.begin());
+  if (first_ == s.size())
+    throw std::invalid_argument("recorded IMU tracker: no IMU sample at or after the run's start (" +
+                                std::to_string(s.size()) + " samples)");
+  next_ = first_;
+}
+
+TimePoint RecordedImuTracker::arrival_of(std::size_t i) const {
+  return imu_->samples[i].arrival_time + latency_;
+}
+
+void RecordedImuTracker::step_to(TimePoint t, ReportObserver* to) {
+  if (t < asked_) throw std::logic_error("recorded IMU tracker: asked for an earlier time than before");
+  asked_ = t;
+  const auto& samples = imu_->samples;
+  while (next_ < samples.size()) {
+    // FIFO: a sample arrives no earlier than the one before it.
+    const TimePoint arrival = newest_ ? std::max(arrival_of(next_), newest_->arrival) : arrival_of(next_);
+    if (arrival > t) break;
+    const ImuSample& s = samples[next_++];
+    filter_.update(s);
+    if (s.gyro_saturated) ++saturated_;
+    TrackerReport r;
+    r.sensor_time = s.sample_time;
+    r.arrival = arrival;
+    r.pose.orientation = filter_.orientation();
+    r.angular_velocity_rad_s = filter_.angular_velocity_world();
+    r.gyro_rad_s = s.gyro_rad_s;
+    r.accel_m_s2 = s.accel_m_s2;
+    r.sequence = reports_++;
+    newest_ = r;
+    if (to) to->observe(r);
+  }
+}
+
+std::optional<TrackerReport> RecordedImuTracker::newest(TimePoint t) {
+  step_to(t, nullptr);
+  return newest_;
+}
+
+void RecordedImuTracker::deliver(TimePoint t, ReportObserver& to) { step_to(t, &to); }
+
+std::string RecordedImuTracker::describe() const {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%zu recorded IMU samples through fusion (%s, gain %g), latency %g ms, of ",
+                imu_->samples.size() - first_, to_string(fusion_cfg_.filter), fusion_cfg_.gain, latency_.millis());
+  return buf + imu_->source;
+}
+
+}  // namespace mtp::tracking

@@ -1,0 +1,55 @@
+// recorded_imu_tracker.h: a head tracker that runs recorded IMU samples through the fusion filter.
+//
+// Models: a recording's own IMU samples (recorded_imu.h: a trace's raw IMU lines, a usbmon capture of a
+// headset) fed one by one, in recording order, through the OrientationFilter (fusion_filter.h); a report
+// is the filter's estimate after a sample, sensor time the sample's, arriving at the sample's arrival time
+// plus `latency` (never before the previous report: a FIFO transport). The filter starts at `initial`
+// (an aligned start: the truth at the first sample's time, or where no truth exists, whatever the caller
+// states) with the first sample at or after `begin`; samples before it are not used. The samples are the
+// recording's own (loaded once, shared between runs); the tracker holds only an index and the newest
+// report. Orientation only: has_position is false. After the last sample the newest report is held.
+// Ignores: gyro bias beyond what the recording's calibration removed, the IMU's offset from the head
+// centre, re-alignment.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "tracking/imu/fusion_filter.h"
+#include "tracking/imu/recorded_imu.h"
+#include "tracking/tracker.h"
+
+namespace mtp::tracking {
+
+class RecordedImuTracker final : public Tracker {
+ public:
+  // Throws std::invalid_argument for a negative latency, or when no sample is at or after `begin`.
+  RecordedImuTracker(std::shared_ptr<const RecordedImu> imu, const FusionConfig& fusion, const Quat& initial,
+                     TimePoint begin, Duration latency = Duration::zero());
+  std::optional<TrackerReport> newest(TimePoint t) override;
+  void deliver(TimePoint t, ReportObserver& to) override;
+  std::uint64_t reports() const override { return reports_; }
+  std::string describe() const override;
+
+  const FusionStats& fusion_stats() const { return filter_.stats(); }
+  // Samples fed so far that had a gyro axis at full scale.
+  std::uint64_t gyro_saturated() const { return saturated_; }
+  // The first sample used and its time (the filter's aligned start).
+  TimePoint start_time() const { return imu_->samples[first_].sample_time; }
+
+ private:
+  void step_to(TimePoint t, ReportObserver* to);
+  TimePoint arrival_of(std::size_t i) const;
+
+  std::shared_ptr<const RecordedImu> imu_;
+  FusionConfig fusion_cfg_;
+  OrientationFilter filter_;
+  Duration latency_;
+  std::size_t first_ = 0, next_ = 0;  // the first sample used; the next not yet arrived
+  std::optional<TrackerReport> newest_;
+  std::uint64_t reports_ = 0, saturated_ = 0;
+  TimePoint asked_ = TimePoint::min();
+};
+
+}  // namespace mtp::tracking

@@ -286,3 +286,37 @@ TEST_CASE("mtpsim check validates a config and the files it reads without runnin
   CHECK(bad.exit_code == 1);
   CHECK_THAT(bad.output, Contains("bad.toml:4:8: key 'motion.path'") && Contains("nope.csv: cannot open"));
 }
+
+TEST_CASE("mtpsim run with a captured headset as the tracker runs end to end at the capture's times", "[app]") {
+  const auto cap = mtp::test::shared_file("traces/public/libsurvive-extras-data/tests/vive_cal.pcap.gz");
+  if (!cap) return;
+  mtp::test::ScratchDir dir("cli_capture");
+  fs::create_directories(dir.path() / "cfg");
+  fs::create_directories(dir.path() / "data");
+  fs::create_symlink(*cap, dir.path() / "data" / "vive.pcap.gz");
+  // The sidecar naming the capture's devices (the HMD is 28de:2000 on bus 1, device 62).
+  fs::create_symlink(cap->string() + ".usbdevs", dir.path() / "data" / "vive.pcap.gz.usbdevs");
+  // The capture path is relative to the config file.
+  mtp::test::write_text(dir.path() / "cfg" / "exp.toml",
+                        "[experiment]\nduration_s = 20\n[tracker]\nkind = \"capture\"\ncapture = \"../data/vive.pcap.gz\"\n");
+  const Run r = run_mtpsim("run " + quoted(dir.path() / "cfg" / "exp.toml") + " -o " + quoted(dir.path() / "out"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  nlohmann::json s;
+  std::ifstream(dir.path() / "out" / "summary.json") >> s;
+  CHECK(s["stages"]["tracker"]["kind"] == "capture");
+  // 20 s of the 22.356 s capture's 22 075 samples at ~987 Hz.
+  const auto reports = s["stages"]["tracker"]["reports"].get<std::int64_t>();
+  CHECK(reports > 19000);
+  CHECK(reports < 22075);
+  CHECK(s["measured_refreshes"].get<int>() > 1700);
+  // Arrivals are the capture's host times, not the sensor's: the tracking span is the USB transport's
+  // (measured mean 0.55 ms), where a recorded trace's would be 0.
+  const double tracking_ms = s["latency_spans_ms"]["tracking"]["mean"].get<double>();
+  CHECK(tracking_ms > 0.1);
+  CHECK(tracking_ms < 5.0);
+  // The capture is an input: the results may not go into its (real) folder.
+  const Run into = run_mtpsim("run " + quoted(dir.path() / "cfg" / "exp.toml") + " -o " + quoted(cap->parent_path()));
+  CHECK(into.exit_code != 0);
+  CHECK_THAT(into.output, Contains("holds an input of this run") && Contains("vive.pcap.gz"));
+}

@@ -243,3 +243,97 @@ TEST_CASE("A trace_imu tracker needs a trace with an IMU stream, at a located ke
   CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "nasrabadi.toml"),
                     Contains("motion.path") && Contains("\"nasrabadi\" has none"));
 }
+
+namespace {
+const char* kViveCapture = "traces/public/libsurvive-extras-data/tests/vive_cal.pcap.gz";
+
+struct Sequence final : tracking::ReportObserver {
+  std::uint64_t n = 0;
+  TimePoint first = TimePoint::max(), last = TimePoint::min();
+  bool increasing = true, arrival_in_order = true;
+  TimePoint last_arrival = TimePoint::min();
+  void observe(const tracking::TrackerReport& r) override {
+    if (n++ == 0) first = r.sensor_time;
+    increasing = increasing && r.sensor_time > last;
+    arrival_in_order = arrival_in_order && r.arrival >= last_arrival;
+    last = r.sensor_time;
+    last_arrival = r.arrival;
+  }
+};
+}  // namespace
+
+TEST_CASE("A capture tracker reports each sample hid record --replay decodes, from the run's origin", "[config]") {
+  const auto cap = test::shared_file(kViveCapture);
+  if (!cap) return;
+  test::ScratchDir dir("capture_tracker");
+  // What `hid record --replay` decodes from the same file (its summary line).
+  const auto rec = test::run_mtpsim("hid record --replay " + test::quoted(*cap) + " --format trace -o " +
+                                    test::quoted(dir.path() / "samples.csv"));
+  REQUIRE(rec.exit_code == 0);
+  const auto at = rec.output.find("Vive IMU: ");
+  REQUIRE(at != std::string::npos);
+  const std::uint64_t recorded = std::stoull(rec.output.substr(at + 10));
+  CHECK(recorded == 22075);
+
+  // gain 5/s: the tilt lag behind a residual gyro bias b is b/gain (1.16 deg at the default 0.5/s).
+  test::write_text(dir.path() / "exp.toml", "[experiment]\nduration_s = 30\n[tracker]\nkind = \"capture\"\ncapture = " +
+                                                test::quoted(*cap) + "\n[tracker.fusion]\ngain = 5\n");
+  const auto spec = sim::load_experiment(dir.path() / "exp.toml");
+  CHECK(std::find(spec.inputs.begin(), spec.inputs.end(), *cap) != spec.inputs.end());
+  CHECK(spec.stages.report["tracker"]["kind"] == "capture");
+  auto tr = spec.stages.tracker(*spec.motion.truth);
+  Sequence seq;
+  tr->deliver(TimePoint::from_seconds(30), seq);
+  CHECK(seq.n == recorded);
+  CHECK(tr->reports() == recorded);
+  CHECK(seq.increasing);
+  CHECK(seq.arrival_in_order);
+  CHECK(seq.first == TimePoint::origin());  // the run's origin is the capture's first sample
+  // The capture's 22.356 s span (the summary line's), now from 0.
+  CHECK_THAT(seq.last.seconds(), Catch::Matchers::WithinAbs(22.356, 0.001));
+  // A stationary headset: the filter's up (in the head frame) has converged on the accelerometer's.
+  const auto r = tr->newest(TimePoint::from_seconds(30));
+  REQUIRE(r);
+  REQUIRE(r->accel_m_s2);
+  const Vec3 up = glm::conjugate(r->pose.orientation) * Vec3(0, 1, 0);
+  const double tilt_deg = rad_to_deg(std::acos(std::clamp(glm::dot(up, glm::normalize(*r->accel_m_s2)), -1.0, 1.0)));
+  // Measured 0.30 deg (one sample's noise and the accel bias), against the 13.5 deg the headset is tilted
+  // from the filter's level start.
+  CHECK(tilt_deg < 0.5);
+}
+
+TEST_CASE("A capture tracker's bad capture, device or keys are located errors at load", "[config]") {
+  test::ScratchDir dir("capture_bad");
+  test::write_text(dir.path() / "garbage.pcap", "not a capture at all\n");
+  test::write_text(dir.path() / "exp.toml", "[tracker]\nkind = \"capture\"\ncapture = \"garbage.pcap\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "exp.toml"),
+                    Contains("exp.toml:3") && Contains("tracker.capture") && Contains("garbage.pcap: not a pcap capture"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"capture\"\n"), Contains("tracker.capture"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"capture\"\ncapture = \"x.pcap\"\nlatency_ms = 1\n"),
+             Contains("exp.toml:4") && Contains("tracker.latency_ms") && Contains("host received it"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"ideal\"\ncapture = \"x.pcap\"\n"),
+             Contains("tracker.capture") && Contains("only with kind = \"capture\""));
+  CHECK_THAT(error_of("[tracker]\nkind = \"capture\"\ncapture = \"x.pcap\"\ndevice = \"28de:zz\"\n"),
+             Contains("exp.toml:4") && Contains("tracker.device"));
+  const auto cap = test::shared_file(kViveCapture);
+  if (!cap) return;
+  // The capture's Watchman dongles (28de:2101) are in it, but carry no Vive HMD configuration.
+  test::write_text(dir.path() / "other.toml", "[tracker]\nkind = \"capture\"\ndevice = \"28de:2101\"\ncapture = " +
+                                                  test::quoted(*cap) + "\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "other.toml"),
+                    Contains("other.toml:4") && Contains("tracker.capture") && Contains("vive_cal.pcap.gz"));
+}
+
+TEST_CASE("A hid tracker without a headset fails at load naming the device it looked for", "[config]") {
+  test::ScratchDir dir("hid_none");
+  test::write_text(dir.path() / "exp.toml", "[tracker]\nkind = \"hid\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "exp.toml"),
+                    Contains("exp.toml") && Contains("tracker.device") && Contains("28de:2000") &&
+                        Contains("hidapi") && Contains("kind = \"capture\""));
+  test::write_text(dir.path() / "libusb.toml",
+                   "[tracker]\nkind = \"hid\"\nbackend = \"libusb\"\ndevice = \"1234:5678\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "libusb.toml"),
+                    Contains("tracker.device") && Contains("1234:5678") && Contains("libusb"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"hid\"\nbackend = \"usb\"\n"), Contains("tracker.backend"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"hid\"\nlatency_ms = 2\n"), Contains("tracker.latency_ms"));
+}

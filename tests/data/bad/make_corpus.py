@@ -67,6 +67,8 @@ C = {
  'seed_float.toml': '[experiment]\nseed = 1.5\n',
  'wrong_units_refresh.toml': '[display]\nrefresh_hz = "90 Hz"\n',
  'beam_racing_slices_zero.toml': '[beam_racing]\nenabled = true\nslices = 0\n',
+ 'capture_bad_gzip.toml': '[tracker]\nkind = "capture"\ncapture = "../usbmon/bad_gzip.pcap.gz"\n',
+ 'capture_missing_file.toml': '[tracker]\nkind = "capture"\ncapture = "no_such_capture.pcap"\n',
 }
 for k, v in C.items(): w('config/' + k, v)
 

@@ -18,6 +18,7 @@
 #include "sim/app/output_paths.h"
 #include "tracking/traces/canonical_trace.h"
 #include "tracking/hid/hid_transport.h"
+#include "tracking/hid/recording_transport.h"
 #include "tracking/hid/usbmon_capture.h"
 #include "tracking/hid/usbmon_replay.h"
 #include "tracking/hid/vive_imu.h"
@@ -40,46 +41,6 @@ std::string hex4(std::uint16_t v) {
 bool is_vive_hmd(const tracking::HidDeviceInfo& d) {
   return d.vendor_id == 0x28de && d.product_id == 0x2000;
 }
-
-// CLOCK_REALTIME − CLOCK_MONOTONIC now: turns live host stamps into nanoseconds since 1970.
-Duration monotonic_to_epoch() {
-  timespec rt{}, mono{};
-  clock_gettime(CLOCK_REALTIME, &rt);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  return Duration::ns((static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 +
-                      (rt.tv_nsec - mono.tv_nsec));
-}
-
-// Records feature reports as they are read, so a pcap recording replays the configuration readout too.
-class RecordingTransport final : public tracking::HidTransport {
- public:
-  // `replay_time`: for a replay, the capture's time, which stamps the feature reports (else host time).
-  RecordingTransport(tracking::HidTransport& inner, tracking::UsbmonWriter* w, Duration to_epoch,
-                     std::optional<TimePoint> replay_time)
-      : inner_(inner), w_(w), to_epoch_(to_epoch), replay_time_(replay_time) {}
-  std::optional<tracking::HidReport> read(Duration timeout) override {
-    auto r = inner_.read(timeout);
-    if (r && replay_time_) replay_time_ = r->host_time;
-    return r;
-  }
-  std::vector<std::uint8_t> get_feature_report(std::uint8_t id, std::size_t max_len) override {
-    auto r = inner_.get_feature_report(id, max_len);
-    if (w_) {
-      w_->write_feature_report(replay_time_ ? *replay_time_ : tracking::host_now() + to_epoch_, id,
-                               static_cast<std::uint16_t>(std::max(0, inner_.info().interface_number)), r);
-    }
-    return r;
-  }
-  const tracking::HidDeviceInfo& info() const override { return inner_.info(); }
-  bool ended() const override { return inner_.ended(); }
-  tracking::SkippedTransfers skipped() const override { return inner_.skipped(); }
-
- private:
-  tracking::HidTransport& inner_;
-  tracking::UsbmonWriter* w_;
-  Duration to_epoch_;
-  std::optional<TimePoint> replay_time_;
-};
 
 struct RecordOptions {
   std::string device = "28de:2000";

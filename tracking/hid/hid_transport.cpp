@@ -1,5 +1,7 @@
 #include "tracking/hid/hid_transport.h"
 
+#include "tracking/hid/recording_transport.h"
+
 #include <charconv>
 #include <cstdio>
 #include <ctime>
@@ -99,6 +101,14 @@ TimePoint host_now() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return TimePoint::from_ns(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);
+}
+
+Duration monotonic_to_epoch() {
+  timespec rt{}, mono{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  return Duration::ns((static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 +
+                      (rt.tv_nsec - mono.tv_nsec));
 }
 
 }  // namespace mtp::tracking

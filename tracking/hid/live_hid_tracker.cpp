@@ -1,43 +1,13 @@
 #include "tracking/hid/live_hid_tracker.h"
 
+#include "tracking/hid/recording_transport.h"
+
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 
 namespace mtp::tracking {
 
-namespace {
-// CLOCK_REALTIME − CLOCK_MONOTONIC: captures are stamped in Unix time, as usbmon's are.
-Duration monotonic_to_epoch() {
-  timespec rt{}, mono{};
-  clock_gettime(CLOCK_REALTIME, &rt);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  return Duration::ns((static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec));
-}
-
-// Records the feature reports the calibration readout asks for.
-class RecordingFeatures final : public HidTransport {
- public:
-  RecordingFeatures(HidTransport& inner, UsbmonWriter* w, Duration to_epoch) : inner_(inner), w_(w), to_epoch_(to_epoch) {}
-  std::optional<HidReport> read(Duration timeout) override { return inner_.read(timeout); }
-  std::vector<std::uint8_t> get_feature_report(std::uint8_t id, std::size_t max_len) override {
-    auto r = inner_.get_feature_report(id, max_len);
-    if (w_)
-      w_->write_feature_report(host_now() + to_epoch_, id,
-                               static_cast<std::uint16_t>(std::max(0, inner_.info().interface_number)), r);
-    return r;
-  }
-  const HidDeviceInfo& info() const override { return inner_.info(); }
-  bool ended() const override { return inner_.ended(); }
-  SkippedTransfers skipped() const override { return inner_.skipped(); }
-
- private:
-  HidTransport& inner_;
-  UsbmonWriter* w_;
-  Duration to_epoch_;
-};
-}  // namespace
 
 LiveHidTracker::LiveHidTracker(std::shared_ptr<HidTransport> device, const FusionConfig& fusion, const Quat& initial)
     : device_(std::move(device)), fusion_cfg_(fusion), filter_(fusion, initial) {
@@ -50,21 +20,31 @@ LiveHidTracker::~LiveHidTracker() {
 
 void LiveHidTracker::record_to(const std::filesystem::path& capture) { record_path_ = capture; }
 
+namespace {
+// Down to a whole microsecond, as a usbmon capture stores its times.
+TimePoint floor_us(TimePoint t) {
+  const std::int64_t ns = t.ns_since_origin(), r = ns % 1000;
+  return TimePoint::from_ns(ns - (r < 0 ? r + 1000 : r));
+}
+}  // namespace
+
 void LiveHidTracker::start() {
-  const Duration to_epoch = monotonic_to_epoch();
+  // Whole microseconds, so that a host time floored to the capture's resolution is exactly what the
+  // capture holds, less this offset.
+  const Duration to_epoch = floor_us(TimePoint::origin() + monotonic_to_epoch()) - TimePoint::origin();
+  to_epoch_ = to_epoch;
   if (!record_path_.empty()) {
     unsigned bus = 1, dev = 1;
     if (std::sscanf(device_->info().path.c_str(), "usb:%u:%u", &bus, &dev) != 2) bus = dev = 1;
     writer_ = std::make_unique<UsbmonWriter>(record_path_, static_cast<std::uint16_t>(bus), static_cast<std::uint8_t>(dev));
     writer_->write_device_descriptor(host_now() + to_epoch, device_->info().vendor_id, device_->info().product_id);
   }
-  RecordingFeatures rf(*device_, writer_.get(), to_epoch);
+  RecordingTransport rf(*device_, writer_.get(), to_epoch);
   parser_.emplace(read_vive_config(rf));
   wall0_ = host_now();
 }
 
 void LiveHidTracker::pace(TimePoint t) {
-  const Duration to_epoch = writer_ ? monotonic_to_epoch() : Duration::zero();
   std::vector<ImuSample> out;
   for (;;) {
     const Duration ahead = (t - TimePoint::origin()) - (host_now() - wall0_);
@@ -74,9 +54,11 @@ void LiveHidTracker::pace(TimePoint t) {
     }
     auto r = device_->read(std::min(ahead, Duration::ms(100)));
     if (!r) continue;
+    // Decoded at the capture's resolution, so that its replay (kind = "capture") decodes the same times.
+    r->host_time = floor_us(r->host_time + to_epoch_) - to_epoch_;
     if (writer_) {
       HidReport stamped = *r;
-      stamped.host_time += to_epoch;
+      stamped.host_time += to_epoch_;
       writer_->write_input_report(stamped);
     }
     out.clear();

@@ -56,6 +56,7 @@ class LiveHidTracker final : public Tracker {
   std::unique_ptr<UsbmonWriter> writer_;
   std::filesystem::path record_path_;
   TimePoint wall0_;                 // host time of the run's origin
+  Duration to_epoch_ = Duration::zero();  // host (monotonic) to capture (Unix) time, whole µs
   std::deque<ImuSample> pending_;   // decoded, on the run's time scale, not yet stepped
   std::optional<TrackerReport> newest_;
   std::uint64_t reports_ = 0;

@@ -5,13 +5,31 @@
 // recorded trace's own samples at their own times (tracking/traces/trace_tracker.h; [motion] kind =
 // "trace"); "imu_fusion" puts a simulated IMU and a fusion filter in between (tracking/imu/
 // fusion_tracker.h), so that the pose the app renders with carries the IMU's noise, drift, quantization
-// and transport latency.
+// and transport latency. Three kinds put recorded or live IMU samples through the same fusion filter
+// (tracking/imu/recorded_imu_tracker.h, tracking/hid/live_hid_tracker.h):
+//   "trace_imu": the [motion] trace's own IMU stream (libsurvive i lines, calibrated and turned into the
+//                head frame by the device's CONFIG, then by imu_axes and [motion] axes; EuRoC imu0), each
+//                sample reported at its time + latency_ms, from the run's first sample, aligned with the
+//                trace's pose there; counts saturated gyro samples.
+//   "capture":   a usbmon capture of an HTC Vive HMD decoded as `mtpsim hid record --replay` does
+//                (tracking/hid/vive_capture.h): arrival = the capture's host time, sensor time from the
+//                device ticks; the run's time origin is the capture's first sample. A capture has no
+//                ground truth: the truth is still whatever [motion] says (the filter starts aligned with
+//                it at t = 0). The capture is an input of the run; a bad one is an error at `capture`.
+//   "hid":       a live headset, opened at load (a missing one is an error naming the device and
+//                backend searched); its runs pace themselves to the wall clock and record what they
+//                received to the results folder's hid_capture.pcap, which kind = "capture" replays.
 //
 // Keys (name, type, default, meaning; units in the names):
 //   [tracker]
-//   kind                        string  "ideal"          ideal | imu_fusion | trace
+//   kind                        string  "ideal"          ideal | imu_fusion | trace | trace_imu | capture | hid
 //   rate_hz                     number  1000             kind = "ideal": samples per second, (0, 1e6]
-//   latency_ms                  number  0                kind = "ideal" or "trace": sample to arrival, ms
+//   latency_ms                  number  0                kind = "ideal", "trace" or "trace_imu": sample to
+//                                                        arrival, ms
+//   imu_axes                    string  "x,y,z"          kind = "trace_imu": the head's axes from the IMU's
+//   capture                     string  (required)       kind = "capture": the .pcap[.gz], relative to the config
+//   device                      string  "28de:2000"      kind = "capture" or "hid": as hid record --device
+//   backend                     string  "hidapi"         kind = "hid": hidapi | libusb
 //   [tracker.imu]               (only with kind = "imu_fusion")
 //   rate_hz                     number  1000             sample rate, [1, 100000]
 //   gyro_noise_deg_s_rt_hz      number  0.007            gyro white noise density, deg/s/√Hz
@@ -26,7 +44,7 @@
 //   jitter_ms                   number  0                σ of the sample timestamps' error, ms
 //   drop_probability            number  0                chance a sample never arrives, [0, 1)
 //   latency_ms                  number  1                sample to host arrival (USB polling), ms
-//   [tracker.fusion]            (only with kind = "imu_fusion")
+//   [tracker.fusion]            (only with kind = "imu_fusion", "trace_imu", "capture" or "hid")
 //   filter                      string  "complementary"  complementary | mahony | madgwick | gyro_only
 //   gain                        number  0.5 (madgwick 0.05)  tilt correction: 1/s (complementary rate,
 //                                                        Mahony kp), rad/s (Madgwick beta)

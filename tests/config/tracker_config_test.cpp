@@ -337,3 +337,29 @@ TEST_CASE("A hid tracker without a headset fails at load naming the device it lo
   CHECK_THAT(error_of("[tracker]\nkind = \"hid\"\nbackend = \"usb\"\n"), Contains("tracker.backend"));
   CHECK_THAT(error_of("[tracker]\nkind = \"hid\"\nlatency_ms = 2\n"), Contains("tracker.latency_ms"));
 }
+
+TEST_CASE("A EuRoC folder's imu0 through fusion matches its ground truth's constant turn", "[config]") {
+  // tests/data/traces/euroc: 60 samples at 200 Hz of a 30 deg/s turn about the z-up world's z, the
+  // ground truth and the IMU written from the same closed form (q = exp(z·ωt/2), gyro ω about z, accel
+  // +g along z).
+  test::ScratchDir dir("trace_imu_euroc");
+  const auto euroc = test::source_dir() / "tests" / "data" / "traces" / "euroc";
+  test::write_text(dir.path() / "exp.toml",
+                   "[experiment]\nduration_s = 0.29\nwarmup_s = 0.1\n[motion]\nkind = \"trace\"\nformat = \"euroc\"\n"
+                   "path = " + test::quoted(euroc) + "\naxes = \"x,z,-y\"\n[tracker]\nkind = \"trace_imu\"\n");
+  const auto spec = sim::load_experiment(dir.path() / "exp.toml");
+  REQUIRE(spec.motion.imu);
+  CHECK(spec.motion.imu->samples.size() == 60);
+  auto tr = spec.stages.tracker(*spec.motion.truth);
+  AgainstTruth obs(*spec.motion.truth);
+  tr->deliver(TimePoint::from_seconds(0.29), obs);
+  CHECK(obs.n == 59);  // every 5 ms from 0 to 0.290 s
+  CHECK(obs.increasing);
+  // Gravity along the mapped +Y: the tilt correction has nothing to do, and the integrated gyro is the
+  // ground truth's rotation (the file prints 9 decimals of q).
+  CHECK(obs.max_deg < 1e-4);
+  const auto r = tr->newest(TimePoint::from_seconds(0.29));
+  REQUIRE(r);
+  // 30 deg/s for 0.29 s about our +Y (the file's +z).
+  CHECK(rad_to_deg(angle_between(r->pose.orientation, glm::angleAxis(deg_to_rad(30 * 0.29), Vec3(0, 1, 0)))) < 1e-4);
+}

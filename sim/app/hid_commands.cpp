@@ -21,6 +21,7 @@
 #include "tracking/hid/recording_transport.h"
 #include "tracking/hid/usbmon_capture.h"
 #include "tracking/hid/usbmon_replay.h"
+#include "tracking/hid/vive_capture.h"
 #include "tracking/hid/vive_imu.h"
 
 namespace mtp::app {
@@ -62,9 +63,9 @@ int record(const RecordOptions& o) {
   Duration to_epoch = Duration::zero();  // captures are stamped in Unix time already
   std::optional<TimePoint> replay_time;
   if (!o.replay.empty()) {
-    auto cap = std::make_shared<const UsbmonCapture>(UsbmonCapture::load(o.replay));
-    replay_time = cap->packets().front().time;
-    t = open_usbmon_replay(cap, sel);
+    CaptureReplay replay = open_capture_replay(o.replay, sel);
+    replay_time = replay.first_time;
+    t = std::move(replay.transport);
     source = "replay of " + o.replay;
   } else {
     t = open_hid(parse_hid_backend(o.backend), sel);

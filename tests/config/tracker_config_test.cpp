@@ -9,6 +9,7 @@
 #include "sim/config/experiment_config.h"
 #include "sim/config/tracker_config.h"
 #include "test_support.h"
+#include "tracking/hid/hid_transport.h"
 #include "tracking/imu/fusion_tracker.h"
 #include "tracking/imu/recorded_imu_tracker.h"
 #include "tracking/synthetic_motion.h"
@@ -325,6 +326,11 @@ TEST_CASE("A capture tracker's bad capture, device or keys are located errors at
 }
 
 TEST_CASE("A hid tracker without a headset fails at load naming the device it looked for", "[config]") {
+  for (const auto& d : tracking::enumerate_hid(tracking::HidBackend::hidapi))
+    if (d.vendor_id == 0x28de && d.product_id == 0x2000) {
+      WARN("skipped: an HTC Vive HMD is plugged in here (" << d.path << "), so kind = \"hid\" would open it");
+      return;
+    }
   test::ScratchDir dir("hid_none");
   test::write_text(dir.path() / "exp.toml", "[tracker]\nkind = \"hid\"\n");
   CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "exp.toml"),

@@ -3,14 +3,21 @@
 #include <cstdio>
 #include <memory>
 
-#include "tracking/hid/usbmon_capture.h"
 #include "tracking/hid/usbmon_replay.h"
 
 namespace mtp::tracking {
 
+CaptureReplay open_capture_replay(const std::filesystem::path& file, const DeviceSelector& sel) {
+  CaptureReplay r;
+  r.capture = std::make_shared<const UsbmonCapture>(UsbmonCapture::load(file));  // names the file itself
+  r.first_time = r.capture->packets().front().time;
+  r.transport = open_usbmon_replay(r.capture, sel);
+  return r;
+}
+
 ViveCaptureImu decode_vive_capture(const std::filesystem::path& file, const DeviceSelector& sel) {
-  auto cap = std::make_shared<const UsbmonCapture>(UsbmonCapture::load(file));  // names the file itself
-  const std::unique_ptr<HidTransport> t = open_usbmon_replay(cap, sel);
+  const CaptureReplay replay = open_capture_replay(file, sel);
+  HidTransport* const t = replay.transport.get();
   ViveCaptureImu out;
   out.device = t->info();
   try {

@@ -11,13 +11,25 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "tracking/hid/hid_transport.h"
+#include "tracking/hid/usbmon_capture.h"
 #include "tracking/hid/vive_imu.h"
 #include "tracking/imu/recorded_imu.h"
 
 namespace mtp::tracking {
+
+// One device of a usbmon capture opened for replay (usbmon_replay.h), with the capture's first time:
+// what `mtpsim hid record --replay` reads and decode_vive_capture decodes. Throws HidError naming the
+// file for a bad capture or a selector that matches no device in it.
+struct CaptureReplay {
+  std::shared_ptr<const UsbmonCapture> capture;
+  std::unique_ptr<HidTransport> transport;
+  TimePoint first_time;  // the capture's first packet
+};
+CaptureReplay open_capture_replay(const std::filesystem::path& file, const DeviceSelector& sel);
 
 struct ViveCaptureImu {
   RecordedImu imu;           // samples in decode order; source "Vive IMU of VID:PID in FILE"

@@ -293,13 +293,16 @@ ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<
   ExperimentSpec& s = r.spec;
   const config::Table root = doc->root();
   s.stages.render_cost = make_render_cost(r.render_cost, root, s.loop.render_time, s.stages.report);
+  s.motion.want_imu = r.tracker.kind == TrackerKind::trace_imu;
   load_motion(s.motion);
-  s.stages.tracker = make_tracker_factory(r.tracker, root, *s.motion.truth, s.seed);
+  s.stages.tracker =
+      make_tracker_factory(r.tracker, root, *s.motion.truth, s.seed, &s.motion, &s.stages.record_live);
   s.stages.report["tracker"] = describe_tracker(r.tracker);
   s.stages.report["tracker"]["describe"] = s.stages.tracker(*s.motion.truth)->describe();
   s.inputs.push_back(file);
   if (r.render_cost.kind == RenderCostKind::empirical) s.inputs.push_back(r.render_cost.path);
   for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
+  if (r.tracker.kind == TrackerKind::capture) s.inputs.push_back(r.tracker.capture);
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
   return std::move(s);

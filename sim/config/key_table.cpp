@@ -35,6 +35,9 @@ constexpr std::string_view kVariants[] = {
     "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t.csv\"\n[motion.generic]\nrotation = "
     "\"euler\"\n",
     "[tracker]\nkind = \"trace\"\n",
+    "[tracker]\nkind = \"trace_imu\"\n",
+    "[tracker]\nkind = \"capture\"\ncapture = \"c.pcap\"\n",
+    "[tracker]\nkind = \"hid\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"madgwick\"\n",
 };

@@ -5,7 +5,20 @@
 // recorded trace's own samples at their own times (tracking/traces/trace_tracker.h; [motion] kind =
 // "trace"); "imu_fusion" puts a simulated IMU and a fusion filter in between (tracking/imu/
 // fusion_tracker.h), so that the pose the app renders with carries the IMU's noise, drift, quantization
-// and transport latency.
+// and transport latency. Three kinds put recorded or live IMU samples through the same fusion filter
+// (tracking/imu/recorded_imu_tracker.h, tracking/hid/live_hid_tracker.h):
+//   "trace_imu": the [motion] trace's own IMU stream (libsurvive i lines, calibrated and turned into the
+//                head frame by the device's CONFIG, then by imu_axes and [motion] axes; EuRoC imu0), each
+//                sample reported at its time + latency_ms, from the run's first sample, aligned with the
+//                trace's pose there; counts saturated gyro samples.
+//   "capture":   a usbmon capture of an HTC Vive HMD decoded as `mtpsim hid record --replay` does
+//                (tracking/hid/vive_capture.h): arrival = the capture's host time, sensor time from the
+//                device ticks; the run's time origin is the capture's first sample. A capture has no
+//                ground truth: the truth is still whatever [motion] says (the filter starts aligned with
+//                it at t = 0). The capture is an input of the run; a bad one is an error at `capture`.
+//   "hid":       a live headset, opened at load (a missing one is an error naming the device and
+//                backend searched); its runs pace themselves to the wall clock and record what they
+//                received to the results folder's hid_capture.pcap, which kind = "capture" replays.
 //
 // Defaults are TrackerSettings' (below). The keys, their types, defaults, ranges, conditions and
 // meanings: `mtpsim keys tracker`, printed from the getters in tracker_config.cpp.
@@ -17,8 +30,13 @@
 #include <cstdint>
 #include <memory>
 
-#include "sim/config/config.h"
+#include <filesystem>
 #include <functional>
+#include <string>
+
+#include "sim/config/config.h"
+#include "sim/pipeline/motion_setup.h"
+#include "tracking/traces/trace_axes.h"
 
 #include <nlohmann/json.hpp>
 
@@ -30,9 +48,13 @@
 
 namespace mtp::sim {
 
-enum class TrackerKind { ideal, imu_fusion, trace };
-inline constexpr EnumNames<TrackerKind, 3> kTrackerKindNames{
-    {{TrackerKind::ideal, "ideal"}, {TrackerKind::imu_fusion, "imu_fusion"}, {TrackerKind::trace, "trace"}}};
+enum class TrackerKind { ideal, imu_fusion, trace, trace_imu, capture, hid };
+inline constexpr EnumNames<TrackerKind, 6> kTrackerKindNames{{{TrackerKind::ideal, "ideal"},
+                                                              {TrackerKind::imu_fusion, "imu_fusion"},
+                                                              {TrackerKind::trace, "trace"},
+                                                              {TrackerKind::trace_imu, "trace_imu"},
+                                                              {TrackerKind::capture, "capture"},
+                                                              {TrackerKind::hid, "hid"}}};
 inline const char* to_string(TrackerKind k) {
   return name_of(kTrackerKindNames, k).data();
 }
@@ -46,6 +68,10 @@ struct TrackerSettings {
   tracking::ImuModelConfig imu{.latency = Duration::ms(1)};
   tracking::FusionConfig fusion;
   double madgwick_gain = 0.05;  // rad/s: [tracker.fusion] gain's default for filter = "madgwick"
+  tracking::AxisMap imu_axes;          // trace_imu: the head's axes from the IMU's (before [motion] axes)
+  std::filesystem::path capture;       // capture: the usbmon file (resolved against the config's folder)
+  std::string device = "28de:2000";    // capture, hid: the device, as `mtpsim hid record --device`
+  std::string backend = "hidapi";      // hid: hidapi | libusb
 };
 
 TrackerSettings read_tracker_settings(const config::Table& root);
@@ -53,8 +79,13 @@ TrackerSettings read_tracker_settings(const config::Table& root);
 using TrackerFactory = std::function<std::unique_ptr<tracking::Tracker>(const tracking::MotionSource& truth)>;
 // The tracker of each run, over `truth` (loaded). Config problems that need the truth (kind = "trace"
 // without a trace; an IMU config the model refuses) surface as ConfigError at their key.
+// `motion`: the loaded [motion] setup, whose IMU stream kind = "trace_imu" replays (set its want_imu
+// before loading it). kind = "capture" decodes the capture here; kind = "hid" opens the device here and
+// sets `record_live` (where given) to the function that names the capture file its runs record into.
 TrackerFactory make_tracker_factory(const TrackerSettings& settings, const config::Table& root,
-                                    const tracking::MotionSource& truth, std::uint64_t seed);
+                                    const tracking::MotionSource& truth, std::uint64_t seed,
+                                    const MotionSetup* motion = nullptr,
+                                    std::function<void(const std::filesystem::path&)>* record_live = nullptr);
 nlohmann::json describe_tracker(const TrackerSettings& settings);
 
 }  // namespace mtp::sim

@@ -1,11 +1,17 @@
 // The [tracker] table: defaults, every key, located errors, and the tracker it builds.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <optional>
 #include <string>
 
 #include "sim/config/config.h"
+#include "sim/config/experiment_config.h"
 #include "sim/config/tracker_config.h"
+#include "test_support.h"
+#include "tracking/hid/hid_transport.h"
 #include "tracking/imu/fusion_tracker.h"
+#include "tracking/imu/recorded_imu_tracker.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;
@@ -139,4 +145,227 @@ TEST_CASE("Bad [tracker] values are located errors", "[sim]") {
              Contains("tracker.fusion.integral_gain") && Contains("mahony"));
   CHECK_THAT(error_of("[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"ekf\"\n"),
              Contains("tracker.fusion.filter"));
+}
+
+namespace {
+// An experiment over the public Valve Index recording with the given [tracker] table, loaded.
+std::optional<sim::ExperimentSpec> index_experiment(const test::ScratchDir& dir, const std::string& tracker) {
+  const auto rec = test::shared_file("traces/public/libsurvive-extras-data/tests/index-yank-up-down.rec.gz");
+  if (!rec) return std::nullopt;
+  test::write_text(dir.path() / "exp.toml",
+                   "[experiment]\nduration_s = 6.5\n[motion]\nkind = \"trace\"\nformat = \"libsurvive\"\npath = " +
+                       test::quoted(*rec) + "\naxes = \"x,z,-y\"\non_time_repeat = \"drop\"\n" + tracker);
+  return sim::load_experiment(dir.path() / "exp.toml");
+}
+}  // namespace
+
+// Measures each report against the recorded pose at its sensor time.
+struct AgainstTruth final : tracking::ReportObserver {
+  const tracking::MotionSource& truth;
+  explicit AgainstTruth(const tracking::MotionSource& t) : truth(t) {}
+  std::uint64_t n = 0;
+  TimePoint last = TimePoint::min();
+  bool increasing = true;
+  double max_quiet_deg = 0, max_deg = 0;  // quiet: before the first yank (run time < 2.1 s)
+  void observe(const tracking::TrackerReport& r) override {
+    ++n;
+    increasing = increasing && r.sensor_time > last;
+    last = r.sensor_time;
+    const double e = rad_to_deg(angle_between(r.pose.orientation, truth.pose_at(r.sensor_time).pose.orientation));
+    if (r.sensor_time < TimePoint::from_seconds(2.1)) max_quiet_deg = std::max(max_quiet_deg, e);
+    max_deg = std::max(max_deg, e);
+  }
+};
+
+TEST_CASE("A libsurvive recording's own IMU samples through fusion follow its recorded pose", "[config]") {
+  test::ScratchDir dir("trace_imu_index");
+  auto spec = index_experiment(dir, "[tracker]\nkind = \"trace_imu\"\n");
+  if (!spec) return;
+  REQUIRE(spec->motion.imu);
+  CHECK(spec->motion.imu->samples.size() == 7105);  // the README's count of i lines
+  auto tr = spec->stages.tracker(*spec->motion.truth);
+  auto* fused = dynamic_cast<tracking::RecordedImuTracker*>(tr.get());
+  REQUIRE(fused);
+  CHECK_THAT(tr->describe(), Contains("CONFIG calibration and placement"));
+  // The run starts at the first POSE line (file time 1.761 s); the IMU ran from 1.236 s.
+  CHECK(fused->start_time() >= TimePoint::origin());
+  CHECK(fused->start_time() < TimePoint::from_ns(1'000'000));
+  AgainstTruth obs(*spec->motion.truth);
+  tr->deliver(TimePoint::from_seconds(6.5), obs);
+  CHECK(obs.increasing);
+  // 1 kHz over 6.5 s: one report per sample from the start (measured 6418).
+  CHECK(obs.n == tr->reports());
+  CHECK(obs.n > 6400);
+  CHECK(obs.n < 6500);
+  // Until the first yank (|gyro| < 60 deg/s) the fused orientation stays within 3.5 deg of libsurvive's
+  // optical-inertial pose (measured 3.19 deg: the complementary filter's tilt lag behind the gyro's
+  // residual bias). Through the yanks the IMU leaves its range (gyro ±500 deg/s clipped, accel past 4 g)
+  // and libsurvive's pose makes a 7.6 deg correction, so over the recording the bound is 35 deg
+  // (measured 33.1 deg).
+  CHECK(obs.max_quiet_deg < 3.5);
+  CHECK(obs.max_deg < 35.0);
+  CHECK(obs.max_deg > obs.max_quiet_deg);
+}
+
+TEST_CASE("The recording's 63 saturated gyro samples are counted as the fusion sees them", "[config]") {
+  test::ScratchDir dir("trace_imu_saturated");
+  auto spec = index_experiment(dir, "[tracker]\nkind = \"trace_imu\"\nlatency_ms = 2\n[tracker.fusion]\nfilter = \"gyro_only\"\n");
+  if (!spec) return;
+  CHECK(spec->motion.report["imu_gyro_saturated"] == 63);
+  auto tr = spec->stages.tracker(*spec->motion.truth);
+  auto* fused = dynamic_cast<tracking::RecordedImuTracker*>(tr.get());
+  REQUIRE(fused);
+  // The first clipped sample is at run time 2.945 s: none yet at 2.9 s, all 63 by the end.
+  tr->newest(TimePoint::from_seconds(2.9));
+  CHECK(fused->gyro_saturated() == 0);
+  const auto r = tr->newest(TimePoint::from_seconds(6.5));
+  CHECK(fused->gyro_saturated() == 63);
+  REQUIRE(r);
+  CHECK(r->arrival - r->sensor_time == Duration::ms(2));
+  CHECK(fused->fusion_stats().corrections == 0);  // gyro_only
+}
+
+TEST_CASE("A trace_imu tracker needs a trace with an IMU stream, at a located key", "[config]") {
+  test::ScratchDir dir("trace_imu_bad");
+  test::write_text(dir.path() / "synthetic.toml", "[tracker]\nkind = \"trace_imu\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "synthetic.toml"),
+                    Contains("synthetic.toml:2") && Contains("tracker.kind") && Contains("libsurvive"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"trace_imu\"\nimu_axes = \"x,x,z\"\n"),
+             Contains("exp.toml:3") && Contains("tracker.imu_axes"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"trace\"\nimu_axes = \"x,y,z\"\n"),
+             Contains("tracker.imu_axes") && Contains("only with kind = \"trace_imu\""));
+  CHECK_THAT(error_of("[tracker]\nkind = \"trace\"\n[tracker.fusion]\ngain = 1\n"),
+             Contains("tracker.fusion") && Contains("trace_imu"));
+  const auto trace = test::shared_file("traces/public/nasrabadi2019/Traces/322SAJ/322SAJ_4.csv");
+  if (!trace) return;
+  test::write_text(dir.path() / "nasrabadi.toml",
+                   "[experiment]\nduration_s = 5\n[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = " +
+                       test::quoted(*trace) + "\n[tracker]\nkind = \"trace_imu\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "nasrabadi.toml"),
+                    Contains("motion.path") && Contains("\"nasrabadi\" has none"));
+}
+
+namespace {
+const char* kViveCapture = "traces/public/libsurvive-extras-data/tests/vive_cal.pcap.gz";
+
+struct Sequence final : tracking::ReportObserver {
+  std::uint64_t n = 0;
+  TimePoint first = TimePoint::max(), last = TimePoint::min();
+  bool increasing = true, arrival_in_order = true;
+  TimePoint last_arrival = TimePoint::min();
+  void observe(const tracking::TrackerReport& r) override {
+    if (n++ == 0) first = r.sensor_time;
+    increasing = increasing && r.sensor_time > last;
+    arrival_in_order = arrival_in_order && r.arrival >= last_arrival;
+    last = r.sensor_time;
+    last_arrival = r.arrival;
+  }
+};
+}  // namespace
+
+TEST_CASE("A capture tracker reports each sample hid record --replay decodes, from the run's origin", "[config]") {
+  const auto cap = test::shared_file(kViveCapture);
+  if (!cap) return;
+  test::ScratchDir dir("capture_tracker");
+  // What `hid record --replay` decodes from the same file (its summary line).
+  const auto rec = test::run_mtpsim("hid record --replay " + test::quoted(*cap) + " --format trace -o " +
+                                    test::quoted(dir.path() / "samples.csv"));
+  REQUIRE(rec.exit_code == 0);
+  const auto at = rec.output.find("Vive IMU: ");
+  REQUIRE(at != std::string::npos);
+  const std::uint64_t recorded = std::stoull(rec.output.substr(at + 10));
+  CHECK(recorded == 22075);
+
+  // gain 5/s: the tilt lag behind a residual gyro bias b is b/gain (1.16 deg at the default 0.5/s).
+  test::write_text(dir.path() / "exp.toml", "[experiment]\nduration_s = 30\n[tracker]\nkind = \"capture\"\ncapture = " +
+                                                test::quoted(*cap) + "\n[tracker.fusion]\ngain = 5\n");
+  const auto spec = sim::load_experiment(dir.path() / "exp.toml");
+  CHECK(std::find(spec.inputs.begin(), spec.inputs.end(), *cap) != spec.inputs.end());
+  CHECK(spec.stages.report["tracker"]["kind"] == "capture");
+  auto tr = spec.stages.tracker(*spec.motion.truth);
+  Sequence seq;
+  tr->deliver(TimePoint::from_seconds(30), seq);
+  CHECK(seq.n == recorded);
+  CHECK(tr->reports() == recorded);
+  CHECK(seq.increasing);
+  CHECK(seq.arrival_in_order);
+  CHECK(seq.first == TimePoint::origin());  // the run's origin is the capture's first sample
+  // The capture's 22.356 s span (the summary line's), now from 0.
+  CHECK_THAT(seq.last.seconds(), Catch::Matchers::WithinAbs(22.356, 0.001));
+  // A stationary headset: the filter's up (in the head frame) has converged on the accelerometer's.
+  const auto r = tr->newest(TimePoint::from_seconds(30));
+  REQUIRE(r);
+  REQUIRE(r->accel_m_s2);
+  const Vec3 up = glm::conjugate(r->pose.orientation) * Vec3(0, 1, 0);
+  const double tilt_deg = rad_to_deg(std::acos(std::clamp(glm::dot(up, glm::normalize(*r->accel_m_s2)), -1.0, 1.0)));
+  // Measured 0.30 deg (one sample's noise and the accel bias), against the 13.5 deg the headset is tilted
+  // from the filter's level start.
+  CHECK(tilt_deg < 0.5);
+}
+
+TEST_CASE("A capture tracker's bad capture, device or keys are located errors at load", "[config]") {
+  test::ScratchDir dir("capture_bad");
+  test::write_text(dir.path() / "garbage.pcap", "not a capture at all\n");
+  test::write_text(dir.path() / "exp.toml", "[tracker]\nkind = \"capture\"\ncapture = \"garbage.pcap\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "exp.toml"),
+                    Contains("exp.toml:3") && Contains("tracker.capture") && Contains("garbage.pcap: not a pcap capture"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"capture\"\n"), Contains("tracker.capture"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"capture\"\ncapture = \"x.pcap\"\nlatency_ms = 1\n"),
+             Contains("exp.toml:4") && Contains("tracker.latency_ms") && Contains("host received it"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"ideal\"\ncapture = \"x.pcap\"\n"),
+             Contains("tracker.capture") && Contains("only with kind = \"capture\""));
+  CHECK_THAT(error_of("[tracker]\nkind = \"capture\"\ncapture = \"x.pcap\"\ndevice = \"28de:zz\"\n"),
+             Contains("exp.toml:4") && Contains("tracker.device"));
+  const auto cap = test::shared_file(kViveCapture);
+  if (!cap) return;
+  // The capture's Watchman dongles (28de:2101) are in it, but carry no Vive HMD configuration.
+  test::write_text(dir.path() / "other.toml", "[tracker]\nkind = \"capture\"\ndevice = \"28de:2101\"\ncapture = " +
+                                                  test::quoted(*cap) + "\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "other.toml"),
+                    Contains("other.toml:4") && Contains("tracker.capture") && Contains("vive_cal.pcap.gz"));
+}
+
+TEST_CASE("A hid tracker without a headset fails at load naming the device it looked for", "[config]") {
+  for (const auto& d : tracking::enumerate_hid(tracking::HidBackend::hidapi))
+    if (d.vendor_id == 0x28de && d.product_id == 0x2000) {
+      WARN("skipped: an HTC Vive HMD is plugged in here (" << d.path << "), so kind = \"hid\" would open it");
+      return;
+    }
+  test::ScratchDir dir("hid_none");
+  test::write_text(dir.path() / "exp.toml", "[tracker]\nkind = \"hid\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "exp.toml"),
+                    Contains("exp.toml") && Contains("tracker.device") && Contains("28de:2000") &&
+                        Contains("hidapi") && Contains("kind = \"capture\""));
+  test::write_text(dir.path() / "libusb.toml",
+                   "[tracker]\nkind = \"hid\"\nbackend = \"libusb\"\ndevice = \"1234:5678\"\n");
+  CHECK_THROWS_WITH(sim::load_experiment(dir.path() / "libusb.toml"),
+                    Contains("tracker.device") && Contains("1234:5678") && Contains("libusb"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"hid\"\nbackend = \"usb\"\n"), Contains("tracker.backend"));
+  CHECK_THAT(error_of("[tracker]\nkind = \"hid\"\nlatency_ms = 2\n"), Contains("tracker.latency_ms"));
+}
+
+TEST_CASE("A EuRoC folder's imu0 through fusion matches its ground truth's constant turn", "[config]") {
+  // tests/data/traces/euroc: 60 samples at 200 Hz of a 30 deg/s turn about the z-up world's z, the
+  // ground truth and the IMU written from the same closed form (q = exp(z·ωt/2), gyro ω about z, accel
+  // +g along z).
+  test::ScratchDir dir("trace_imu_euroc");
+  const auto euroc = test::source_dir() / "tests" / "data" / "traces" / "euroc";
+  test::write_text(dir.path() / "exp.toml",
+                   "[experiment]\nduration_s = 0.29\nwarmup_s = 0.1\n[motion]\nkind = \"trace\"\nformat = \"euroc\"\n"
+                   "path = " + test::quoted(euroc) + "\naxes = \"x,z,-y\"\n[tracker]\nkind = \"trace_imu\"\n");
+  const auto spec = sim::load_experiment(dir.path() / "exp.toml");
+  REQUIRE(spec.motion.imu);
+  CHECK(spec.motion.imu->samples.size() == 60);
+  auto tr = spec.stages.tracker(*spec.motion.truth);
+  AgainstTruth obs(*spec.motion.truth);
+  tr->deliver(TimePoint::from_seconds(0.29), obs);
+  CHECK(obs.n == 59);  // every 5 ms from 0 to 0.290 s
+  CHECK(obs.increasing);
+  // Gravity along the mapped +Y: the tilt correction has nothing to do, and the integrated gyro is the
+  // ground truth's rotation (the file prints 9 decimals of q).
+  CHECK(obs.max_deg < 1e-4);
+  const auto r = tr->newest(TimePoint::from_seconds(0.29));
+  REQUIRE(r);
+  // 30 deg/s for 0.29 s about our +Y (the file's +z).
+  CHECK(rad_to_deg(angle_between(r->pose.orientation, glm::angleAxis(deg_to_rad(30 * 0.29), Vec3(0, 1, 0)))) < 1e-4);
 }

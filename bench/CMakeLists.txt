@@ -1,4 +1,7 @@
 # Benchmarks: each bench/*.cpp is one executable, always built optimised (-O2 at least), never a test.
+# render_bench puts Mesa's llvmpipe beside the rasterizer when OSMesa is found (pkg-config osmesa,
+# Debian's libosmesa6-dev); without it, it says "llvmpipe: not available".
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -6,6 +9,14 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE mtpsim::sim)
   if(name STREQUAL "render_bench")
     target_link_libraries(${name} PRIVATE mtpsim::render)
+    if(OSMESA_FOUND)
+      target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/llvmpipe/llvmpipe_frame.cpp)
+      target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      target_link_libraries(${name} PRIVATE PkgConfig::OSMESA)
+      target_compile_definitions(${name} PRIVATE MTPSIM_HAVE_OSMESA)
+    else()
+      message(STATUS "render_bench: OSMesa not found; llvmpipe is not measured")
+    endif()
   endif()
   target_compile_options(${name} PRIVATE -O2)
   mtpsim_warnings(${name})

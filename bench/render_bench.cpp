@@ -1,19 +1,39 @@
-// render_bench: frame times of the spec scene (scene-spec.md §6) with the software rasterizer, and the
-// ray caster's primary rays per second, each against a baseline measured in the same run:
-//   frames: a plain clear + copy of the 1080×1200 framebuffer (what every frame costs at least);
+// render_bench: frame times of the spec scene (scene-spec.md §6) with the software rasterizer beside
+// Mesa's llvmpipe drawing the same scene in the same run (bench/llvmpipe/), and the ray caster's primary
+// rays per second, each against a baseline measured in the same run:
+//   frames: a plain clear + copy of the 1080×1200 framebuffer (what every frame costs at least), and
+//           llvmpipe's median for the same configuration and thread count (target: ours ≤ ½ of it);
 //   rays:   generating the same primary rays without tracing them.
-// Per configuration: 3 warm-up frames, then at least 7 frames and 1.5 s; median and min-max.
-// Usage: render_bench [min_seconds]   (default 1.5)
+// Configurations: 10k, 100k and 1M triangles × 1080×1200 and 2160×2160 × without and with 4× MSAA ×
+// untextured and textured × 1 and 2 threads. llvmpipe reads LP_NUM_THREADS when its first context is
+// made, so the bench re-runs itself (--llvmpipe-child) once per thread count with LP_NUM_THREADS set
+// and reads the child's times from a pipe. LP_NUM_THREADS=n gives llvmpipe n rasterizer threads, beside
+// the calling thread, which runs the vertex stage and setup; ours does everything on n threads.
+// Both images are checked: coverage and mean colour against each other (±0.002, ±1) and against the
+// spec's table where it has a row. Per configuration: 3 warm-up frames, then at least 7 frames and
+// min_seconds; median and min-max.
+// Usage: render_bench [min_seconds [filter]]   (default 1.5; filter: a substring of the configuration
+// names, e.g. "100k 1080x1200 1x untex")
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
+#include <map>
+#include <memory>
+#include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "render/rasterizer.h"
 #include "render/ray_caster.h"
 #include "render/scene.h"
+#ifdef MTPSIM_HAVE_OSMESA
+#include "llvmpipe/llvmpipe_frame.h"
+#endif
 
 using namespace mtp::render;
 
@@ -21,16 +41,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr int kWarmupFrames = 3;
+constexpr std::size_t kMinFrames = 7;
+constexpr double kTargetRatio = 0.5;  // ours / llvmpipe, at the same thread count
+constexpr double kCoverageTolerance = 0.002, kMeanTolerance = 1.0;  // scene-spec.md §9
+constexpr int kThreadCounts[] = {1, 2};
+
 struct Timing {
-  double median_ms, min_ms, max_ms;
-  std::size_t frames;
+  double median_ms = 0, min_ms = 0, max_ms = 0;
+  std::size_t frames = 0;
 };
 
 Timing time_frames(const std::function<void()>& frame, double min_seconds) {
-  for (int i = 0; i < 3; ++i) frame();
+  for (int i = 0; i < kWarmupFrames; ++i) frame();
   std::vector<double> ms;
   const auto start = Clock::now();
-  while (ms.size() < 7 || std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
+  while (ms.size() < kMinFrames || std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
     const auto t0 = Clock::now();
     frame();
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
@@ -39,18 +65,133 @@ Timing time_frames(const std::function<void()>& frame, double min_seconds) {
   return {ms[ms.size() / 2], ms.front(), ms.back(), ms.size()};
 }
 
+struct Config {
+  int stacks;  // 50, 158, 500: 10k, 100k, 1M triangles
+  int width, height;
+  int samples;
+  bool textured;
+  std::string name() const {
+    const char* tris = stacks == 50 ? "10k" : stacks == 158 ? "100k" : "1M";
+    return std::string(tris) + " " + std::to_string(width) + "x" + std::to_string(height) + " " +
+           std::to_string(samples) + "x " + (textured ? "tex" : "untex");
+  }
+};
+
+std::vector<Config> configs() {
+  std::vector<Config> out;
+  for (const int stacks : {50, 158, 500})
+    for (const auto& [w, h] : {std::pair{1080, 1200}, std::pair{2160, 2160}})
+      for (const int samples : {1, 4})
+        for (const bool textured : {false, true}) out.push_back({stacks, w, h, samples, textured});
+  return out;
+}
+
+// scene-spec.md §9, the rows llvmpipe's harness measured.
+struct SpecRow {
+  int stacks, width, samples;
+  bool textured;
+  CheckValues v;
+};
+constexpr SpecRow kSpec[] = {
+    {50, 1080, 1, false, {0.6971, 106.95, 72.27, 52.61}},  {50, 1080, 1, true, {0.6971, 72.19, 43.10, 35.15}},
+    {158, 1080, 1, false, {0.6980, 107.08, 72.34, 52.64}}, {158, 1080, 1, true, {0.6980, 72.27, 43.11, 35.14}},
+    {158, 1080, 4, false, {0.6990, 107.08, 72.34, 52.64}}, {500, 1080, 1, false, {0.6981, 107.09, 72.35, 52.64}},
+    {50, 2160, 1, false, {0.6274, 98.85, 67.64, 51.15}},   {158, 2160, 1, false, {0.6282, 98.97, 67.71, 51.18}},
+    {158, 2160, 1, true, {0.6282, 67.64, 41.40, 35.42}},   {500, 2160, 1, false, {0.6283, 98.98, 67.72, 51.18}}};
+
+const CheckValues* spec_row(const Config& c) {
+  for (const SpecRow& r : kSpec)
+    if (r.stacks == c.stacks && r.width == c.width && r.samples == c.samples && r.textured == c.textured)
+      return &r.v;
+  return nullptr;
+}
+
+bool agree(const CheckValues& a, const CheckValues& b) {
+  return std::abs(a.coverage - b.coverage) <= kCoverageTolerance && std::abs(a.mean_r - b.mean_r) <= kMeanTolerance &&
+         std::abs(a.mean_g - b.mean_g) <= kMeanTolerance && std::abs(a.mean_b - b.mean_b) <= kMeanTolerance;
+}
+
+const Scene& scene_for(int stacks, bool textured) {
+  static std::map<std::pair<int, bool>, std::unique_ptr<Scene>> cache;
+  auto& s = cache[{stacks, textured}];
+  if (!s) s = std::make_unique<Scene>(benchmark_scene(stacks, textured));
+  return *s;
+}
+
+bool selected(const Config& c, const char* filter) { return !filter || c.name().find(filter) != std::string::npos; }
+
+struct Measured {
+  Timing t;
+  CheckValues v;
+};
+
+#ifdef MTPSIM_HAVE_OSMESA
+// The child: every selected configuration through llvmpipe, one line each on stdout.
+int llvmpipe_child(double min_seconds, const char* filter) {
+  const std::vector<Config> all = configs();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Config& c = all[i];
+    if (!selected(c, filter)) continue;
+    const Scene& scene = scene_for(c.stacks, c.textured);
+    try {
+      mtp::bench::LlvmpipeFrame gl(scene, benchmark_camera(c.width, c.height), c.width, c.height, c.samples);
+      if (i == 0 || !filter) std::fprintf(stderr, "llvmpipe renderer: %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
+      const Timing t = time_frames([&] { gl.draw(); }, min_seconds);
+      const CheckValues v = check_values(gl.image(), scene.clear_color);
+      std::printf("LP %zu %.6f %.6f %.6f %zu %.6f %.4f %.4f %.4f\n", i, t.median_ms, t.min_ms, t.max_ms, t.frames,
+                  v.coverage, v.mean_r, v.mean_g, v.mean_b);
+      std::fflush(stdout);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "llvmpipe: %s: %s\n", c.name().c_str(), e.what());
+      return 1;
+    }
+  }
+  return 0;
+}
+#endif
+
+// llvmpipe's times for one thread count, from a child process; empty if it is not available.
+std::map<std::size_t, Measured> llvmpipe_times([[maybe_unused]] int threads, [[maybe_unused]] double min_seconds,
+                                               [[maybe_unused]] const char* filter) {
+  std::map<std::size_t, Measured> out;
+#ifdef MTPSIM_HAVE_OSMESA
+  setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+  char self[4096] = {};
+  if (readlink("/proc/self/exe", self, sizeof self - 1) <= 0) return out;
+  std::string cmd = std::string("'") + self + "' --llvmpipe-child " + std::to_string(min_seconds);
+  if (filter) cmd += std::string(" '") + filter + "'";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char line[512];
+  while (std::fgets(line, sizeof line, p)) {
+    std::size_t i = 0, frames = 0;
+    Measured m;
+    if (std::sscanf(line, "LP %zu %lf %lf %lf %zu %lf %lf %lf %lf", &i, &m.t.median_ms, &m.t.min_ms, &m.t.max_ms,
+                    &frames, &m.v.coverage, &m.v.mean_r, &m.v.mean_g, &m.v.mean_b) == 9) {
+      m.t.frames = frames;
+      out[i] = m;
+    }
+  }
+  if (pclose(p) != 0) std::printf("llvmpipe: the child for %d threads failed (see stderr)\n", threads);
+#endif
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef MTPSIM_HAVE_OSMESA
+  if (argc > 1 && std::strcmp(argv[1], "--llvmpipe-child") == 0)
+    return llvmpipe_child(argc > 2 ? std::atof(argv[2]) : 1.5, argc > 3 ? argv[3] : nullptr);
+#endif
   const double min_seconds = argc > 1 ? std::atof(argv[1]) : 1.5;
+  const char* filter = argc > 2 ? argv[2] : nullptr;
   const int W = 1080, H = 1200;
-  const Camera camera = benchmark_camera(W, H);
-  std::printf("render_bench: %dx%d, the spec scene; ratio = median / baseline median\n\n", W, H);
-  std::printf("%-34s %9s %9s %9s %7s %9s  %s\n", "frame", "median ms", "min ms", "max ms", "frames", "ratio",
-              "check values (coverage, mean R G B)");
+  std::printf("render_bench: the spec scene; ratio = our median / llvmpipe's median at the same thread count "
+              "(target <= %.2f)\n\n",
+              kTargetRatio);
 
   ColorImage out(W, H);
-  double baseline = 0;
   {
     Framebuffer fb(W, H);
     const Rgba8 clear(26, 26, 38, 255);
@@ -60,42 +201,65 @@ int main(int argc, char** argv) {
           fb.resolve_into(out);
         },
         min_seconds);
-    baseline = t.median_ms;
-    std::printf("%-34s %9.3f %9.3f %9.3f %7zu %9.2f\n", "clear + copy (baseline)", t.median_ms, t.min_ms,
-                t.max_ms, t.frames, 1.0);
+    std::printf("baseline: clear + copy 1080x1200: median %.3f ms (min %.3f, max %.3f, %zu frames)\n\n", t.median_ms,
+                t.min_ms, t.max_ms, t.frames);
   }
-  struct Config {
-    const char* name;
-    int stacks;
-    bool textured;
-    int samples;
-    int threads;  // tiles traversed and shaded on this many threads
-  };
-  const Config configs[] = {
-      {"raster 10k", 50, false, 1, 1},           {"raster 10k textured", 50, true, 1, 1},
-      {"raster 100k", 158, false, 1, 1},         {"raster 100k, 2 threads", 158, false, 1, 2},
-      {"raster 100k textured", 158, true, 1, 1}, {"raster 100k textured, 2 threads", 158, true, 1, 2},
-      {"raster 100k 4x MSAA", 158, false, 4, 1}, {"raster 100k 4x MSAA, 2 threads", 158, false, 4, 2}};
-  for (const Config& c : configs) {
-    const Scene scene = benchmark_scene(c.stacks, c.textured);
-    Framebuffer fb(W, H, c.samples);
-    RasterOptions options;
-    options.threads = c.threads;
-    const Timing t = time_frames(
-        [&] {
-          fb.clear(scene.clear_color, 1.0f);
-          draw(scene, camera, fb, options);
-          fb.resolve_into(out);
-        },
-        min_seconds);
-    const CheckValues v = check_values(out, scene.clear_color);
-    std::printf("%-34s %9.3f %9.3f %9.3f %7zu %9.2f  %.4f %.2f %.2f %.2f\n", c.name, t.median_ms, t.min_ms,
-                t.max_ms, t.frames, t.median_ms / baseline, v.coverage, v.mean_r, v.mean_g, v.mean_b);
-  }
+#ifndef MTPSIM_HAVE_OSMESA
+  std::printf("llvmpipe: not available (built without OSMesa: install libosmesa6-dev)\n\n");
+#endif
 
-  std::printf("\n%-34s %9s %12s %9s\n", "ray caster (one frame of primary rays)", "seconds", "rays/s",
-              "ratio");
-  const Scene scene = benchmark_scene(158, false);
+  std::printf("%-26s %3s %9s %17s %9s %17s %7s %6s  %-30s %-30s %s\n", "configuration", "thr", "ours ms",
+              "(min-max)", "llvm ms", "(min-max)", "ratio", "target", "ours: coverage, mean R G B",
+              "llvmpipe: coverage, mean R G B", "same picture / llvmpipe = spec");
+  const std::vector<Config> all = configs();
+  std::size_t met = 0, compared = 0;
+  for (const int threads : kThreadCounts) {
+    const std::map<std::size_t, Measured> lp = llvmpipe_times(threads, min_seconds, filter);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const Config& c = all[i];
+      if (!selected(c, filter)) continue;
+      const Scene& scene = scene_for(c.stacks, c.textured);
+      const Camera camera = benchmark_camera(c.width, c.height);
+      Framebuffer fb(c.width, c.height, c.samples);
+      ColorImage img(c.width, c.height);
+      RasterOptions options;
+      options.threads = threads;
+      const Timing t = time_frames(
+          [&] {
+            fb.clear(scene.clear_color, 1.0f);
+            draw(scene, camera, fb, options);
+            fb.resolve_into(img);
+          },
+          min_seconds);
+      const CheckValues v = check_values(img, scene.clear_color);
+      std::printf("%-26s %3d %9.2f %8.2f-%-8.2f", c.name().c_str(), threads, t.median_ms, t.min_ms, t.max_ms);
+      const auto it = lp.find(i);
+      if (it == lp.end()) {
+        std::printf(" %9s %17s %7s %6s  %.4f %6.2f %6.2f %6.2f\n", "n/a", "", "", "", v.coverage, v.mean_r, v.mean_g,
+                    v.mean_b);
+        continue;
+      }
+      const Measured& m = it->second;
+      const double ratio = t.median_ms / m.t.median_ms;
+      ++compared;
+      met += ratio <= kTargetRatio;
+      const CheckValues* spec = spec_row(c);
+      std::printf(" %9.2f %8.2f-%-8.2f %7.3f %6s  %.4f %6.2f %6.2f %6.2f    %.4f %6.2f %6.2f %6.2f    %s / %s\n",
+                  m.t.median_ms, m.t.min_ms, m.t.max_ms, ratio, ratio <= kTargetRatio ? "met" : "MISS", v.coverage,
+                  v.mean_r, v.mean_g, v.mean_b, m.v.coverage, m.v.mean_r, m.v.mean_g, m.v.mean_b,
+                  agree(v, m.v) ? "yes" : "NO", spec ? (agree(m.v, *spec) ? "yes" : "NO") : "-");
+      std::fflush(stdout);
+    }
+  }
+  if (compared) std::printf("\ntarget (ours <= %.2f x llvmpipe) met on %zu of %zu configurations\n", kTargetRatio, met,
+                            compared);
+  else
+    std::printf("\nllvmpipe: not available (no times came back)\n");
+
+  if (filter && std::string("rays").find(filter) == std::string::npos) return 0;
+  std::printf("\n%-34s %9s %12s %9s\n", "ray caster (one frame of primary rays)", "seconds", "rays/s", "ratio");
+  const Camera camera = benchmark_camera(W, H);
+  const Scene& scene = scene_for(158, false);
   const auto b0 = Clock::now();
   const RayCaster rc(scene);
   const double build_s = std::chrono::duration<double>(Clock::now() - b0).count();
@@ -107,12 +271,12 @@ int main(int argc, char** argv) {
     for (int x = 0; x < W; ++x) sink += camera.ray_direction({x + 0.5, y + 0.5}).z;
   const double gen_s = std::chrono::duration<double>(Clock::now() - g0).count();
   const auto r0 = Clock::now();
-  const ColorImage img = rc.render(camera);
+  const ColorImage ray_img = rc.render(camera);
   const double trace_s = std::chrono::duration<double>(Clock::now() - r0).count();
-  const CheckValues v = check_values(img, scene.clear_color);
+  const CheckValues v = check_values(ray_img, scene.clear_color);
   std::printf("%-34s %9.3f %12.3g %9.2f\n", "generate rays (baseline)", gen_s, rays / gen_s, 1.0);
-  std::printf("%-34s %9.3f %12.3g %9.2f  %.4f %.2f %.2f %.2f\n", "trace + shade 100k", trace_s,
-              rays / trace_s, trace_s / gen_s, v.coverage, v.mean_r, v.mean_g, v.mean_b);
+  std::printf("%-34s %9.3f %12.3g %9.2f  %.4f %.2f %.2f %.2f\n", "trace + shade 100k", trace_s, rays / trace_s,
+              trace_s / gen_s, v.coverage, v.mean_r, v.mean_g, v.mean_b);
   std::printf("BVH build (100k, SAH, %zu nodes, depth %d): %.3f s   (checksum %.1f)\n", rc.bvh().node_count(),
               rc.bvh().depth(), build_s, sink);
 }

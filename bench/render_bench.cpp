@@ -56,7 +56,8 @@ Timing time_frames(const std::function<void()>& frame, double min_seconds) {
   for (int i = 0; i < kWarmupFrames; ++i) frame();
   std::vector<double> ms;
   const auto start = Clock::now();
-  while (ms.size() < kMinFrames || std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
+  while (ms.size() < kMinFrames ||
+         std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
     const auto t0 = Clock::now();
     frame();
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
@@ -92,12 +93,16 @@ struct SpecRow {
   bool textured;
   CheckValues v;
 };
-constexpr SpecRow kSpec[] = {
-    {50, 1080, 1, false, {0.6971, 106.95, 72.27, 52.61}},  {50, 1080, 1, true, {0.6971, 72.19, 43.10, 35.15}},
-    {158, 1080, 1, false, {0.6980, 107.08, 72.34, 52.64}}, {158, 1080, 1, true, {0.6980, 72.27, 43.11, 35.14}},
-    {158, 1080, 4, false, {0.6990, 107.08, 72.34, 52.64}}, {500, 1080, 1, false, {0.6981, 107.09, 72.35, 52.64}},
-    {50, 2160, 1, false, {0.6274, 98.85, 67.64, 51.15}},   {158, 2160, 1, false, {0.6282, 98.97, 67.71, 51.18}},
-    {158, 2160, 1, true, {0.6282, 67.64, 41.40, 35.42}},   {500, 2160, 1, false, {0.6283, 98.98, 67.72, 51.18}}};
+constexpr SpecRow kSpec[] = {{50, 1080, 1, false, {0.6971, 106.95, 72.27, 52.61}},
+                             {50, 1080, 1, true, {0.6971, 72.19, 43.10, 35.15}},
+                             {158, 1080, 1, false, {0.6980, 107.08, 72.34, 52.64}},
+                             {158, 1080, 1, true, {0.6980, 72.27, 43.11, 35.14}},
+                             {158, 1080, 4, false, {0.6990, 107.08, 72.34, 52.64}},
+                             {500, 1080, 1, false, {0.6981, 107.09, 72.35, 52.64}},
+                             {50, 2160, 1, false, {0.6274, 98.85, 67.64, 51.15}},
+                             {158, 2160, 1, false, {0.6282, 98.97, 67.71, 51.18}},
+                             {158, 2160, 1, true, {0.6282, 67.64, 41.40, 35.42}},
+                             {500, 2160, 1, false, {0.6283, 98.98, 67.72, 51.18}}};
 
 const CheckValues* spec_row(const Config& c) {
   for (const SpecRow& r : kSpec)
@@ -107,8 +112,9 @@ const CheckValues* spec_row(const Config& c) {
 }
 
 bool agree(const CheckValues& a, const CheckValues& b) {
-  return std::abs(a.coverage - b.coverage) <= kCoverageTolerance && std::abs(a.mean_r - b.mean_r) <= kMeanTolerance &&
-         std::abs(a.mean_g - b.mean_g) <= kMeanTolerance && std::abs(a.mean_b - b.mean_b) <= kMeanTolerance;
+  return std::abs(a.coverage - b.coverage) <= kCoverageTolerance &&
+         std::abs(a.mean_r - b.mean_r) <= kMeanTolerance && std::abs(a.mean_g - b.mean_g) <= kMeanTolerance &&
+         std::abs(a.mean_b - b.mean_b) <= kMeanTolerance;
 }
 
 const Scene& scene_for(int stacks, bool textured) {
@@ -118,7 +124,9 @@ const Scene& scene_for(int stacks, bool textured) {
   return *s;
 }
 
-bool selected(const Config& c, const char* filter) { return !filter || c.name().find(filter) != std::string::npos; }
+bool selected(const Config& c, const char* filter) {
+  return !filter || c.name().find(filter) != std::string::npos;
+}
 
 struct Measured {
   Timing t;
@@ -135,11 +143,12 @@ int llvmpipe_child(double min_seconds, const char* filter) {
     const Scene& scene = scene_for(c.stacks, c.textured);
     try {
       mtp::bench::LlvmpipeFrame gl(scene, benchmark_camera(c.width, c.height), c.width, c.height, c.samples);
-      if (i == 0 || !filter) std::fprintf(stderr, "llvmpipe renderer: %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
+      if (i == 0 || !filter)
+        std::fprintf(stderr, "llvmpipe renderer: %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
       const Timing t = time_frames([&] { gl.draw(); }, min_seconds);
       const CheckValues v = check_values(gl.image(), scene.clear_color);
-      std::printf("LP %zu %.6f %.6f %.6f %zu %.6f %.4f %.4f %.4f\n", i, t.median_ms, t.min_ms, t.max_ms, t.frames,
-                  v.coverage, v.mean_r, v.mean_g, v.mean_b);
+      std::printf("LP %zu %.6f %.6f %.6f %zu %.6f %.4f %.4f %.4f\n", i, t.median_ms, t.min_ms, t.max_ms,
+                  t.frames, v.coverage, v.mean_r, v.mean_g, v.mean_b);
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "llvmpipe: %s: %s\n", c.name().c_str(), e.what());
@@ -151,7 +160,8 @@ int llvmpipe_child(double min_seconds, const char* filter) {
 #endif
 
 // llvmpipe's times for one thread count, from a child process; empty if it is not available.
-std::map<std::size_t, Measured> llvmpipe_times([[maybe_unused]] int threads, [[maybe_unused]] double min_seconds,
+std::map<std::size_t, Measured> llvmpipe_times([[maybe_unused]] int threads,
+                                               [[maybe_unused]] double min_seconds,
                                                [[maybe_unused]] const char* filter) {
   std::map<std::size_t, Measured> out;
 #ifdef MTPSIM_HAVE_OSMESA
@@ -166,8 +176,8 @@ std::map<std::size_t, Measured> llvmpipe_times([[maybe_unused]] int threads, [[m
   while (std::fgets(line, sizeof line, p)) {
     std::size_t i = 0, frames = 0;
     Measured m;
-    if (std::sscanf(line, "LP %zu %lf %lf %lf %zu %lf %lf %lf %lf", &i, &m.t.median_ms, &m.t.min_ms, &m.t.max_ms,
-                    &frames, &m.v.coverage, &m.v.mean_r, &m.v.mean_g, &m.v.mean_b) == 9) {
+    if (std::sscanf(line, "LP %zu %lf %lf %lf %zu %lf %lf %lf %lf", &i, &m.t.median_ms, &m.t.min_ms,
+                    &m.t.max_ms, &frames, &m.v.coverage, &m.v.mean_r, &m.v.mean_g, &m.v.mean_b) == 9) {
       m.t.frames = frames;
       out[i] = m;
     }
@@ -187,9 +197,10 @@ int main(int argc, char** argv) {
   const double min_seconds = argc > 1 ? std::atof(argv[1]) : 1.5;
   const char* filter = argc > 2 ? argv[2] : nullptr;
   const int W = 1080, H = 1200;
-  std::printf("render_bench: the spec scene; ratio = our median / llvmpipe's median at the same thread count "
-              "(target <= %.2f)\n\n",
-              kTargetRatio);
+  std::printf(
+      "render_bench: the spec scene; ratio = our median / llvmpipe's median at the same thread count "
+      "(target <= %.2f)\n\n",
+      kTargetRatio);
 
   ColorImage out(W, H);
   {
@@ -201,8 +212,8 @@ int main(int argc, char** argv) {
           fb.resolve_into(out);
         },
         min_seconds);
-    std::printf("baseline: clear + copy 1080x1200: median %.3f ms (min %.3f, max %.3f, %zu frames)\n\n", t.median_ms,
-                t.min_ms, t.max_ms, t.frames);
+    std::printf("baseline: clear + copy 1080x1200: median %.3f ms (min %.3f, max %.3f, %zu frames)\n\n",
+                t.median_ms, t.min_ms, t.max_ms, t.frames);
   }
 #ifndef MTPSIM_HAVE_OSMESA
   std::printf("llvmpipe: not available (built without OSMesa: install libosmesa6-dev)\n\n");
@@ -235,8 +246,8 @@ int main(int argc, char** argv) {
       std::printf("%-26s %3d %9.2f %8.2f-%-8.2f", c.name().c_str(), threads, t.median_ms, t.min_ms, t.max_ms);
       const auto it = lp.find(i);
       if (it == lp.end()) {
-        std::printf(" %9s %17s %7s %6s  %.4f %6.2f %6.2f %6.2f\n", "n/a", "", "", "", v.coverage, v.mean_r, v.mean_g,
-                    v.mean_b);
+        std::printf(" %9s %17s %7s %6s  %.4f %6.2f %6.2f %6.2f\n", "n/a", "", "", "", v.coverage, v.mean_r,
+                    v.mean_g, v.mean_b);
         continue;
       }
       const Measured& m = it->second;
@@ -244,20 +255,23 @@ int main(int argc, char** argv) {
       ++compared;
       met += ratio <= kTargetRatio;
       const CheckValues* spec = spec_row(c);
-      std::printf(" %9.2f %8.2f-%-8.2f %7.3f %6s  %.4f %6.2f %6.2f %6.2f    %.4f %6.2f %6.2f %6.2f    %s / %s\n",
-                  m.t.median_ms, m.t.min_ms, m.t.max_ms, ratio, ratio <= kTargetRatio ? "met" : "MISS", v.coverage,
-                  v.mean_r, v.mean_g, v.mean_b, m.v.coverage, m.v.mean_r, m.v.mean_g, m.v.mean_b,
-                  agree(v, m.v) ? "yes" : "NO", spec ? (agree(m.v, *spec) ? "yes" : "NO") : "-");
+      std::printf(
+          " %9.2f %8.2f-%-8.2f %7.3f %6s  %.4f %6.2f %6.2f %6.2f    %.4f %6.2f %6.2f %6.2f    %s / %s\n",
+          m.t.median_ms, m.t.min_ms, m.t.max_ms, ratio, ratio <= kTargetRatio ? "met" : "MISS", v.coverage,
+          v.mean_r, v.mean_g, v.mean_b, m.v.coverage, m.v.mean_r, m.v.mean_g, m.v.mean_b,
+          agree(v, m.v) ? "yes" : "NO", spec ? (agree(m.v, *spec) ? "yes" : "NO") : "-");
       std::fflush(stdout);
     }
   }
-  if (compared) std::printf("\ntarget (ours <= %.2f x llvmpipe) met on %zu of %zu configurations\n", kTargetRatio, met,
-                            compared);
+  if (compared)
+    std::printf("\ntarget (ours <= %.2f x llvmpipe) met on %zu of %zu configurations\n", kTargetRatio, met,
+                compared);
   else
     std::printf("\nllvmpipe: not available (no times came back)\n");
 
   if (filter && std::string("rays").find(filter) == std::string::npos) return 0;
-  std::printf("\n%-34s %9s %12s %9s\n", "ray caster (one frame of primary rays)", "seconds", "rays/s", "ratio");
+  std::printf("\n%-34s %9s %12s %9s\n", "ray caster (one frame of primary rays)", "seconds", "rays/s",
+              "ratio");
   const Camera camera = benchmark_camera(W, H);
   const Scene& scene = scene_for(158, false);
   const auto b0 = Clock::now();
@@ -275,8 +289,8 @@ int main(int argc, char** argv) {
   const double trace_s = std::chrono::duration<double>(Clock::now() - r0).count();
   const CheckValues v = check_values(ray_img, scene.clear_color);
   std::printf("%-34s %9.3f %12.3g %9.2f\n", "generate rays (baseline)", gen_s, rays / gen_s, 1.0);
-  std::printf("%-34s %9.3f %12.3g %9.2f  %.4f %.2f %.2f %.2f\n", "trace + shade 100k", trace_s, rays / trace_s,
-              trace_s / gen_s, v.coverage, v.mean_r, v.mean_g, v.mean_b);
+  std::printf("%-34s %9.3f %12.3g %9.2f  %.4f %.2f %.2f %.2f\n", "trace + shade 100k", trace_s,
+              rays / trace_s, trace_s / gen_s, v.coverage, v.mean_r, v.mean_g, v.mean_b);
   std::printf("BVH build (100k, SAH, %zu nodes, depth %d): %.3f s   (checksum %.1f)\n", rc.bvh().node_count(),
               rc.bvh().depth(), build_s, sink);
 }

@@ -1,6 +1,9 @@
 #include "render/framebuffer.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace mtp::render {
@@ -13,11 +16,32 @@ Framebuffer::Framebuffer(int width, int height, int samples)
   const std::size_t n = static_cast<std::size_t>(width) * height * samples;
   colour_.resize(n);
   depth_.resize(n);
+  block_columns_ = (width + kDepthBlockSize - 1) / kDepthBlockSize;
+  block_rows_ = (height + kDepthBlockSize - 1) / kDepthBlockSize;
+  block_depth_.resize(static_cast<std::size_t>(block_columns_) * block_rows_);
 }
 
 void Framebuffer::clear(Rgba8 colour, float depth) {
-  std::fill(colour_.begin(), colour_.end(), colour);
+  // As 32-bit words: std::fill over a 4-byte struct stores byte by byte.
+  std::uint32_t word;
+  std::memcpy(&word, &colour, sizeof word);
+  static_assert(sizeof(Rgba8) == sizeof word);
+  std::uint32_t* w = reinterpret_cast<std::uint32_t*>(colour_.data());
+  std::fill(w, w + colour_.size(), word);
   std::fill(depth_.begin(), depth_.end(), depth);
+  std::fill(block_depth_.begin(), block_depth_.end(), depth);
+}
+
+void Framebuffer::refresh_block_depth(int bx, int by) {
+  const int x0 = bx * kDepthBlockSize, y0 = by * kDepthBlockSize;
+  const int x1 = std::min(width_, x0 + kDepthBlockSize), y1 = std::min(height_, y0 + kDepthBlockSize);
+  float farthest = std::numeric_limits<float>::lowest();
+  for (int y = y0; y < y1; ++y) {
+    const float* d = &depth_[index(x0, y)];
+    const float* end = d + static_cast<std::ptrdiff_t>(x1 - x0) * samples_;
+    for (; d != end; ++d) farthest = std::max(farthest, *d);
+  }
+  block_depth_[static_cast<std::size_t>(by) * block_columns_ + bx] = farthest;
 }
 
 ColorImage Framebuffer::resolve() const {

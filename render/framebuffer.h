@@ -4,8 +4,12 @@
 // spec's 24 bits) with 1 sample per pixel, or 4 at the standard D3D/GL positions (scene-spec.md §3:
 // (0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875) within the pixel, y up). Samples of a
 // pixel are adjacent in memory; pixels row-major from the bottom row. The resolve averages a pixel's
-// samples per channel, rounded to nearest, as the MSAA resolve of the peer benchmark. Ignores: other
-// sample counts and patterns, stencil, sRGB targets.
+// samples per channel, rounded to nearest, as the MSAA resolve of the peer benchmark. Beside the depth
+// buffer, a hierarchical depth level for occlusion culling: per kDepthBlockSize² pixel block an upper
+// bound of the depths of its samples (the farthest, when refreshed). Clearing sets it exactly; depths only
+// ever decrease under the LESS test, so a bound stays valid while the rasterizer draws, and it refreshes
+// the blocks it wrote. Whoever writes depth through depth_at() must keep that true (write nearer values,
+// or call refresh_block_depth). Ignores: other sample counts and patterns, stencil, sRGB targets.
 #pragma once
 
 #include <array>
@@ -21,6 +25,8 @@ namespace mtp::render {
 inline constexpr std::array<glm::vec2, 1> kSamplePositions1{{{0.5f, 0.5f}}};
 inline constexpr std::array<glm::vec2, 4> kSamplePositions4{
     {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}}};
+
+constexpr int kDepthBlockSize = 8;  // pixels per side of a block of the hierarchical depth level
 
 class Framebuffer {
  public:
@@ -42,10 +48,22 @@ class Framebuffer {
   Rgba8* colour_at(int x, int y) { return &colour_[index(x, y)]; }
   float* depth_at(int x, int y) { return &depth_[index(x, y)]; }
 
+  // The hierarchical depth: block (bx, by) holds pixels [bx·8, bx·8 + 7] × [by·8, by·8 + 7].
+  int block_columns() const { return block_columns_; }
+  int block_rows() const { return block_rows_; }
+  // An upper bound of the depth of every sample of the block.
+  float block_depth(int bx, int by) const {
+    return block_depth_[static_cast<std::size_t>(by) * block_columns_ + bx];
+  }
+  // Sets the block's bound to the farthest depth of its samples now.
+  void refresh_block_depth(int bx, int by);
+
  private:
   int width_, height_, samples_;
   std::vector<Rgba8> colour_;
   std::vector<float> depth_;
+  int block_columns_, block_rows_;
+  std::vector<float> block_depth_;
 };
 
 }  // namespace mtp::render

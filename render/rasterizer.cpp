@@ -12,8 +12,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "render/culling.h"
-#include "render/normal_mapping.h"
-#include "render/texture.h"
+#include "render/raster_tile.h"
 
 namespace mtp::render {
 namespace {
@@ -21,11 +20,6 @@ namespace {
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
   const std::int64_t q = a / b;
   return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
-}
-
-Rgba8 to_rgba8(const glm::vec3& c) {
-  const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-  return Rgba8(q(c.r), q(c.g), q(c.b), 255);
 }
 
 ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
@@ -172,97 +166,6 @@ void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) 
   }
 }
 
-namespace {
-
-// The shade stage: interpolates the varyings at barycentrics l (perspective-correct) and shades.
-struct Shader {
-  const Material& material;
-  const Lighting& lighting;
-  glm::vec3 eye;
-  ShadingFrequency shading;
-  const std::vector<ClipVertex>& vertices;
-
-  static glm::vec2 uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, glm::vec3 l) {
-    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
-    return (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) / (q.x + q.y + q.z);
-  }
-
-  glm::vec3 operator()(const SetupTriangle& t, glm::vec3 l) const {
-    const std::array<const Varyings*, 3> v{&vertices[t.vertex[0]].v, &vertices[t.vertex[1]].v,
-                                           &vertices[t.vertex[2]].v};
-    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
-    const float s = 1.0f / (q.x + q.y + q.z);
-    if (shading == ShadingFrequency::per_vertex)
-      return (q.x * v[0]->colour + q.y * v[1]->colour + q.z * v[2]->colour) * s;
-    const glm::vec3 world = (q.x * v[0]->world + q.y * v[1]->world + q.z * v[2]->world) * s;
-    glm::vec3 normal = glm::normalize(q.x * v[0]->normal + q.y * v[1]->normal + q.z * v[2]->normal);
-    glm::vec3 tex(1.0f);
-    if (!material.texture && !material.normal_map && !material.bump_map)
-      return shade(material, lighting, world, normal, eye, tex);
-    const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
-    if (material.texture) {
-      // LOD from the screen-space derivatives: uv one pixel to the right and one pixel up.
-      const glm::vec3 ldx =
-          glm::vec3(float(t.step_x[0]), float(t.step_x[1]), float(t.step_x[2])) * t.inv_area2;
-      const glm::vec3 ldy =
-          glm::vec3(float(t.step_y[0]), float(t.step_y[1]), float(t.step_y[2])) * t.inv_area2;
-      const glm::vec2 du_dx = (uv_at(v, t, l + ldx) - uv) * material.uv_scale;
-      const glm::vec2 du_dy = (uv_at(v, t, l + ldy) - uv) * material.uv_scale;
-      tex =
-          glm::vec3(material.texture->trilinear(uv * material.uv_scale, material.texture->lod(du_dx, du_dy)));
-    }
-    if (material.normal_map || material.bump_map) {
-      const glm::vec2 k = material.uv_scale;
-      normal = surface_normal(material, normal, uv,
-                              surface_derivatives(v[0]->world, v[1]->world, v[2]->world, v[0]->uv * k,
-                                                  v[1]->uv * k, v[2]->uv * k));
-    }
-    return shade(material, lighting, world, normal, eye, tex);
-  }
-};
-
-template <int Samples>
-void draw_tile(const std::vector<SetupTriangle>& tris, const std::vector<std::uint32_t>& bin, int tx0,
-               int ty0, int tx1, int ty1, const Shader& shader, Framebuffer& fb, std::size_t& fragments) {
-  // Sample offsets from the pixel centre, in pixels.
-  std::array<glm::vec2, Samples> off;
-  for (int s = 0; s < Samples; ++s)
-    off[static_cast<std::size_t>(s)] =
-        (Samples == 1 ? kSamplePositions1[0] : kSamplePositions4[static_cast<std::size_t>(s)]) -
-        glm::vec2(0.5f);
-  for (const std::uint32_t index : bin) {
-    const SetupTriangle& t = tris[index];
-    const float dzdx = (t.step_x[0] * t.z[0] + t.step_x[1] * t.z[1] + t.step_x[2] * t.z[2]) * t.inv_area2;
-    const float dzdy = (t.step_y[0] * t.z[0] + t.step_y[1] * t.z[1] + t.step_y[2] * t.z[2]) * t.inv_area2;
-    traverse<Samples>(
-        t, tx0, ty0, tx1, ty1, [&](int x, int y, const std::array<std::int64_t, 3>& e, unsigned mask) {
-          const glm::vec3 l =
-              glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])) *
-              t.inv_area2;
-          const float z = l.x * t.z[0] + l.y * t.z[1] + l.z * t.z[2];
-          float* depth = fb.depth_at(x, y);
-          unsigned pass = 0;
-          std::array<float, Samples> zs;
-          for (int s = 0; s < Samples; ++s) {
-            const auto su = static_cast<std::size_t>(s);
-            zs[su] = Samples == 1 ? z : z + dzdx * off[su].x + dzdy * off[su].y;
-            if ((mask >> s & 1u) && zs[su] < depth[s]) pass |= 1u << s;
-          }
-          if (!pass) return;
-          ++fragments;
-          const Rgba8 c = to_rgba8(shader(t, l));
-          Rgba8* colour = fb.colour_at(x, y);
-          for (int s = 0; s < Samples; ++s)
-            if (pass >> s & 1u) {
-              colour[s] = c;
-              depth[s] = zs[static_cast<std::size_t>(s)];
-            }
-        });
-  }
-}
-
-}  // namespace
-
 RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, const RasterOptions& options) {
   RasterStats stats;
   const int W = fb.width(), H = fb.height();
@@ -324,32 +227,39 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
     }
     stats.set_up += tris.size();
     bin_triangles(tris, bins);
-    const Shader shader{object.material, scene.lighting, glm::vec3(camera.position()), options.shading,
-                        verts};
+    const detail::Shader shader{object.material, scene.lighting, glm::vec3(camera.position()),
+                                options.shading, verts};
     // Traverse and shade: tiles are handed out in order from one counter to `threads` workers.
     const int tiles = bins.rows * bins.columns;
     std::atomic<int> next{0};
-    const auto worker = [&](std::size_t& fragments) {
+    const auto worker = [&](detail::TileCounts& counts) {
       for (int k = next++; k < tiles; k = next++) {
         const auto& bin = bins.triangles[static_cast<std::size_t>(k)];
         if (bin.empty()) continue;
         const int x0 = (k % bins.columns) * kTileSize, y0 = (k / bins.columns) * kTileSize;
         const int x1 = std::min(W, x0 + kTileSize) - 1, y1 = std::min(H, y0 + kTileSize) - 1;
+        const detail::TileArgs args{tris, bin, x0, y0, x1, y1, shader, fb, options.cull_occluded};
+        if (options.simd && detail::draw_tile_simd(fb.samples(), args, counts)) continue;
         if (fb.samples() == 1)
-          draw_tile<1>(tris, bin, x0, y0, x1, y1, shader, fb, fragments);
+          detail::draw_tile_scalar<1>(args, counts);
         else
-          draw_tile<4>(tris, bin, x0, y0, x1, y1, shader, fb, fragments);
+          detail::draw_tile_scalar<4>(args, counts);
       }
     };
     const int helpers = std::clamp(options.threads, 1, kMaxThreads) - 1;
-    std::vector<std::size_t> fragments(static_cast<std::size_t>(helpers) + 1, 0);
+    std::vector<detail::TileCounts> counts(static_cast<std::size_t>(helpers) + 1);
     std::vector<std::thread> pool;
     pool.reserve(static_cast<std::size_t>(helpers));
     for (int i = 0; i < helpers; ++i)
-      pool.emplace_back(worker, std::ref(fragments[static_cast<std::size_t>(i) + 1]));
-    worker(fragments[0]);
+      pool.emplace_back(worker, std::ref(counts[static_cast<std::size_t>(i) + 1]));
+    worker(counts[0]);
     for (std::thread& th : pool) th.join();
-    for (const std::size_t n : fragments) stats.fragments += n;
+    for (const detail::TileCounts& c : counts) {
+      stats.fragments += c.fragments;
+      stats.occluded_tile_triangles += c.occluded_tile_triangles;
+      stats.occluded_quads += c.occluded_quads;
+      stats.simd_tiles += c.simd_tiles;
+    }
   }
   return stats;
 }

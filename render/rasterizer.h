@@ -18,6 +18,9 @@
 // so they can later be drawn by several threads. With 4× MSAA, coverage and depth are per sample and a
 // pixel is shaded once per triangle at its centre. Ignores: blending, stencil, scissor, centroid
 // sampling, polygon offset, lines and points.
+// Culling, each with its saved work in RasterStats: whole objects outside the view volume
+// (render/culling.h), back faces at setup, and occlusion against a hierarchical depth (per 8×8 block
+// the farthest depth, render/framebuffer.h) before traversal.
 #pragma once
 
 #include <array>
@@ -56,6 +59,13 @@ struct RasterOptions {
   // a lens cone half-angle (radians), also those outside that cone about the view axis.
   bool cull_view_volume = true;
   std::optional<double> lens_cone_half_angle;
+  // Occlusion culling: a triangle whose nearest depth lies behind the farthest depth of every 8×8 block
+  // it touches in a tile is skipped there (and, on the SIMD path, each such 4×2 quad of a drawn one);
+  // the image is the same either way (render/raster_tile.h).
+  bool cull_occluded = true;
+  // Traverse and shade with SIMD (Google Highway, the CPU's best target of 8 float lanes or more; the
+  // scalar path where there is none). Both give the same image bit for bit.
+  bool simd = true;
 };
 
 // What the stages did, counted over a draw.
@@ -72,6 +82,11 @@ struct RasterStats {
   std::size_t no_pixels = 0;  // inside the guard band but off the viewport, or between pixel centres
   std::size_t set_up = 0;     // reached the bins
   std::size_t fragments = 0;  // pixels shaded
+  // Occlusion culling's saved work: (triangle, tile) pairs skipped whole, and 4×2 pixel quads of the
+  // triangles drawn skipped because their block was behind (SIMD path).
+  std::size_t occluded_tile_triangles = 0;
+  std::size_t occluded_quads = 0;
+  std::size_t simd_tiles = 0;  // tiles drawn on the SIMD path (0 where the CPU has no 8-lane target)
 };
 
 // Per-vertex values interpolated over a triangle.

@@ -97,12 +97,19 @@ LlvmpipeFrame::LlvmpipeFrame(const render::Scene& scene, const render::Camera& c
   s_->width = width;
   s_->height = height;
   s_->samples = samples;
-  const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA, OSMESA_DEPTH_BITS,
-                         kDepthBits,           OSMESA_STENCIL_BITS,
-                         0,                    OSMESA_PROFILE,
-                         OSMESA_COMPAT_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION,
-                         kGlMajor,             OSMESA_CONTEXT_MINOR_VERSION,
-                         kGlMinor,             0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         kDepthBits,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         kGlMajor,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         kGlMinor,
+                         0};
   s_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!s_->context) throw std::runtime_error("llvmpipe: OSMesaCreateContextAttribs failed");
   s_->buffer.resize(static_cast<std::size_t>(width) * height * 4);
@@ -110,7 +117,8 @@ LlvmpipeFrame::LlvmpipeFrame(const render::Scene& scene, const render::Camera& c
     throw std::runtime_error("llvmpipe: OSMesaMakeCurrent failed");
 
   const render::Object& object = scene.objects.front();
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader),
+               fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
   s_->program = glCreateProgram();
   glAttachShader(s_->program, vs);
   glAttachShader(s_->program, fs);
@@ -161,7 +169,8 @@ LlvmpipeFrame::LlvmpipeFrame(const render::Scene& scene, const render::Camera& c
     glBindTexture(GL_TEXTURE_2D, s_->texture);
     for (int i = 0; i < m.texture->level_count(); ++i) {
       const render::MipLevel& l = m.texture->level(i);
-      glTexImage2D(GL_TEXTURE_2D, i, GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, l.texels.data());
+      glTexImage2D(GL_TEXTURE_2D, i, GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   l.texels.data());
     }
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, m.texture->level_count() - 1);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);

@@ -25,8 +25,7 @@ class LlvmpipeFrame {
  public:
   // Makes the context (throws std::runtime_error if OSMesa or a shader fails) and uploads the scene's
   // first object; samples: 1 or 4.
-  LlvmpipeFrame(const render::Scene& scene, const render::Camera& camera, int width, int height,
-                int samples);
+  LlvmpipeFrame(const render::Scene& scene, const render::Camera& camera, int width, int height, int samples);
   ~LlvmpipeFrame();
   LlvmpipeFrame(const LlvmpipeFrame&) = delete;
   LlvmpipeFrame& operator=(const LlvmpipeFrame&) = delete;

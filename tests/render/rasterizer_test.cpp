@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/image.h"
+#include "render/raster_tile.h"
 #include "render/rasterizer.h"
 #include "render_test_support.h"
 #include "sim/core/random.h"
@@ -18,10 +19,12 @@ using Catch::Matchers::WithinRel;
 
 TEST_CASE("The rasterizer's frames of the spec scene match llvmpipe's check values", "[render]") {
   const SpecRow row = GENERATE(kSpec10k, kSpec10kTex, kSpec100k, kSpec100kTex, kSpec100kMsaa);
+  const bool simd = GENERATE(false, true);
   const CheckValues v =
-      check_values(raster_frame(row.stacks, row.textured, row.samples), Rgba8(26, 26, 38, 255));
-  INFO("stacks " << row.stacks << " samples " << row.samples << " textured " << row.textured << ": coverage "
-                 << v.coverage << " mean " << v.mean_r << " " << v.mean_g << " " << v.mean_b);
+      check_values(raster_frame(row.stacks, row.textured, row.samples, simd), Rgba8(26, 26, 38, 255));
+  INFO("simd " << simd << ", stacks " << row.stacks << " samples " << row.samples << " textured "
+               << row.textured << ": coverage " << v.coverage << " mean " << v.mean_r << " " << v.mean_g
+               << " " << v.mean_b);
   CHECK_THAT(v.coverage, WithinAbs(row.coverage, 0.002));
   CHECK_THAT(v.mean_r, WithinAbs(row.r, 1.0));
   CHECK_THAT(v.mean_g, WithinAbs(row.g, 1.0));
@@ -30,19 +33,21 @@ TEST_CASE("The rasterizer's frames of the spec scene match llvmpipe's check valu
 
 TEST_CASE("The rasterizer's 100k frames match llvmpipe's reference images pixel for pixel", "[render]") {
   const bool textured = GENERATE(false, true);
+  const bool simd = GENERATE(false, true);
   const auto path = mtp::test::shared_file(textured ? "bench/ref/scene_1080x1200_t99856_msaa0_tex1.png"
                                                     : "bench/ref/scene_1080x1200_t99856_msaa0_tex0.png");
   if (!path) return;
   const ColorImage ref = read_image(*path);
-  const ColorImage& ours = raster_frame(158, textured, 1);
+  const ColorImage& ours = raster_frame(158, textured, 1, simd);
   REQUIRE(ref.width == kWidth);
   REQUIRE(ref.height == kHeight);
   const std::size_t over1 = count_differing(ours, ref, 1), over0 = count_differing(ours, ref, 0);
   const auto interior = away_from_silhouettes(ours, ref, Rgba8(26, 26, 38, 255), 1);
   const std::size_t interior_over1 = count_differing(ours, ref, 1, &interior);
-  INFO("textured " << textured << ": " << over0 << " pixels differ, " << over1 << " by more than 1, "
-                   << interior_over1 << " of them away from silhouettes; max difference there "
-                   << max_difference(ours, ref, &interior));
+  INFO("simd " << simd << ", textured " << textured << ": " << over0 << " pixels differ, " << over1
+               << " by more than 1, " << interior_over1
+               << " of them away from silhouettes; max difference there "
+               << max_difference(ours, ref, &interior));
   // Measured: untextured 417 differ, 1 by more than 1 (on a silhouette); textured 100,739 differ, 3,342
   // by more than 1, at most by 4 away from silhouettes: llvmpipe's LOD is per 2×2 quad with 8-bit
   // trilinear weights, ours per pixel in float, so texels blend slightly differently.
@@ -335,7 +340,8 @@ TEST_CASE("A floor crossing the near plane is clipped and drawn as the ray caste
   CHECK(check_values(raster, s.clear_color).coverage > 0.3);
 }
 
-TEST_CASE("Any number of threads draws the same image, pixel for pixel, and counts the same work", "[render]") {
+TEST_CASE("Any number of threads draws the same image, pixel for pixel, and counts the same work",
+          "[render]") {
   const int threads = GENERATE(2, 3, 8);
   const bool textured = GENERATE(false, true);
   const int samples = GENERATE(1, 4);
@@ -353,4 +359,192 @@ TEST_CASE("Any number of threads draws the same image, pixel for pixel, and coun
   CHECK(sa.set_up == sb.set_up);
   const ColorImage ia = a.resolve(), ib = b.resolve();
   CHECK(count_differing(ia, ib, 0) == 0);
+}
+
+TEST_CASE("The SIMD and the scalar path draw the same image bit for bit and count the same work",
+          "[render]") {
+  const int kind =
+      GENERATE(0, 1, 2, 3);  // spec untextured, textured, per-vertex; a point light at shininess 20
+  const int samples = GENERATE(1, 4);
+  Scene scene;
+  RasterOptions options;
+  int W = kWidth / 2, H = kHeight / 2;
+  Camera camera = benchmark_camera(W, H);
+  if (kind < 3) {
+    scene = spec_scene(50, kind == 1);
+    if (kind == 2) options.shading = ShadingFrequency::per_vertex;
+  } else {
+    Material m;
+    m.diffuse = glm::vec3(0.6f, 0.3f, 0.2f);
+    m.specular = glm::vec3(0.3f);
+    m.shininess = 20;
+    scene = facing_square(m);
+    scene.lighting.directional.push_back({glm::normalize(glm::vec3(0.3f, 0.4f, 1.0f)), glm::vec3(0.7f)});
+    scene.lighting.point.push_back({glm::vec3(0.4f, -0.3f, 0.8f), glm::vec3(0.5f, 0.4f, 0.3f)});
+    W = 157;  // not a multiple of the 4×2 quads: the image's edge takes the scalar path
+    H = 131;
+    camera = square_camera(W, H);
+  }
+  RasterOptions scalar = options, simd = options;
+  scalar.simd = false;
+  simd.simd = true;
+  Framebuffer a(W, H, samples), b(W, H, samples);
+  a.clear(scene.clear_color, 1.0f);
+  b.clear(scene.clear_color, 1.0f);
+  const RasterStats sa = draw(scene, camera, a, scalar), sb = draw(scene, camera, b, simd);
+  INFO("kind " << kind << ", " << samples << " samples, " << sb.simd_tiles << " tiles on the SIMD path");
+  if (sb.simd_tiles == 0) WARN("this CPU has no 8-lane SIMD target: both draws took the scalar path");
+  CHECK(sa.simd_tiles == 0);
+  CHECK(sa.fragments == sb.fragments);
+  CHECK(sa.fragments > 1000);
+  CHECK(count_differing(a.resolve(), b.resolve(), 0) == 0);
+  CHECK(a.depth_image().depth == b.depth_image().depth);
+}
+
+namespace {
+
+// Draws triangles (each with its own three vertices, so each can have its own depth) through the tile
+// stage on the scalar or SIMD path; later triangles are nearer, so every write passes the depth test
+// and the fragment count is the number of pixel writes.
+std::pair<std::size_t, ColorImage> draw_nearer_each(const std::vector<ClipVertex>& shared,
+                                                    const std::vector<std::uint32_t>& idx, int W, int H,
+                                                    CullMode cull, bool simd) {
+  std::vector<ClipVertex> verts;
+  std::vector<SetupTriangle> tris;
+  for (std::size_t f = 0; f < idx.size(); f += 3) {
+    const auto base = static_cast<std::uint32_t>(verts.size());
+    for (std::size_t k = 0; k < 3; ++k) {
+      ClipVertex v = shared[idx[f + k]];
+      v.clip.z = 0.9f - 1.5f * float(f) / float(idx.size());  // NDC z, decreasing with submission order
+      v.v.normal = glm::vec3(0, 0, 1);
+      verts.push_back(v);
+    }
+    SetupTriangle t;
+    const std::array<std::uint32_t, 3> i{base, base + 1, base + 2};
+    if (setup_triangle({&verts[i[0]], &verts[i[1]], &verts[i[2]]}, i, W, H, cull, t) == SetupResult::drawn)
+      tris.push_back(t);
+  }
+  TileBins bins = make_bins(W, H);
+  bin_triangles(tris, bins);
+  Framebuffer fb(W, H);
+  fb.clear(Rgba8(0, 0, 0, 255), 1.0f);
+  const Material m;
+  Lighting lighting;
+  lighting.directional.push_back({glm::vec3(0, 0, 1), glm::vec3(1.0f)});
+  const detail::Shader shader{m, lighting, glm::vec3(0, 0, 5), ShadingFrequency::per_pixel, verts};
+  detail::TileCounts counts;
+  for (int ty = 0; ty < bins.rows; ++ty)
+    for (int tx = 0; tx < bins.columns; ++tx) {
+      const detail::TileArgs a{tris,
+                               bins.triangles[static_cast<std::size_t>(ty) * bins.columns + tx],
+                               tx * kTileSize,
+                               ty * kTileSize,
+                               std::min(W, (tx + 1) * kTileSize) - 1,
+                               std::min(H, (ty + 1) * kTileSize) - 1,
+                               shader,
+                               fb,
+                               false};
+      if (!(simd && detail::draw_tile_simd(1, a, counts))) detail::draw_tile_scalar<1>(a, counts);
+    }
+  return {counts.fragments, fb.resolve()};
+}
+
+}  // namespace
+
+TEST_CASE("Random meshes with shared edges are drawn once per pixel by both the scalar and the SIMD path",
+          "[render]") {
+  // As above, through the whole tile stage: the grid covers the viewport, so exactly W·H pixel writes
+  // with every pixel written means each pixel was written once.
+  const std::uint64_t seed = GENERATE(range(1, 9));
+  const bool simd = GENERATE(false, true);
+  const bool on_lattice = seed % 2 == 0;
+  RandomStream rng(seed);
+  const int W = 157, H = 131, n = 12;
+  std::vector<ClipVertex> verts;
+  const double cell_x = (W + 40.0) / n, cell_y = (H + 40.0) / n;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      double px = -20 + j * cell_x + (j > 0 && j < n ? rng.uniform(-0.24, 0.24) * cell_x : 0);
+      double py = -20 + i * cell_y + (i > 0 && i < n ? rng.uniform(-0.24, 0.24) * cell_y : 0);
+      if (on_lattice) {
+        px = std::round(px * 2) / 2;
+        py = std::round(py * 2) / 2;
+      }
+      verts.push_back(at_pixel(px, py, W, H));
+    }
+  std::vector<std::uint32_t> idx;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto a = std::uint32_t(i * (n + 1) + j), b = a + 1, c = a + std::uint32_t(n) + 2,
+                 d = a + std::uint32_t(n) + 1;
+      std::array<std::uint32_t, 6> q = rng.uniform() < 0.5 ? std::array<std::uint32_t, 6>{a, b, c, a, c, d}
+                                                           : std::array<std::uint32_t, 6>{a, b, d, b, c, d};
+      if (rng.uniform() < 0.3) std::swap(q[1], q[2]);  // clockwise
+      idx.insert(idx.end(), q.begin(), q.end());
+    }
+  const auto [writes, image] = draw_nearer_each(verts, idx, W, H, CullMode::none, simd);
+  const long unwritten = std::count(image.pixels.begin(), image.pixels.end(), Rgba8(0, 0, 0, 255));
+  INFO("simd " << simd << ", seed " << seed);
+  CHECK(unwritten == 0);
+  CHECK(writes == std::size_t(W) * H);
+}
+
+TEST_CASE("Occlusion culling skips the sphere behind a near quad and leaves the image bit-identical",
+          "[render]") {
+  const bool simd = GENERATE(false, true);
+  const int samples = GENERATE(1, 4);
+  const int W = kWidth / 2, H = kHeight / 2;
+  Scene scene = spec_scene(50, false);
+  // The occluder, drawn first: a square of half-size 0.15 at z = 1.2 facing the eye at z = 1.5 (0.3
+  // away), so it spans NDC ±0.5 in y, in front of every point of the unit sphere.
+  constexpr double kHalf = 0.15, kZ = 1.2;
+  Object quad;
+  quad.mesh = grid_plane(1);
+  quad.model =
+      glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, kZ)) * glm::scale(glm::dmat4(1.0), glm::dvec3(kHalf));
+  quad.material.diffuse = glm::vec3(0.2f, 0.7f, 0.2f);
+  scene.objects.insert(scene.objects.begin(), quad);
+  const Camera camera = benchmark_camera(W, H);
+  RasterOptions on, off;
+  on.simd = off.simd = simd;
+  off.cull_occluded = false;
+  Framebuffer a(W, H, samples), b(W, H, samples);
+  a.clear(scene.clear_color, 1.0f);
+  b.clear(scene.clear_color, 1.0f);
+  const RasterStats s_on = draw(scene, camera, a, on), s_off = draw(scene, camera, b, off);
+  // Independently, from the projected vertices: the sphere's front faces whose pixel bounds lie inside
+  // the quad's pixels less one 8×8 block on each side; each is behind the quad in every block it
+  // touches, so each is skipped in at least one tile.
+  const glm::dmat4 clip = camera.clip_from_world();
+  const auto to_pixel = [&](const glm::dvec3& world) {
+    const glm::dvec4 c = clip * glm::dvec4(world, 1.0);
+    return glm::dvec2((c.x / c.w * 0.5 + 0.5) * W, (c.y / c.w * 0.5 + 0.5) * H);
+  };
+  const glm::dvec2 q0 = to_pixel({-kHalf, -kHalf, kZ}), q1 = to_pixel({kHalf, kHalf, kZ});
+  const double lo_x = q0.x + 2 * kDepthBlockSize, hi_x = q1.x - 2 * kDepthBlockSize;
+  const double lo_y = q0.y + 2 * kDepthBlockSize, hi_y = q1.y - 2 * kDepthBlockSize;
+  const Object& sphere = scene.objects[1];
+  long hidden = 0;
+  for (std::size_t f = 0; f < sphere.mesh.indices.size(); f += 3) {
+    std::array<glm::dvec2, 3> p;
+    for (std::size_t k = 0; k < 3; ++k)
+      p[k] = to_pixel(
+          glm::dvec3(sphere.model *
+                     glm::dvec4(glm::dvec3(sphere.mesh.vertices[sphere.mesh.indices[f + k]].position), 1)));
+    const double area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+    if (area2 <= 1e-9) continue;  // back face or degenerate
+    hidden += std::all_of(p.begin(), p.end(), [&](const glm::dvec2& v) {
+      return v.x > lo_x && v.x < hi_x && v.y > lo_y && v.y < hi_y;
+    });
+  }
+  INFO("simd " << simd << ", " << samples << " samples: " << s_on.occluded_tile_triangles
+               << " (triangle, tile) pairs and " << s_on.occluded_quads << " quads skipped; " << hidden
+               << " front faces wholly behind the quad");
+  CHECK(hidden > 50);
+  CHECK(long(s_on.occluded_tile_triangles) >= hidden);
+  CHECK(s_off.occluded_tile_triangles == 0);
+  CHECK(s_off.occluded_quads == 0);
+  CHECK(s_on.fragments == s_off.fragments);  // what was skipped would not have passed the depth test
+  CHECK(count_differing(a.resolve(), b.resolve(), 0) == 0);
+  CHECK(a.depth_image().depth == b.depth_image().depth);
 }

@@ -32,16 +32,19 @@ inline const Scene& spec_scene(int stacks, bool textured) {
   return it->second;
 }
 
-// The rasterizer's frame of the spec scene at 1080×1200.
-inline const ColorImage& raster_frame(int stacks, bool textured, int samples) {
-  static std::map<std::tuple<int, bool, int>, ColorImage> cache;
-  const auto key = std::make_tuple(stacks, textured, samples);
+// The rasterizer's frame of the spec scene at 1080×1200, on the SIMD path or the scalar one.
+inline const ColorImage& raster_frame(int stacks, bool textured, int samples, bool simd = true) {
+  static std::map<std::tuple<int, bool, int, bool>, ColorImage> cache;
+  const auto key = std::make_tuple(stacks, textured, samples, simd);
   auto it = cache.find(key);
-  if (it == cache.end())
+  if (it == cache.end()) {
+    RasterOptions options;
+    options.simd = simd;
     it = cache
              .emplace(key, render_frame(spec_scene(stacks, textured), benchmark_camera(kWidth, kHeight),
-                                        kWidth, kHeight, samples))
+                                        kWidth, kHeight, samples, options))
              .first;
+  }
   return it->second;
 }
 

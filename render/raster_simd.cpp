@@ -1,0 +1,364 @@
+// raster_simd.cpp: the SIMD path of raster_tile.h, compiled by Google Highway once per x86 target from
+// this one source and chosen at run time (HWY_DYNAMIC_DISPATCH). A 4×2 pixel quad fills 8 float lanes;
+// targets with fewer lanes return false and the caller takes the scalar path. Edge values are the
+// scalar path's int64 values, held in int32 lanes where a triangle's values over the quads it touches
+// fit (checked per triangle and tile; otherwise that triangle takes the scalar path), so coverage is
+// bit-exact; barycentrics, depth and shading repeat the scalar path's float operations in its order.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/raster_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "render/raster_tile.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace mtp::render::detail {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
+
+constexpr int kQuadWidth = 4, kQuadHeight = 2, kLanes = kQuadWidth * kQuadHeight;
+constexpr float kShininessBySquaring = 32.0f;  // shading.cpp's power(): x^32 by five squarings
+
+using DF = hn::FixedTag<float, kLanes>;
+using DI = hn::RebindToSigned<DF>;
+using DU = hn::RebindToUnsigned<DF>;
+using DF4 = hn::Half<DF>;
+using DU4 = hn::Half<DU>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using VU = hn::Vec<DU>;
+using MF = hn::Mask<DF>;
+
+struct V3 {
+  VF x, y, z;
+};
+
+HWY_INLINE VF dot(const V3& a, const V3& b) {
+  const DF d;
+  (void)d;
+  return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+// glm::normalize: v · (1 / sqrt(dot(v, v))).
+HWY_INLINE V3 normalize(const V3& v) {
+  const DF d;
+  const VF inv = hn::Div(hn::Set(d, 1.0f), hn::Sqrt(dot(v, v)));
+  return {hn::Mul(v.x, inv), hn::Mul(v.y, inv), hn::Mul(v.z, inv)};
+}
+HWY_INLINE V3 splat(const glm::vec3& v) {
+  const DF d;
+  return {hn::Set(d, v.x), hn::Set(d, v.y), hn::Set(d, v.z)};
+}
+// (q0·a + q1·b + q2·c) per component, as glm evaluates it.
+HWY_INLINE V3 combine(VF q0, VF q1, VF q2, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  const DF d;
+  const auto one = [&](float x, float y, float z) {
+    return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, x)), hn::Mul(q1, hn::Set(d, y))),
+                   hn::Mul(q2, hn::Set(d, z)));
+  };
+  return {one(a.x, b.x, c.x), one(a.y, b.y, c.y), one(a.z, b.z, c.z)};
+}
+
+HWY_INLINE VF power(VF x, float e) {
+  if (e == kShininessBySquaring) {
+    VF r = hn::Mul(x, x);
+    r = hn::Mul(r, r);
+    r = hn::Mul(r, r);
+    r = hn::Mul(r, r);
+    return hn::Mul(r, r);
+  }
+  const DF d;
+  HWY_ALIGN float lanes[kLanes];
+  hn::Store(x, d, lanes);
+  for (float& v : lanes) v = std::pow(v, e);
+  return hn::Load(d, lanes);
+}
+
+// shading.cpp's add_light, where ndl > 0.
+HWY_INLINE void add_light(const Material& m, const V3& n, const V3& v, const V3& to_light,
+                          const glm::vec3& intensity, const V3& dt, V3& out) {
+  const DF d;
+  const VF ndl = dot(n, to_light);
+  const MF lit = hn::Gt(ndl, hn::Zero(d));
+  const V3 I = splat(intensity);
+  out.x = hn::IfThenElse(lit, hn::Add(out.x, hn::Mul(hn::Mul(dt.x, I.x), ndl)), out.x);
+  out.y = hn::IfThenElse(lit, hn::Add(out.y, hn::Mul(hn::Mul(dt.y, I.y), ndl)), out.y);
+  out.z = hn::IfThenElse(lit, hn::Add(out.z, hn::Mul(hn::Mul(dt.z, I.z), ndl)), out.z);
+  if (m.specular == glm::vec3(0.0f)) return;
+  const V3 b = normalize({hn::Add(to_light.x, v.x), hn::Add(to_light.y, v.y), hn::Add(to_light.z, v.z)});
+  const VF p = power(hn::Max(dot(n, b), hn::Zero(d)), m.shininess);
+  const V3 s = splat(m.specular);
+  out.x = hn::IfThenElse(lit, hn::Add(out.x, hn::Mul(hn::Mul(s.x, I.x), p)), out.x);
+  out.y = hn::IfThenElse(lit, hn::Add(out.y, hn::Mul(hn::Mul(s.y, I.y), p)), out.y);
+  out.z = hn::IfThenElse(lit, hn::Add(out.z, hn::Mul(hn::Mul(s.z, I.z), p)), out.z);
+}
+
+// The colour of the quad's pixels as RGBA8 words: Shader::operator() then to_rgba8, lane by lane the
+// same operations. `want` says which lanes need it (the textured lanes are sampled one by one).
+HWY_INLINE VU shade_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1, VF l2, MF want) {
+  const DF d;
+  const DI di;
+  const auto v = sh.varyings(t);
+  const VF q0 = hn::Mul(l0, hn::Set(d, t.inv_w[0])), q1 = hn::Mul(l1, hn::Set(d, t.inv_w[1])),
+           q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
+  const VF s = hn::Div(hn::Set(d, 1.0f), hn::Add(hn::Add(q0, q1), q2));
+  V3 out;
+  if (sh.shading == ShadingFrequency::per_vertex) {
+    const V3 c = combine(q0, q1, q2, v[0]->colour, v[1]->colour, v[2]->colour);
+    out = {hn::Mul(c.x, s), hn::Mul(c.y, s), hn::Mul(c.z, s)};
+  } else {
+    const Material& m = sh.material;
+    const V3 w = combine(q0, q1, q2, v[0]->world, v[1]->world, v[2]->world);
+    const V3 p{hn::Mul(w.x, s), hn::Mul(w.y, s), hn::Mul(w.z, s)};
+    const V3 n = normalize(combine(q0, q1, q2, v[0]->normal, v[1]->normal, v[2]->normal));
+    V3 tex = splat(glm::vec3(1.0f));
+    if (m.texture) {
+      HWY_ALIGN float a0[kLanes], a1[kLanes], a2[kLanes], r[kLanes], g[kLanes], b[kLanes];
+      hn::Store(l0, d, a0);
+      hn::Store(l1, d, a1);
+      hn::Store(l2, d, a2);
+      const std::uint64_t bits = [&] {
+        HWY_ALIGN std::uint8_t packed[8] = {};
+        hn::StoreMaskBits(d, want, packed);
+        return std::uint64_t(packed[0]);
+      }();
+      for (int k = 0; k < kLanes; ++k) {
+        glm::vec3 c(1.0f);
+        if (bits >> k & 1u) c = sh.texture_rgb(t, glm::vec3(a0[k], a1[k], a2[k]));
+        r[k] = c.x;
+        g[k] = c.y;
+        b[k] = c.z;
+      }
+      tex = {hn::Load(d, r), hn::Load(d, g), hn::Load(d, b)};
+    }
+    const Lighting& L = sh.lighting;
+    const V3 amb = splat(m.ambient), Ia = splat(L.ambient), dif = splat(m.diffuse);
+    out = {hn::Mul(hn::Mul(amb.x, tex.x), Ia.x), hn::Mul(hn::Mul(amb.y, tex.y), Ia.y),
+           hn::Mul(hn::Mul(amb.z, tex.z), Ia.z)};
+    const V3 e = splat(sh.eye);
+    const V3 view = normalize({hn::Sub(e.x, p.x), hn::Sub(e.y, p.y), hn::Sub(e.z, p.z)});
+    const V3 dt{hn::Mul(dif.x, tex.x), hn::Mul(dif.y, tex.y), hn::Mul(dif.z, tex.z)};
+    for (const DirectionalLight& dl : L.directional)
+      add_light(m, n, view, splat(dl.to_light), dl.intensity, dt, out);
+    for (const PointLight& pl : L.point) {
+      const V3 pos = splat(pl.position);
+      add_light(m, n, view, normalize({hn::Sub(pos.x, p.x), hn::Sub(pos.y, p.y), hn::Sub(pos.z, p.z)}),
+                pl.intensity, dt, out);
+    }
+    const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+    out = {hn::Min(hn::Max(out.x, zero), one), hn::Min(hn::Max(out.y, zero), one),
+           hn::Min(hn::Max(out.z, zero), one)};
+  }
+  // to_rgba8: clamp, · 255 + 0.5, truncated.
+  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f), k255 = hn::Set(d, 255.0f), half = hn::Set(d, 0.5f);
+  const auto q = [&](VF c) {
+    return hn::BitCast(DU(), hn::ConvertTo(di, hn::Add(hn::Mul(hn::Min(hn::Max(c, zero), one), k255), half)));
+  };
+  const DU du;
+  return hn::Or(hn::Or(q(out.x), hn::ShiftLeft<8>(q(out.y))),
+                hn::Or(hn::ShiftLeft<16>(q(out.z)), hn::Set(du, 0xff000000u)));
+}
+
+// Whether every edge value of t at the pixel centres (and samples) of [x0, x1] × [y0, y1] fits an int32.
+bool fits_int32(const SetupTriangle& t, int x0, int y0, int x1, int y1) {
+  constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max();
+  for (std::size_t i = 0; i < 3; ++i) {
+    // Sample offsets are within half a pixel of the centre.
+    const std::int64_t extra = (std::llabs(t.dx[i]) + std::llabs(t.dy[i])) * (kSubpixelScale / 2);
+    for (const int x : {x0, x1})
+      for (const int y : {y0, y1}) {
+        const std::int64_t e = t.c[i] + x * t.step_x[i] + y * t.step_y[i];
+        if (std::llabs(e) + extra >= kLimit) return false;
+      }
+  }
+  return true;
+}
+
+template <int Samples>
+void draw_tile(const TileArgs& a, TileCounts& counts) {
+  const DF d;
+  const DI di;
+  const DU du;
+  const DF4 d4;
+  const DU4 du4;
+  Framebuffer& fb = a.fb;
+  TileBlocks blocks{a.tx0 / kDepthBlockSize, a.ty0 / kDepthBlockSize, {}};
+  // Lane k is pixel (k mod 4, k div 4) of the quad.
+  HWY_ALIGN std::int32_t lane_x[kLanes], lane_y[kLanes];
+  for (int k = 0; k < kLanes; ++k) {
+    lane_x[k] = k % kQuadWidth;
+    lane_y[k] = k / kQuadWidth;
+  }
+  const VI lx = hn::Load(di, lane_x), ly = hn::Load(di, lane_y);
+  for (const std::uint32_t index : a.bin) {
+    const SetupTriangle& t = a.tris[index];
+    const int x0 = std::max(t.x0, a.tx0), x1 = std::min(t.x1, a.tx1);
+    const int y0 = std::max(t.y0, a.ty0), y1 = std::min(t.y1, a.ty1);
+    if (x0 > x1 || y0 > y1) continue;
+    const float near = nearest_depth(t);
+    if (a.occlusion && occluded(fb, near, x0, y0, x1, y1)) {
+      ++counts.occluded_tile_triangles;
+      continue;
+    }
+    const DepthPlane dp = depth_plane(t);
+    const auto scalar = [&](int px0, int py0, int px1, int py1) {
+      traverse<Samples>(t, px0, py0, px1, py1,
+                        [&](int x, int y, const std::array<std::int64_t, 3>& e, unsigned mask) {
+                          if (shade_fragment<Samples>(t, dp, x, y, e, mask, a.shader, fb)) {
+                            ++counts.fragments;
+                            blocks.mark(x, y);
+                          }
+                        });
+    };
+    // Quads aligned to the tile (whose sides are multiples of 4 and 2).
+    const int qx0 = a.tx0 + ((x0 - a.tx0) & ~(kQuadWidth - 1)),
+              qy0 = a.ty0 + ((y0 - a.ty0) & ~(kQuadHeight - 1));
+    if (!fits_int32(t, qx0, qy0, x1 + kQuadWidth - 1, y1 + kQuadHeight - 1)) {
+      scalar(x0, y0, x1, y1);
+      continue;
+    }
+    VI lane_e[3];
+    std::int32_t sample_e[3][Samples];
+    for (std::size_t i = 0; i < 3; ++i) {
+      lane_e[i] = hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.step_x[i]))),
+                          hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.step_y[i]))));
+      for (int s = 0; s < Samples; ++s) {
+        // As traverse(): offsets in sub-pixel units, exact multiples of 1/8 pixel.
+        const auto ox = static_cast<std::int64_t>(sample_offset_x<Samples>(s) * kSubpixelScale);
+        const auto oy = static_cast<std::int64_t>(sample_offset_y<Samples>(s) * kSubpixelScale);
+        sample_e[i][s] = static_cast<std::int32_t>(ox * t.dx[i] + oy * t.dy[i]);
+      }
+    }
+    const VF inv_area2 = hn::Set(d, t.inv_area2);
+    const VF z0 = hn::Set(d, t.z[0]), z1 = hn::Set(d, t.z[1]), z2 = hn::Set(d, t.z[2]);
+    const VI minus_one = hn::Set(di, -1);
+    for (int qy = qy0; qy <= y1; qy += kQuadHeight) {
+      for (int qx = qx0; qx <= x1; qx += kQuadWidth) {
+        if (a.occlusion && fb.block_depth(qx / kDepthBlockSize, qy / kDepthBlockSize) <= near) {
+          ++counts.occluded_quads;
+          continue;
+        }
+        if (qx + kQuadWidth - 1 > a.tx1 || qy + kQuadHeight - 1 > a.ty1) {  // at the image's edge
+          scalar(qx, qy, std::min(qx + kQuadWidth - 1, a.tx1), std::min(qy + kQuadHeight - 1, a.ty1));
+          continue;
+        }
+        VI e[3];
+        for (std::size_t i = 0; i < 3; ++i)
+          e[i] = hn::Add(hn::Set(di, static_cast<std::int32_t>(t.c[i] + qx * t.step_x[i] + qy * t.step_y[i])),
+                         lane_e[i]);
+        VI es[Samples][3];
+        MF cover[Samples];
+        MF any = hn::RebindMask(d, hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), minus_one));
+        if constexpr (Samples == 1) {
+          cover[0] = any;
+        } else {
+          any = hn::FirstN(d, 0);
+          for (int s = 0; s < Samples; ++s) {
+            for (std::size_t i = 0; i < 3; ++i) es[s][i] = hn::Add(e[i], hn::Set(di, sample_e[i][s]));
+            cover[s] = hn::RebindMask(d, hn::Gt(hn::Or(hn::Or(es[s][0], es[s][1]), es[s][2]), minus_one));
+            any = hn::Or(any, cover[s]);
+          }
+        }
+        if (hn::AllFalse(d, any)) continue;
+        const VF l0 = hn::Mul(hn::ConvertTo(d, e[0]), inv_area2),
+                 l1 = hn::Mul(hn::ConvertTo(d, e[1]), inv_area2),
+                 l2 = hn::Mul(hn::ConvertTo(d, e[2]), inv_area2);
+        const VF z = hn::Add(hn::Add(hn::Mul(l0, z0), hn::Mul(l1, z1)), hn::Mul(l2, z2));
+        float* dp0 = fb.depth_at(qx, qy);
+        float* dp1 = fb.depth_at(qx, qy + 1);
+        auto* cp0 = reinterpret_cast<std::uint32_t*>(fb.colour_at(qx, qy));
+        auto* cp1 = reinterpret_cast<std::uint32_t*>(fb.colour_at(qx, qy + 1));
+        if constexpr (Samples == 1) {
+          const VF old = hn::Combine(d, hn::LoadU(d4, dp1), hn::LoadU(d4, dp0));
+          const MF pass = hn::And(cover[0], hn::Lt(z, old));
+          if (hn::AllFalse(d, pass)) continue;
+          const VU c = shade_quad(a.shader, t, l0, l1, l2, pass);
+          const VF nd = hn::IfThenElse(pass, z, old);
+          hn::StoreU(hn::LowerHalf(d4, nd), d4, dp0);
+          hn::StoreU(hn::UpperHalf(d4, nd), d4, dp1);
+          const VU oc = hn::Combine(du, hn::LoadU(du4, cp1), hn::LoadU(du4, cp0));
+          const VU nc = hn::IfThenElse(hn::RebindMask(du, pass), c, oc);
+          hn::StoreU(hn::LowerHalf(du4, nc), du4, cp0);
+          hn::StoreU(hn::UpperHalf(du4, nc), du4, cp1);
+          counts.fragments += hn::CountTrue(d, pass);
+        } else {
+          hn::Vec<DF4> a0, a1, a2, a3, b0, b1, b2, b3;
+          hn::LoadInterleaved4(d4, dp0, a0, a1, a2, a3);
+          hn::LoadInterleaved4(d4, dp1, b0, b1, b2, b3);
+          const VF old[4] = {hn::Combine(d, b0, a0), hn::Combine(d, b1, a1), hn::Combine(d, b2, a2),
+                             hn::Combine(d, b3, a3)};
+          VF nd[4];
+          MF pass[4];
+          MF passed = hn::FirstN(d, 0);
+          const VF dzdx = hn::Set(d, dp.dzdx), dzdy = hn::Set(d, dp.dzdy);
+          for (int s = 0; s < 4; ++s) {
+            const VF zs = hn::Add(hn::Add(z, hn::Mul(dzdx, hn::Set(d, sample_offset_x<Samples>(s)))),
+                                  hn::Mul(dzdy, hn::Set(d, sample_offset_y<Samples>(s))));
+            pass[s] = hn::And(cover[s], hn::Lt(zs, old[s]));
+            passed = hn::Or(passed, pass[s]);
+            nd[s] = hn::IfThenElse(pass[s], zs, old[s]);
+          }
+          if (hn::AllFalse(d, passed)) continue;
+          const VU c = shade_quad(a.shader, t, l0, l1, l2, passed);
+          hn::StoreInterleaved4(hn::LowerHalf(d4, nd[0]), hn::LowerHalf(d4, nd[1]), hn::LowerHalf(d4, nd[2]),
+                                hn::LowerHalf(d4, nd[3]), d4, dp0);
+          hn::StoreInterleaved4(hn::UpperHalf(d4, nd[0]), hn::UpperHalf(d4, nd[1]), hn::UpperHalf(d4, nd[2]),
+                                hn::UpperHalf(d4, nd[3]), d4, dp1);
+          hn::Vec<DU4> c0, c1, c2, c3, c4, c5, c6, c7;
+          hn::LoadInterleaved4(du4, cp0, c0, c1, c2, c3);
+          hn::LoadInterleaved4(du4, cp1, c4, c5, c6, c7);
+          VU nc[4] = {hn::Combine(du, c4, c0), hn::Combine(du, c5, c1), hn::Combine(du, c6, c2),
+                      hn::Combine(du, c7, c3)};
+          for (int s = 0; s < 4; ++s) nc[s] = hn::IfThenElse(hn::RebindMask(du, pass[s]), c, nc[s]);
+          hn::StoreInterleaved4(hn::LowerHalf(du4, nc[0]), hn::LowerHalf(du4, nc[1]),
+                                hn::LowerHalf(du4, nc[2]), hn::LowerHalf(du4, nc[3]), du4, cp0);
+          hn::StoreInterleaved4(hn::UpperHalf(du4, nc[0]), hn::UpperHalf(du4, nc[1]),
+                                hn::UpperHalf(du4, nc[2]), hn::UpperHalf(du4, nc[3]), du4, cp1);
+          counts.fragments += hn::CountTrue(d, passed);
+        }
+        blocks.mark(qx, qy);
+      }
+    }
+  }
+  if (a.occlusion) blocks.refresh(fb);
+}
+
+bool DrawTile(int samples, const TileArgs& a, TileCounts& counts) {
+  ++counts.simd_tiles;
+  if (samples == 1)
+    draw_tile<1>(a, counts);
+  else
+    draw_tile<4>(a, counts);
+  return true;
+}
+
+#else
+
+bool DrawTile(int, const TileArgs&, TileCounts&) {
+  return false;
+}  // under 8 float lanes: scalar path
+
+#endif
+
+}  // namespace HWY_NAMESPACE
+}  // namespace mtp::render::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace mtp::render::detail {
+
+HWY_EXPORT(DrawTile);
+
+bool draw_tile_simd(int samples, const TileArgs& a, TileCounts& counts) {
+  if (a.shader.material.normal_map || a.shader.material.bump_map) return false;
+  return HWY_DYNAMIC_DISPATCH(DrawTile)(samples, a, counts);
+}
+
+}  // namespace mtp::render::detail
+#endif

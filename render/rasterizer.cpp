@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <functional>
 #include <thread>
 
 #include <glm/geometric.hpp>
@@ -40,14 +39,16 @@ std::array<glm::vec4, 6> planes(const glm::vec2& g) {
 
 }  // namespace
 
-std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& camera,
-                                           const Lighting& lighting, ShadingFrequency shading) {
+namespace {
+
+// The vertex stage over vertices [first, last) into out[first, last).
+void transform_range(const Object& object, const Camera& camera, const Lighting& lighting,
+                     ShadingFrequency shading, std::size_t first, std::size_t last, ClipVertex* out) {
   const glm::mat4 model(object.model);
   const glm::mat3 normal_matrix(glm::inverseTranspose(glm::dmat3(object.model)));
   const glm::mat4 clip_from_world(camera.clip_from_world());
   const glm::vec3 eye(camera.position());
-  std::vector<ClipVertex> out(object.mesh.vertices.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
+  for (std::size_t i = first; i < last; ++i) {
     const Vertex& v = object.mesh.vertices[i];
     ClipVertex& o = out[i];
     const glm::vec4 world = model * glm::vec4(v.position, 1.0f);
@@ -55,9 +56,45 @@ std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& c
     o.v.normal = normal_matrix * v.normal;
     o.v.uv = v.uv;
     o.clip = clip_from_world * world;
-    if (shading == ShadingFrequency::per_vertex)
-      o.v.colour = shade(object.material, lighting, o.v.world, glm::normalize(o.v.normal), eye);
+    o.v.colour = shading == ShadingFrequency::per_vertex
+                     ? shade(object.material, lighting, o.v.world, glm::normalize(o.v.normal), eye)
+                     : glm::vec3(0.0f);
   }
+}
+
+// A vertex after the viewport transform, snapped: what setup needs of it.
+struct ScreenVertex {
+  std::int64_t X = 0, Y = 0;  // sub-pixel units
+  float z = 0, inv_w = 0;     // window depth, 1/w
+};
+
+// std::llround exactly (half away from zero), without the library call: v - trunc(v) is exact.
+std::int64_t round_half_away(double v) {
+  auto i = static_cast<std::int64_t>(v);
+  const double f = v - static_cast<double>(i);
+  if (f >= 0.5)
+    ++i;
+  else if (f <= -0.5)
+    --i;
+  return i;
+}
+
+ScreenVertex snap(const glm::vec4& c, int width, int height) {
+  const double iw = 1.0 / c.w;
+  const double px = (c.x * iw * 0.5 + 0.5) * width, py = (c.y * iw * 0.5 + 0.5) * height;
+  return {round_half_away(px * kSubpixelScale), round_half_away(py * kSubpixelScale),
+          static_cast<float>(c.z * iw * 0.5 + 0.5), static_cast<float>(iw)};
+}
+
+SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array<std::uint32_t, 3>& index,
+                          int width, int height, CullMode cull, SetupTriangle& t);
+
+}  // namespace
+
+std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& camera,
+                                           const Lighting& lighting, ShadingFrequency shading) {
+  std::vector<ClipVertex> out(object.mesh.vertices.size());
+  transform_range(object, camera, lighting, shading, 0, out.size(), out.data());
   return out;
 }
 
@@ -100,16 +137,20 @@ int clip_triangle(const std::array<ClipVertex, 3>& in, const glm::vec2& guard,
 SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
                            const std::array<std::uint32_t, 3>& index, int width, int height, CullMode cull,
                            SetupTriangle& t) {
-  std::array<std::int64_t, 3> X, Y;
-  for (int k = 0; k < 3; ++k) {
-    const glm::vec4& c = v[static_cast<std::size_t>(k)]->clip;
-    const double iw = 1.0 / c.w;
-    const double px = (c.x * iw * 0.5 + 0.5) * width, py = (c.y * iw * 0.5 + 0.5) * height;
-    X[static_cast<std::size_t>(k)] = std::llround(px * kSubpixelScale);
-    Y[static_cast<std::size_t>(k)] = std::llround(py * kSubpixelScale);
-    t.z[static_cast<std::size_t>(k)] = static_cast<float>(c.z * iw * 0.5 + 0.5);
-    t.inv_w[static_cast<std::size_t>(k)] = static_cast<float>(iw);
-    t.vertex[static_cast<std::size_t>(k)] = index[static_cast<std::size_t>(k)];
+  return setup_snapped(
+      {snap(v[0]->clip, width, height), snap(v[1]->clip, width, height), snap(v[2]->clip, width, height)},
+      index, width, height, cull, t);
+}
+
+namespace {
+
+SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array<std::uint32_t, 3>& index,
+                          int width, int height, CullMode cull, SetupTriangle& t) {
+  std::array<std::int64_t, 3> X{s[0].X, s[1].X, s[2].X}, Y{s[0].Y, s[1].Y, s[2].Y};
+  for (std::size_t k = 0; k < 3; ++k) {
+    t.z[k] = s[k].z;
+    t.inv_w[k] = s[k].inv_w;
+    t.vertex[k] = index[k];
   }
   std::int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
   if (area2 == 0) return SetupResult::zero_area;
@@ -147,6 +188,8 @@ SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
   return SetupResult::drawn;
 }
 
+}  // namespace
+
 TileBins make_bins(int width, int height) {
   TileBins b;
   b.columns = (width + kTileSize - 1) / kTileSize;
@@ -166,12 +209,45 @@ void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) 
   }
 }
 
+namespace {
+
+// Runs body(k) for k in [0, n) on n threads, body(0) on the caller's.
+template <class Body>
+void on_threads(int n, Body&& body) {
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(n - 1));
+  for (int k = 1; k < n; ++k) pool.emplace_back([&body, k] { body(k); });
+  body(0);
+  for (std::thread& th : pool) th.join();
+}
+
+// One thread's share of an object's triangles, set up and binned, in submission order.
+struct Chunk {
+  std::vector<SetupTriangle> tris;
+  TileBins bins;
+  RasterStats stats;  // its setup counts
+};
+
+// Memory kept between draws on the same thread, so a frame does not fault in fresh pages.
+struct Scratch {
+  std::vector<ClipVertex> verts;
+  std::vector<unsigned> codes;
+  std::vector<ScreenVertex> screen;
+  std::vector<Chunk> chunks;
+};
+
+}  // namespace
+
 RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, const RasterOptions& options) {
   RasterStats stats;
   const int W = fb.width(), H = fb.height();
   const glm::vec2 guard = guard_band(W, H);
-  std::vector<SetupTriangle> tris;
-  TileBins bins = make_bins(W, H);
+  const int threads = std::clamp(options.threads, 1, kMaxThreads);
+  // The caller thread's scratch, named by reference: inside the lambdas below, `scratch` itself would
+  // name each helper thread's own.
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;
+  std::vector<ClipVertex>& verts = sc.verts;
   for (const Object& object : scene.objects) {
     ++stats.objects;
     if (options.cull_view_volume) {
@@ -183,77 +259,117 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
         continue;
       }
     }
-    std::vector<ClipVertex> verts = transform_vertices(object, camera, scene.lighting, options.shading);
-    std::vector<unsigned> codes(verts.size());
-    for (std::size_t i = 0; i < verts.size(); ++i) codes[i] = outcode(verts[i].clip, guard);
-    tris.clear();
-    tris.reserve(object.mesh.triangle_count() / 2 + 16);
-    const auto count = [&stats](SetupResult r) {
-      if (r == SetupResult::culled) ++stats.culled;
-      if (r == SetupResult::zero_area) ++stats.zero_area;
-      if (r == SetupResult::no_pixels) ++stats.no_pixels;
-    };
-    for (std::size_t f = 0; f + 2 < object.mesh.indices.size(); f += 3) {
-      ++stats.triangles;
-      const std::array<std::uint32_t, 3> idx{object.mesh.indices[f], object.mesh.indices[f + 1],
-                                             object.mesh.indices[f + 2]};
-      const unsigned c0 = codes[idx[0]], c1 = codes[idx[1]], c2 = codes[idx[2]];
-      if (c0 & c1 & c2) {
-        ++stats.outside;
-        continue;
+    // Vertex stage, outcodes and snapping, vertices split evenly over the threads.
+    const std::size_t nv = object.mesh.vertices.size();
+    verts.resize(nv);
+    sc.codes.resize(nv);
+    sc.screen.resize(nv);
+    std::atomic<bool> any_clipped{false};
+    on_threads(threads, [&](int k) {
+      const std::size_t first = nv * std::size_t(k) / std::size_t(threads),
+                        last = nv * std::size_t(k + 1) / std::size_t(threads);
+      transform_range(object, camera, scene.lighting, options.shading, first, last, verts.data());
+      bool clipped = false;
+      for (std::size_t i = first; i < last; ++i) {
+        sc.codes[i] = outcode(verts[i].clip, guard);
+        if (sc.codes[i] == 0)
+          sc.screen[i] = snap(verts[i].clip, W, H);
+        else
+          clipped = true;
       }
-      SetupTriangle t;
-      if ((c0 | c1 | c2) == 0) {
-        const SetupResult r =
-            setup_triangle({&verts[idx[0]], &verts[idx[1]], &verts[idx[2]]}, idx, W, H, options.cull, t);
-        if (r == SetupResult::drawn) tris.push_back(t);
-        count(r);
-        continue;
+      if (clipped) any_clipped = true;
+    });
+    // Setup and bin stages, triangles split into consecutive chunks (one per thread, or one when any
+    // vertex is outside the guard band: clipping appends vertices).
+    const int chunks = any_clipped ? 1 : threads;
+    if (sc.chunks.size() < std::size_t(chunks)) sc.chunks.resize(std::size_t(chunks));
+    const std::size_t nt = object.mesh.triangle_count();
+    on_threads(chunks, [&](int k) {
+      Chunk& chunk = sc.chunks[std::size_t(k)];
+      chunk.tris.clear();
+      chunk.stats = RasterStats{};
+      RasterStats& st = chunk.stats;
+      const auto count = [&st](SetupResult r) {
+        if (r == SetupResult::culled) ++st.culled;
+        if (r == SetupResult::zero_area) ++st.zero_area;
+        if (r == SetupResult::no_pixels) ++st.no_pixels;
+      };
+      const std::size_t first = nt * std::size_t(k) / std::size_t(chunks),
+                        last = nt * std::size_t(k + 1) / std::size_t(chunks);
+      const std::vector<std::uint32_t>& indices = object.mesh.indices;
+      for (std::size_t tri = first; tri < last; ++tri) {
+        const std::size_t f = 3 * tri;
+        ++st.triangles;
+        const std::array<std::uint32_t, 3> idx{indices[f], indices[f + 1], indices[f + 2]};
+        const unsigned c0 = sc.codes[idx[0]], c1 = sc.codes[idx[1]], c2 = sc.codes[idx[2]];
+        if (c0 & c1 & c2) {
+          ++st.outside;
+          continue;
+        }
+        SetupTriangle t;
+        if ((c0 | c1 | c2) == 0) {
+          const SetupResult r = setup_snapped({sc.screen[idx[0]], sc.screen[idx[1]], sc.screen[idx[2]]}, idx,
+                                              W, H, options.cull, t);
+          if (r == SetupResult::drawn) chunk.tris.push_back(t);
+          count(r);
+          continue;
+        }
+        ++st.clipped;
+        std::array<ClipVertex, kMaxClipVertices> poly;
+        const int n = clip_triangle({verts[idx[0]], verts[idx[1]], verts[idx[2]]}, guard, poly);
+        if (n == 0) continue;
+        const auto base = static_cast<std::uint32_t>(verts.size());
+        // verts may reallocate here; setup_triangle below takes pointers after the push.
+        for (int j = 0; j < n; ++j) verts.push_back(poly[static_cast<std::size_t>(j)]);
+        for (int j = 1; j + 1 < n; ++j) {
+          const std::array<std::uint32_t, 3> fan{base, base + std::uint32_t(j), base + std::uint32_t(j) + 1};
+          const SetupResult r =
+              setup_triangle({&verts[fan[0]], &verts[fan[1]], &verts[fan[2]]}, fan, W, H, options.cull, t);
+          if (r == SetupResult::drawn) chunk.tris.push_back(t);
+          count(r);
+        }
       }
-      ++stats.clipped;
-      std::array<ClipVertex, kMaxClipVertices> poly;
-      const int n = clip_triangle({verts[idx[0]], verts[idx[1]], verts[idx[2]]}, guard, poly);
-      if (n == 0) continue;
-      const auto base = static_cast<std::uint32_t>(verts.size());
-      // verts may reallocate here; setup_triangle below takes pointers after the push.
-      for (int k = 0; k < n; ++k) verts.push_back(poly[static_cast<std::size_t>(k)]);
-      for (int k = 1; k + 1 < n; ++k) {
-        const std::array<std::uint32_t, 3> fan{base, base + std::uint32_t(k), base + std::uint32_t(k) + 1};
-        const SetupResult r =
-            setup_triangle({&verts[fan[0]], &verts[fan[1]], &verts[fan[2]]}, fan, W, H, options.cull, t);
-        if (r == SetupResult::drawn) tris.push_back(t);
-        count(r);
-      }
+      if (chunk.bins.columns != (W + kTileSize - 1) / kTileSize ||
+          chunk.bins.rows != (H + kTileSize - 1) / kTileSize)
+        chunk.bins = make_bins(W, H);
+      bin_triangles(chunk.tris, chunk.bins);
+    });
+    for (int k = 0; k < chunks; ++k) {
+      const RasterStats& st = sc.chunks[std::size_t(k)].stats;
+      stats.triangles += st.triangles;
+      stats.outside += st.outside;
+      stats.clipped += st.clipped;
+      stats.culled += st.culled;
+      stats.zero_area += st.zero_area;
+      stats.no_pixels += st.no_pixels;
+      stats.set_up += sc.chunks[std::size_t(k)].tris.size();
     }
-    stats.set_up += tris.size();
-    bin_triangles(tris, bins);
     const detail::Shader shader{object.material, scene.lighting, glm::vec3(camera.position()),
                                 options.shading, verts};
-    // Traverse and shade: tiles are handed out in order from one counter to `threads` workers.
-    const int tiles = bins.rows * bins.columns;
+    // Traverse and shade: tiles are handed out in order from one counter to `threads` workers; a tile
+    // draws the chunks' triangles in chunk order, so in submission order.
+    const TileBins& layout = sc.chunks[0].bins;
+    const int tiles = layout.rows * layout.columns;
     std::atomic<int> next{0};
-    const auto worker = [&](detail::TileCounts& counts) {
+    std::vector<detail::TileCounts> counts(static_cast<std::size_t>(threads));
+    on_threads(threads, [&](int worker) {
+      detail::TileCounts& c = counts[static_cast<std::size_t>(worker)];
       for (int k = next++; k < tiles; k = next++) {
-        const auto& bin = bins.triangles[static_cast<std::size_t>(k)];
-        if (bin.empty()) continue;
-        const int x0 = (k % bins.columns) * kTileSize, y0 = (k / bins.columns) * kTileSize;
+        const int x0 = (k % layout.columns) * kTileSize, y0 = (k / layout.columns) * kTileSize;
         const int x1 = std::min(W, x0 + kTileSize) - 1, y1 = std::min(H, y0 + kTileSize) - 1;
-        const detail::TileArgs args{tris, bin, x0, y0, x1, y1, shader, fb, options.cull_occluded};
-        if (options.simd && detail::draw_tile_simd(fb.samples(), args, counts)) continue;
-        if (fb.samples() == 1)
-          detail::draw_tile_scalar<1>(args, counts);
-        else
-          detail::draw_tile_scalar<4>(args, counts);
+        for (int ch = 0; ch < chunks; ++ch) {
+          const Chunk& chunk = sc.chunks[std::size_t(ch)];
+          const auto& bin = chunk.bins.triangles[static_cast<std::size_t>(k)];
+          if (bin.empty()) continue;
+          const detail::TileArgs args{chunk.tris, bin, x0, y0, x1, y1, shader, fb, options.cull_occluded};
+          if (options.simd && detail::draw_tile_simd(fb.samples(), args, c)) continue;
+          if (fb.samples() == 1)
+            detail::draw_tile_scalar<1>(args, c);
+          else
+            detail::draw_tile_scalar<4>(args, c);
+        }
       }
-    };
-    const int helpers = std::clamp(options.threads, 1, kMaxThreads) - 1;
-    std::vector<detail::TileCounts> counts(static_cast<std::size_t>(helpers) + 1);
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(helpers));
-    for (int i = 0; i < helpers; ++i)
-      pool.emplace_back(worker, std::ref(counts[static_cast<std::size_t>(i) + 1]));
-    worker(counts[0]);
-    for (std::thread& th : pool) th.join();
+    });
     for (const detail::TileCounts& c : counts) {
       stats.fragments += c.fragments;
       stats.occluded_tile_triangles += c.occluded_tile_triangles;

@@ -99,6 +99,130 @@ HWY_INLINE void add_light(const Material& m, const V3& n, const V3& v, const V3&
   out.z = hn::IfThenElse(lit, hn::Add(out.z, hn::Mul(hn::Mul(s.z, I.z), p)), out.z);
 }
 
+// Shader::uv_at: ((q0·uv0 + q1·uv1) + q2·uv2) / (q0 + q1 + q2), per component.
+HWY_INLINE void uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, VF l0, VF l1, VF l2, VF& u,
+                      VF& w) {
+  const DF d;
+  const VF q0 = hn::Mul(l0, hn::Set(d, t.inv_w[0])), q1 = hn::Mul(l1, hn::Set(d, t.inv_w[1])),
+           q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
+  const VF sum = hn::Add(hn::Add(q0, q1), q2);
+  const auto one = [&](float a, float b, float c) {
+    return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))), hn::Mul(q2, hn::Set(d, c)));
+  };
+  u = hn::Div(one(v[0]->uv.x, v[1]->uv.x, v[2]->uv.x), sum);
+  w = hn::Div(one(v[0]->uv.y, v[1]->uv.y, v[2]->uv.y), sum);
+}
+
+// Texture::bilinear of one level at (u, v) in all lanes, RGB; false where a coordinate is beyond the
+// range the integer wrap handles (the caller then samples lane by lane).
+HWY_INLINE bool bilinear(const MipLevel& lv, VF u, VF v, V3& out) {
+  const DF d;
+  const DI di;
+  constexpr float kIntRange = 1073741824.0f;  // 2^30: floor(x) converts to int32 exactly
+  const VF x = hn::Sub(hn::Mul(u, hn::Set(d, float(lv.width))), hn::Set(d, 0.5f));
+  const VF y = hn::Sub(hn::Mul(v, hn::Set(d, float(lv.height))), hn::Set(d, 0.5f));
+  const VF fx = hn::Floor(x), fy = hn::Floor(y);
+  if (!hn::AllTrue(d, hn::And(hn::Lt(hn::Abs(fx), hn::Set(d, kIntRange)), hn::Lt(hn::Abs(fy), hn::Set(d, kIntRange)))))
+    return false;
+  const VF ax = hn::Sub(x, fx), ay = hn::Sub(y, fy);
+  // wrap(fmod(f, n), n) = f mod n in [0, n): for a power of two n, the low bits of f.
+  const VI wmask = hn::Set(di, lv.width - 1), hmask = hn::Set(di, lv.height - 1);
+  const VI ix = hn::And(hn::ConvertTo(di, fx), wmask), iy = hn::And(hn::ConvertTo(di, fy), hmask);
+  const VI ix1 = hn::And(hn::Add(ix, hn::Set(di, 1)), wmask), iy1 = hn::And(hn::Add(iy, hn::Set(di, 1)), hmask);
+  const VI row0 = hn::Mul(iy, hn::Set(di, lv.width)), row1 = hn::Mul(iy1, hn::Set(di, lv.width));
+  const auto* texels = reinterpret_cast<const std::int32_t*>(lv.texels.data());
+  const VI t00 = hn::GatherIndex(di, texels, hn::Add(row0, ix)), t10 = hn::GatherIndex(di, texels, hn::Add(row0, ix1));
+  const VI t01 = hn::GatherIndex(di, texels, hn::Add(row1, ix)), t11 = hn::GatherIndex(di, texels, hn::Add(row1, ix1));
+  const VF one = hn::Set(d, 1.0f), inv255 = hn::Set(d, 1.0f / 255.0f);
+  const VF bx = hn::Sub(one, ax), by = hn::Sub(one, ay);
+  const VI byte = hn::Set(di, 0xff);
+  const auto channel = [&](VI texel, int shift) {
+    return hn::Mul(hn::ConvertTo(d, hn::And(hn::ShiftRightSame(texel, shift), byte)), inv255);
+  };
+  VF c[3];
+  for (int k = 0; k < 3; ++k) {
+    const VF top = hn::Add(hn::Mul(channel(t00, 8 * k), bx), hn::Mul(channel(t10, 8 * k), ax));
+    const VF bottom = hn::Add(hn::Mul(channel(t01, 8 * k), bx), hn::Mul(channel(t11, 8 * k), ax));
+    c[k] = hn::Add(hn::Mul(top, by), hn::Mul(bottom, ay));
+  }
+  out = {c[0], c[1], c[2]};
+  return true;
+}
+
+HWY_INLINE bool power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
+
+// Shader::texture_rgb for the quad's lanes, the same operations lane by lane; false (nothing computed)
+// where the lanes' trilinear levels differ or a level is not a power of two wide and high.
+HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1, VF l2, V3& out) {
+  const DF d;
+  const Material& m = sh.material;
+  const Texture& tex = *m.texture;
+  const auto v = sh.varyings(t);
+  VF u, w;
+  {
+    const VF q0 = hn::Mul(l0, hn::Set(d, t.inv_w[0])), q1 = hn::Mul(l1, hn::Set(d, t.inv_w[1])),
+             q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
+    const VF s = hn::Div(hn::Set(d, 1.0f), hn::Add(hn::Add(q0, q1), q2));
+    const auto one = [&](float a, float b, float c) {
+      return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))), hn::Mul(q2, hn::Set(d, c)));
+    };
+    u = hn::Mul(one(v[0]->uv.x, v[1]->uv.x, v[2]->uv.x), s);
+    w = hn::Mul(one(v[0]->uv.y, v[1]->uv.y, v[2]->uv.y), s);
+  }
+  // Derivatives one pixel right and one up, then Texture::lod's ρ (its log2 lane by lane).
+  const VF ks = hn::Set(d, m.uv_scale.x), kt = hn::Set(d, m.uv_scale.y);
+  VF rho[2];
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto& step = axis == 0 ? t.step_x : t.step_y;
+    VF u1, w1;
+    uv_at(v, t, hn::Add(l0, hn::Set(d, float(step[0]) * t.inv_area2)), hn::Add(l1, hn::Set(d, float(step[1]) * t.inv_area2)),
+          hn::Add(l2, hn::Set(d, float(step[2]) * t.inv_area2)), u1, w1);
+    const VF a = hn::Mul(hn::Mul(hn::Sub(u1, u), ks), hn::Set(d, float(tex.level(0).width)));
+    const VF b = hn::Mul(hn::Mul(hn::Sub(w1, w), kt), hn::Set(d, float(tex.level(0).height)));
+    rho[axis] = hn::Sqrt(hn::Add(hn::Mul(a, a), hn::Mul(b, b)));
+  }
+  // std::max(rx, ry) = rx < ry ? ry : rx.
+  const VF r = hn::IfThenElse(hn::Lt(rho[0], rho[1]), rho[1], rho[0]);
+  HWY_ALIGN float lod[kLanes], frac[kLanes];
+  hn::Store(r, d, lod);
+  const float max_level = float(tex.level_count() - 1);
+  int level0 = -1, level1 = -1;
+  for (int k = 0; k < kLanes; ++k) {
+    // Texture::trilinear's cases as levels (a, b) and weight f: a·(1 - f) + b·f with f = 0 is a exactly.
+    const float lambda = std::log2(lod[k]);
+    int a = 0, b = 0;
+    float f = 0.0f;
+    if (!(lambda > 0.0f)) {
+      a = 0;
+      b = tex.level_count() > 1 ? 1 : 0;
+    } else if (lambda >= max_level) {
+      a = b = static_cast<int>(max_level);
+    } else {
+      a = static_cast<int>(std::floor(lambda));
+      b = a + 1;
+      f = lambda - float(a);
+    }
+    if (k == 0) {
+      level0 = a;
+      level1 = b;
+    } else if (a != level0 || b != level1) {
+      return false;
+    }
+    frac[k] = f;
+  }
+  const MipLevel& la = tex.level(level0);
+  const MipLevel& lb = tex.level(level1);
+  if (!power_of_two(la.width) || !power_of_two(la.height) || !power_of_two(lb.width) || !power_of_two(lb.height))
+    return false;
+  const VF su = hn::Mul(u, ks), sv = hn::Mul(w, kt);
+  V3 ca, cb;
+  if (!bilinear(la, su, sv, ca) || !bilinear(lb, su, sv, cb)) return false;
+  const VF f = hn::Load(d, frac), g = hn::Sub(hn::Set(d, 1.0f), f);
+  out = {hn::Add(hn::Mul(ca.x, g), hn::Mul(cb.x, f)), hn::Add(hn::Mul(ca.y, g), hn::Mul(cb.y, f)),
+         hn::Add(hn::Mul(ca.z, g), hn::Mul(cb.z, f))};
+  return true;
+}
+
 // The colour of the quad's pixels as RGBA8 words: Shader::operator() then to_rgba8, lane by lane the
 // same operations. `want` says which lanes need it (the textured lanes are sampled one by one).
 HWY_INLINE VU shade_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1, VF l2, MF want) {
@@ -118,7 +242,8 @@ HWY_INLINE VU shade_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1,
     const V3 p{hn::Mul(w.x, s), hn::Mul(w.y, s), hn::Mul(w.z, s)};
     const V3 n = normalize(combine(q0, q1, q2, v[0]->normal, v[1]->normal, v[2]->normal));
     V3 tex = splat(glm::vec3(1.0f));
-    if (m.texture) {
+    if (m.texture && !texture_quad(sh, t, l0, l1, l2, tex)) {
+      // Lanes sampling different mip levels, or texels beyond int range: one lane at a time.
       HWY_ALIGN float a0[kLanes], a1[kLanes], a2[kLanes], r[kLanes], g[kLanes], b[kLanes];
       hn::Store(l0, d, a0);
       hn::Store(l1, d, a1);

@@ -75,7 +75,10 @@ glm::vec4 Texture::trilinear(glm::vec2 uv, float lod_value) const {
 
 float Texture::lod(glm::vec2 duv_dx, glm::vec2 duv_dy) const {
   const float w = float(levels_[0].width), h = float(levels_[0].height);
-  const float rx = std::hypot(duv_dx.x * w, duv_dx.y * h), ry = std::hypot(duv_dy.x * w, duv_dy.y * h);
+  // sqrt(a² + b²) rather than hypot: the SIMD shader repeats these operations lane by lane (texels per
+  // pixel never come near float's overflow, which is all hypot guards against).
+  const float ax = duv_dx.x * w, ay = duv_dx.y * h, bx = duv_dy.x * w, by = duv_dy.y * h;
+  const float rx = std::sqrt(ax * ax + ay * ay), ry = std::sqrt(bx * bx + by * by);
   return std::log2(std::max(rx, ry));
 }
 

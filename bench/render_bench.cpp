@@ -143,8 +143,9 @@ int llvmpipe_child(double min_seconds, const char* filter) {
     const Scene& scene = scene_for(c.stacks, c.textured);
     try {
       mtp::bench::LlvmpipeFrame gl(scene, benchmark_camera(c.width, c.height), c.width, c.height, c.samples);
-      if (i == 0 || !filter)
-        std::fprintf(stderr, "llvmpipe renderer: %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
+      static bool said = false;  // once per child: which renderer answered
+      if (!said) std::fprintf(stderr, "llvmpipe renderer: %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
+      said = true;
       const Timing t = time_frames([&] { gl.draw(); }, min_seconds);
       const CheckValues v = check_values(gl.image(), scene.clear_color);
       std::printf("LP %zu %.6f %.6f %.6f %zu %.6f %.4f %.4f %.4f\n", i, t.median_ms, t.min_ms, t.max_ms,

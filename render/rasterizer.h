@@ -52,8 +52,10 @@ enum class ShadingFrequency { per_pixel, per_vertex };
 struct RasterOptions {
   CullMode cull = CullMode::back;
   ShadingFrequency shading = ShadingFrequency::per_pixel;
-  // Threads that traverse and shade tiles (tiles write disjoint pixels, and each tile draws its
-  // triangles in submission order, so the image is the same for every count). 1: the caller's thread.
+  // Threads for the vertex, setup and bin stages (consecutive chunks of vertices and triangles) and for
+  // traversing and shading tiles (tiles write disjoint pixels, and each tile draws its triangles in
+  // submission order, chunk after chunk, so the image is the same for every count). 1: the caller's.
+  // Buffers for the stages stay allocated between draws, per calling thread.
   int threads = 1;
   // Whole objects outside the view volume are skipped before any vertex work (render/culling.h); with
   // a lens cone half-angle (radians), also those outside that cone about the view axis.

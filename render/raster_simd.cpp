@@ -100,14 +100,15 @@ HWY_INLINE void add_light(const Material& m, const V3& n, const V3& v, const V3&
 }
 
 // Shader::uv_at: ((q0·uv0 + q1·uv1) + q2·uv2) / (q0 + q1 + q2), per component.
-HWY_INLINE void uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, VF l0, VF l1, VF l2, VF& u,
-                      VF& w) {
+HWY_INLINE void uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, VF l0, VF l1, VF l2,
+                      VF& u, VF& w) {
   const DF d;
   const VF q0 = hn::Mul(l0, hn::Set(d, t.inv_w[0])), q1 = hn::Mul(l1, hn::Set(d, t.inv_w[1])),
            q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
   const VF sum = hn::Add(hn::Add(q0, q1), q2);
   const auto one = [&](float a, float b, float c) {
-    return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))), hn::Mul(q2, hn::Set(d, c)));
+    return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))),
+                   hn::Mul(q2, hn::Set(d, c)));
   };
   u = hn::Div(one(v[0]->uv.x, v[1]->uv.x, v[2]->uv.x), sum);
   w = hn::Div(one(v[0]->uv.y, v[1]->uv.y, v[2]->uv.y), sum);
@@ -122,17 +123,21 @@ HWY_INLINE bool bilinear(const MipLevel& lv, VF u, VF v, V3& out) {
   const VF x = hn::Sub(hn::Mul(u, hn::Set(d, float(lv.width))), hn::Set(d, 0.5f));
   const VF y = hn::Sub(hn::Mul(v, hn::Set(d, float(lv.height))), hn::Set(d, 0.5f));
   const VF fx = hn::Floor(x), fy = hn::Floor(y);
-  if (!hn::AllTrue(d, hn::And(hn::Lt(hn::Abs(fx), hn::Set(d, kIntRange)), hn::Lt(hn::Abs(fy), hn::Set(d, kIntRange)))))
+  if (!hn::AllTrue(
+          d, hn::And(hn::Lt(hn::Abs(fx), hn::Set(d, kIntRange)), hn::Lt(hn::Abs(fy), hn::Set(d, kIntRange)))))
     return false;
   const VF ax = hn::Sub(x, fx), ay = hn::Sub(y, fy);
   // wrap(fmod(f, n), n) = f mod n in [0, n): for a power of two n, the low bits of f.
   const VI wmask = hn::Set(di, lv.width - 1), hmask = hn::Set(di, lv.height - 1);
   const VI ix = hn::And(hn::ConvertTo(di, fx), wmask), iy = hn::And(hn::ConvertTo(di, fy), hmask);
-  const VI ix1 = hn::And(hn::Add(ix, hn::Set(di, 1)), wmask), iy1 = hn::And(hn::Add(iy, hn::Set(di, 1)), hmask);
+  const VI ix1 = hn::And(hn::Add(ix, hn::Set(di, 1)), wmask),
+           iy1 = hn::And(hn::Add(iy, hn::Set(di, 1)), hmask);
   const VI row0 = hn::Mul(iy, hn::Set(di, lv.width)), row1 = hn::Mul(iy1, hn::Set(di, lv.width));
   const auto* texels = reinterpret_cast<const std::int32_t*>(lv.texels.data());
-  const VI t00 = hn::GatherIndex(di, texels, hn::Add(row0, ix)), t10 = hn::GatherIndex(di, texels, hn::Add(row0, ix1));
-  const VI t01 = hn::GatherIndex(di, texels, hn::Add(row1, ix)), t11 = hn::GatherIndex(di, texels, hn::Add(row1, ix1));
+  const VI t00 = hn::GatherIndex(di, texels, hn::Add(row0, ix)),
+           t10 = hn::GatherIndex(di, texels, hn::Add(row0, ix1));
+  const VI t01 = hn::GatherIndex(di, texels, hn::Add(row1, ix)),
+           t11 = hn::GatherIndex(di, texels, hn::Add(row1, ix1));
   const VF one = hn::Set(d, 1.0f), inv255 = hn::Set(d, 1.0f / 255.0f);
   const VF bx = hn::Sub(one, ax), by = hn::Sub(one, ay);
   const VI byte = hn::Set(di, 0xff);
@@ -149,7 +154,27 @@ HWY_INLINE bool bilinear(const MipLevel& lv, VF u, VF v, V3& out) {
   return true;
 }
 
-HWY_INLINE bool power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
+HWY_INLINE bool power_of_two(int n) {
+  return n > 0 && (n & (n - 1)) == 0;
+}
+
+// texture.h's lod_log2, lane by lane the same operations.
+HWY_INLINE VF lod_log2(VF x) {
+  const DF d;
+  const DU du;
+  const DI di;
+  const VU bits = hn::BitCast(du, x);
+  const VF exponent = hn::ConvertTo(
+      d, hn::Sub(hn::BitCast(di, hn::And(hn::ShiftRight<23>(bits), hn::Set(du, 0xffu))), hn::Set(di, 127)));
+  const VF m = hn::BitCast(d, hn::Or(hn::And(bits, hn::Set(du, 0x007fffffu)), hn::Set(du, 0x3f800000u)));
+  const VF one = hn::Set(d, 1.0f);
+  const VF s = hn::Div(hn::Sub(m, one), hn::Add(m, one)), s2 = hn::Mul(s, s);
+  VF p = hn::Add(hn::Mul(hn::Set(d, kLog2Series[3]), s2), hn::Set(d, kLog2Series[2]));
+  p = hn::Add(hn::Mul(p, s2), hn::Set(d, kLog2Series[1]));
+  p = hn::Add(hn::Mul(p, s2), hn::Set(d, kLog2Series[0]));
+  const VF y = hn::Add(exponent, hn::Mul(p, s));
+  return hn::IfThenElse(hn::Eq(x, x), y, x);  // NaN stays NaN
+}
 
 // Shader::texture_rgb for the quad's lanes, the same operations lane by lane; false (nothing computed)
 // where the lanes' trilinear levels differ or a level is not a power of two wide and high.
@@ -164,7 +189,8 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
              q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
     const VF s = hn::Div(hn::Set(d, 1.0f), hn::Add(hn::Add(q0, q1), q2));
     const auto one = [&](float a, float b, float c) {
-      return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))), hn::Mul(q2, hn::Set(d, c)));
+      return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))),
+                     hn::Mul(q2, hn::Set(d, c)));
     };
     u = hn::Mul(one(v[0]->uv.x, v[1]->uv.x, v[2]->uv.x), s);
     w = hn::Mul(one(v[0]->uv.y, v[1]->uv.y, v[2]->uv.y), s);
@@ -175,7 +201,8 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
   for (int axis = 0; axis < 2; ++axis) {
     const auto& step = axis == 0 ? t.step_x : t.step_y;
     VF u1, w1;
-    uv_at(v, t, hn::Add(l0, hn::Set(d, float(step[0]) * t.inv_area2)), hn::Add(l1, hn::Set(d, float(step[1]) * t.inv_area2)),
+    uv_at(v, t, hn::Add(l0, hn::Set(d, float(step[0]) * t.inv_area2)),
+          hn::Add(l1, hn::Set(d, float(step[1]) * t.inv_area2)),
           hn::Add(l2, hn::Set(d, float(step[2]) * t.inv_area2)), u1, w1);
     const VF a = hn::Mul(hn::Mul(hn::Sub(u1, u), ks), hn::Set(d, float(tex.level(0).width)));
     const VF b = hn::Mul(hn::Mul(hn::Sub(w1, w), kt), hn::Set(d, float(tex.level(0).height)));
@@ -184,12 +211,12 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
   // std::max(rx, ry) = rx < ry ? ry : rx.
   const VF r = hn::IfThenElse(hn::Lt(rho[0], rho[1]), rho[1], rho[0]);
   HWY_ALIGN float lod[kLanes], frac[kLanes];
-  hn::Store(r, d, lod);
+  hn::Store(lod_log2(r), d, lod);
   const float max_level = float(tex.level_count() - 1);
   int level0 = -1, level1 = -1;
   for (int k = 0; k < kLanes; ++k) {
     // Texture::trilinear's cases as levels (a, b) and weight f: a·(1 - f) + b·f with f = 0 is a exactly.
-    const float lambda = std::log2(lod[k]);
+    const float lambda = lod[k];
     int a = 0, b = 0;
     float f = 0.0f;
     if (!(lambda > 0.0f)) {
@@ -212,7 +239,8 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
   }
   const MipLevel& la = tex.level(level0);
   const MipLevel& lb = tex.level(level1);
-  if (!power_of_two(la.width) || !power_of_two(la.height) || !power_of_two(lb.width) || !power_of_two(lb.height))
+  if (!power_of_two(la.width) || !power_of_two(la.height) || !power_of_two(lb.width) ||
+      !power_of_two(lb.height))
     return false;
   const VF su = hn::Mul(u, ks), sv = hn::Mul(w, kt);
   V3 ca, cb;

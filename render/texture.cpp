@@ -79,7 +79,7 @@ float Texture::lod(glm::vec2 duv_dx, glm::vec2 duv_dy) const {
   // pixel never come near float's overflow, which is all hypot guards against).
   const float ax = duv_dx.x * w, ay = duv_dx.y * h, bx = duv_dy.x * w, by = duv_dy.y * h;
   const float rx = std::sqrt(ax * ax + ay * ay), ry = std::sqrt(bx * bx + by * by);
-  return std::log2(std::max(rx, ry));
+  return lod_log2(std::max(rx, ry));
 }
 
 Texture benchmark_texture() {

@@ -11,12 +11,17 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
 namespace mtp::render {
+
+// 2/ln 2 · (1, 1/3, 1/5, 1/7): log2(m) = Σ c_k s^(2k+1), s = (m - 1)/(m + 1).
+inline constexpr float kLog2Series[4] = {2.8853900817779268f, 0.9617966939259756f, 0.5770780163555854f,
+                                         0.4121985831111324f};
 
 struct MipLevel {
   int width = 0, height = 0;
@@ -41,6 +46,23 @@ class Texture {
  private:
   std::vector<MipLevel> levels_;
 };
+
+// log2 of a positive float for the level of detail, as the exponent plus 2·atanh(s)/ln 2 to the s⁷ term
+// for the mantissa m in [1, 2), s = (m - 1)/(m + 1) (absolute error under 2e-5 levels, far below what
+// 8-bit texels show). Written out so that the SIMD shader repeats it lane by lane bit for bit; NaN stays
+// NaN, 0 gives about -127 (a magnification either way), +inf about 129 (the smallest level either way).
+inline float lod_log2(float x) {
+  if (x != x) return x;
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const auto exponent = static_cast<float>(static_cast<int>((bits >> 23) & 0xffu) - 127);
+  bits = (bits & 0x007fffffu) | 0x3f800000u;
+  float m;
+  std::memcpy(&m, &bits, sizeof m);
+  const float s = (m - 1.0f) / (m + 1.0f), s2 = s * s;
+  return exponent +
+         (((kLog2Series[3] * s2 + kLog2Series[2]) * s2 + kLog2Series[1]) * s2 + kLog2Series[0]) * s;
+}
 
 // The spec's 1024×1024 checker: c = ((x>>6) ^ (y>>6)) & 1, R = c ? 255 : 64, G = x>>2, B = y>>2.
 Texture benchmark_texture();

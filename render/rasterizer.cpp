@@ -70,13 +70,10 @@ struct ScreenVertex {
 
 // std::llround exactly (half away from zero), without the library call: v - trunc(v) is exact.
 std::int64_t round_half_away(double v) {
-  auto i = static_cast<std::int64_t>(v);
+  const auto i = static_cast<std::int64_t>(v);
   const double f = v - static_cast<double>(i);
-  if (f >= 0.5)
-    ++i;
-  else if (f <= -0.5)
-    --i;
-  return i;
+  // Branch-free: the fractions of a mesh's vertices are as good as random.
+  return i + static_cast<std::int64_t>(f >= 0.5) - static_cast<std::int64_t>(f <= -0.5);
 }
 
 ScreenVertex snap(const glm::vec4& c, int width, int height) {
@@ -86,8 +83,10 @@ ScreenVertex snap(const glm::vec4& c, int width, int height) {
           static_cast<float>(c.z * iw * 0.5 + 0.5), static_cast<float>(iw)};
 }
 
+// centre_bounds: the pixel bounds hold the pixels whose centre is in the triangle's bounding box (one
+// sample per pixel), else those whose square meets it (any sample position).
 SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array<std::uint32_t, 3>& index,
-                          int width, int height, CullMode cull, SetupTriangle& t);
+                          int width, int height, CullMode cull, bool centre_bounds, SetupTriangle& t);
 
 }  // namespace
 
@@ -139,13 +138,13 @@ SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
                            SetupTriangle& t) {
   return setup_snapped(
       {snap(v[0]->clip, width, height), snap(v[1]->clip, width, height), snap(v[2]->clip, width, height)},
-      index, width, height, cull, t);
+      index, width, height, cull, false, t);
 }
 
 namespace {
 
 SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array<std::uint32_t, 3>& index,
-                          int width, int height, CullMode cull, SetupTriangle& t) {
+                          int width, int height, CullMode cull, bool centre_bounds, SetupTriangle& t) {
   std::array<std::int64_t, 3> X{s[0].X, s[1].X, s[2].X}, Y{s[0].Y, s[1].Y, s[2].Y};
   for (std::size_t k = 0; k < 3; ++k) {
     t.z[k] = s[k].z;
@@ -163,13 +162,22 @@ SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array
     std::swap(t.vertex[1], t.vertex[2]);
     area2 = -area2;
   }
-  // Pixels whose square meets the bounding box (conservative for any sample position).
   const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
   const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
-  t.x0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_x, kSubpixelScale)));
-  t.y0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_y, kSubpixelScale)));
-  t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x, kSubpixelScale)));
-  t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y, kSubpixelScale)));
+  if (centre_bounds) {
+    // Pixels whose centre lies in the bounding box: all a single sample per pixel can cover.
+    constexpr std::int64_t half = kSubpixelScale / 2;
+    t.x0 = static_cast<int>(std::max<std::int64_t>(0, -floor_div(half - min_x, kSubpixelScale)));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(0, -floor_div(half - min_y, kSubpixelScale)));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x - half, kSubpixelScale)));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y - half, kSubpixelScale)));
+  } else {
+    // Pixels whose square meets the bounding box (conservative for any sample position).
+    t.x0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_x, kSubpixelScale)));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_y, kSubpixelScale)));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x, kSubpixelScale)));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y, kSubpixelScale)));
+  }
   if (t.x0 > t.x1 || t.y0 > t.y1) return SetupResult::no_pixels;
   for (std::size_t i = 0; i < 3; ++i) {
     const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;  // edge i runs from vertex j to vertex k
@@ -306,14 +314,16 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
           ++st.outside;
           continue;
         }
-        SetupTriangle t;
         if ((c0 | c1 | c2) == 0) {
+          // Set up in place; taken back unless drawn.
+          SetupTriangle& in_place = chunk.tris.emplace_back();
           const SetupResult r = setup_snapped({sc.screen[idx[0]], sc.screen[idx[1]], sc.screen[idx[2]]}, idx,
-                                              W, H, options.cull, t);
-          if (r == SetupResult::drawn) chunk.tris.push_back(t);
+                                              W, H, options.cull, fb.samples() == 1, in_place);
+          if (r != SetupResult::drawn) chunk.tris.pop_back();
           count(r);
           continue;
         }
+        SetupTriangle t;
         ++st.clipped;
         std::array<ClipVertex, kMaxClipVertices> poly;
         const int n = clip_triangle({verts[idx[0]], verts[idx[1]], verts[idx[2]]}, guard, poly);

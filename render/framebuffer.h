@@ -8,8 +8,9 @@
 // buffer, a hierarchical depth level for occlusion culling: per kDepthBlockSize² pixel block an upper
 // bound of the depths of its samples (the farthest, when refreshed). Clearing sets it exactly; depths only
 // ever decrease under the LESS test, so a bound stays valid while the rasterizer draws, and it refreshes
-// the blocks it wrote. Whoever writes depth through depth_at() must keep that true (write nearer values,
-// or call refresh_block_depth). Ignores: other sample counts and patterns, stencil, sRGB targets.
+// the blocks an object wrote when more objects follow in the same draw. Whoever writes depth through
+// depth_at() must keep that true (write nearer values, or call refresh_block_depth). Ignores: other sample
+// counts and patterns, stencil, sRGB targets.
 #pragma once
 
 #include <array>

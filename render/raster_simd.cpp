@@ -479,7 +479,7 @@ void draw_tile(const TileArgs& a, TileCounts& counts) {
       }
     }
   }
-  if (a.occlusion) blocks.refresh(fb);
+  if (a.refresh) blocks.refresh(fb);
 }
 
 bool DrawTile(int samples, const TileArgs& a, TileCounts& counts) {

@@ -8,8 +8,9 @@
 // colour writes of the samples that passed. The scalar path walks pixels (traverse()); the SIMD path
 // (Google Highway, the best target of the CPU) walks 4×2 pixel quads in 8 lanes with the same integer
 // edge values and the same float operations in the same order, so both give the same image bit for
-// bit. Occlusion between objects: a block's bound is refreshed after a tile is drawn, so the occluders
-// are what earlier draws and objects left in the depth buffer. Ignores: occlusion within one object.
+// bit. Occlusion between objects: a block's bound is refreshed after a tile of an object is drawn when
+// more objects follow in the draw, so the occluders are the objects drawn before (and what earlier
+// draws left, as far as their bounds were refreshed). Ignores: occlusion within one object.
 #pragma once
 
 #include <algorithm>
@@ -152,6 +153,7 @@ struct TileArgs {
   const Shader& shader;
   Framebuffer& fb;
   bool occlusion;  // test triangles (and, on the SIMD path, quads) against the hierarchical depth
+  bool refresh;    // afterwards, refresh the bounds of the blocks written (for the objects that follow)
 };
 
 struct TileCounts {
@@ -211,7 +213,7 @@ void draw_tile_scalar(const TileArgs& a, TileCounts& counts) {
                         }
                       });
   }
-  if (a.occlusion) blocks.refresh(a.fb);  // without occlusion tests, the stale bounds stay valid
+  if (a.refresh) blocks.refresh(a.fb);  // else the stale bounds stay valid: depths only decrease
 }
 
 // The SIMD path over one tile; false (and nothing drawn) where the CPU has no 8-lane target or the

@@ -257,6 +257,7 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
   Scratch& sc = scratch;
   std::vector<ClipVertex>& verts = sc.verts;
   for (const Object& object : scene.objects) {
+    const bool more_objects = &object != &scene.objects.back();  // the occludees of this one's blocks
     ++stats.objects;
     if (options.cull_view_volume) {
       const CullResult c = cull_sphere(transformed(bounding_sphere(object.mesh), object.model), camera,
@@ -371,7 +372,16 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
           const Chunk& chunk = sc.chunks[std::size_t(ch)];
           const auto& bin = chunk.bins.triangles[static_cast<std::size_t>(k)];
           if (bin.empty()) continue;
-          const detail::TileArgs args{chunk.tris, bin, x0, y0, x1, y1, shader, fb, options.cull_occluded};
+          const detail::TileArgs args{chunk.tris,
+                                      bin,
+                                      x0,
+                                      y0,
+                                      x1,
+                                      y1,
+                                      shader,
+                                      fb,
+                                      options.cull_occluded,
+                                      options.cull_occluded && more_objects};
           if (options.simd && detail::draw_tile_simd(fb.samples(), args, c)) continue;
           if (fb.samples() == 1)
             detail::draw_tile_scalar<1>(args, c);

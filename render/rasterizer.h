@@ -63,7 +63,8 @@ struct RasterOptions {
   std::optional<double> lens_cone_half_angle;
   // Occlusion culling: a triangle whose nearest depth lies behind the farthest depth of every 8×8 block
   // it touches in a tile is skipped there (and, on the SIMD path, each such 4×2 quad of a drawn one);
-  // the image is the same either way (render/raster_tile.h).
+  // the blocks' bounds are refreshed after each object but the last, so objects are culled by those
+  // drawn before them. The image is the same either way (render/raster_tile.h).
   bool cull_occluded = true;
   // Traverse and shade with SIMD (Google Highway, the CPU's best target of 8 float lanes or more; the
   // scalar path where there is none). Both give the same image bit for bit.

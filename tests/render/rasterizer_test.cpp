@@ -443,6 +443,7 @@ std::pair<std::size_t, ColorImage> draw_nearer_each(const std::vector<ClipVertex
                                std::min(H, (ty + 1) * kTileSize) - 1,
                                shader,
                                fb,
+                               false,
                                false};
       if (!(simd && detail::draw_tile_simd(1, a, counts))) detail::draw_tile_scalar<1>(a, counts);
     }

@@ -7,7 +7,8 @@
 // θ) culls objects that only the corners would have seen (a sphere is outside the cone when its
 // distance to the cone's surface exceeds its radius; Eberly, "Intersection of a Sphere and a Cone").
 // Both tests are conservative: they never cull an object that could cover a pixel. Ignores: per
-// triangle view-volume tests (clipping handles those), occlusion.
+// triangle view-volume tests (clipping handles those), occlusion (the rasterizer's hierarchical depth
+// test, raster_tile.h).
 #pragma once
 
 #include <optional>

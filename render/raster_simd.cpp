@@ -210,33 +210,20 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
   }
   // std::max(rx, ry) = rx < ry ? ry : rx.
   const VF r = hn::IfThenElse(hn::Lt(rho[0], rho[1]), rho[1], rho[0]);
-  HWY_ALIGN float lod[kLanes], frac[kLanes];
-  hn::Store(lod_log2(r), d, lod);
-  const float max_level = float(tex.level_count() - 1);
-  int level0 = -1, level1 = -1;
-  for (int k = 0; k < kLanes; ++k) {
-    // Texture::trilinear's cases as levels (a, b) and weight f: a·(1 - f) + b·f with f = 0 is a exactly.
-    const float lambda = lod[k];
-    int a = 0, b = 0;
-    float f = 0.0f;
-    if (!(lambda > 0.0f)) {
-      a = 0;
-      b = tex.level_count() > 1 ? 1 : 0;
-    } else if (lambda >= max_level) {
-      a = b = static_cast<int>(max_level);
-    } else {
-      a = static_cast<int>(std::floor(lambda));
-      b = a + 1;
-      f = lambda - float(a);
-    }
-    if (k == 0) {
-      level0 = a;
-      level1 = b;
-    } else if (a != level0 || b != level1) {
-      return false;
-    }
-    frac[k] = f;
-  }
+  // Texture::trilinear's cases as levels (a, b) and weight f, a·(1 - f) + b·f (with f = 0 that is a
+  // exactly): !(λ > 0): level 0; λ >= the last level: the last; else floor(λ), floor(λ) + 1.
+  const VF lambda = lod_log2(r);
+  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f), last = hn::Set(d, float(tex.level_count() - 1));
+  const MF magnified = hn::Not(hn::Gt(lambda, zero));
+  const MF smallest = hn::AndNot(magnified, hn::Ge(lambda, last));
+  const VF fl = hn::Floor(lambda);
+  const VF la_v = hn::IfThenElse(magnified, zero, hn::IfThenElse(smallest, last, fl));
+  const VF lb_v = hn::IfThenElse(magnified, hn::Set(d, tex.level_count() > 1 ? 1.0f : 0.0f),
+                                 hn::IfThenElse(smallest, last, hn::Add(fl, one)));
+  const VF f = hn::IfThenElse(hn::Or(magnified, smallest), zero, hn::Sub(lambda, fl));
+  const float a0 = hn::GetLane(la_v), b0 = hn::GetLane(lb_v);
+  if (!hn::AllTrue(d, hn::And(hn::Eq(la_v, hn::Set(d, a0)), hn::Eq(lb_v, hn::Set(d, b0))))) return false;
+  const int level0 = static_cast<int>(a0), level1 = static_cast<int>(b0);
   const MipLevel& la = tex.level(level0);
   const MipLevel& lb = tex.level(level1);
   if (!power_of_two(la.width) || !power_of_two(la.height) || !power_of_two(lb.width) ||
@@ -245,7 +232,7 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
   const VF su = hn::Mul(u, ks), sv = hn::Mul(w, kt);
   V3 ca, cb;
   if (!bilinear(la, su, sv, ca) || !bilinear(lb, su, sv, cb)) return false;
-  const VF f = hn::Load(d, frac), g = hn::Sub(hn::Set(d, 1.0f), f);
+  const VF g = hn::Sub(one, f);
   out = {hn::Add(hn::Mul(ca.x, g), hn::Mul(cb.x, f)), hn::Add(hn::Mul(ca.y, g), hn::Mul(cb.y, f)),
          hn::Add(hn::Mul(ca.z, g), hn::Mul(cb.z, f))};
   return true;

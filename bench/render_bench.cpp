@@ -6,23 +6,24 @@
 //   rays:   generating the same primary rays without tracing them.
 // Configurations: 10k, 100k and 1M triangles × 1080×1200 and 2160×2160 × without and with 4× MSAA ×
 // untextured and textured × 1 and 2 threads. llvmpipe reads LP_NUM_THREADS when its first context is
-// made, so the bench re-runs itself (--llvmpipe-child) once per thread count with LP_NUM_THREADS set
-// and reads the child's times from a pipe. LP_NUM_THREADS=n gives llvmpipe n rasterizer threads, beside
-// the calling thread, which runs the vertex stage and setup; ours does everything on n threads.
-// Both images are checked: coverage and mean colour against each other (±0.002, ±1) and against the
-// spec's table where it has a row. Per configuration: 3 warm-up frames, then at least 7 frames and
-// min_seconds; median and min-max.
-// Usage: render_bench [min_seconds [filter]]   (default 1.5; filter: a substring of the configuration
-// names, e.g. "100k 1080x1200 1x untex")
+// made, so the bench re-runs itself (--llvmpipe-child) per configuration and thread count with
+// LP_NUM_THREADS set, just before measuring ours, and reads the child's times from a pipe. LP_NUM_THREADS=n
+// gives llvmpipe n rasterizer threads, beside the calling thread, which runs the vertex stage and setup; ours
+// does everything on n threads. Both images are checked: coverage and mean colour against each other (±0.002,
+// ±1) and against the spec's table where it has a row. Per configuration: 3 warm-up frames, then at least 7
+// frames and min_seconds; median and min-max. Usage: render_bench [min_seconds [filter]]   (default 1.5;
+// filter: a substring of the configuration names, e.g. "100k 1080x1200 1x untex")
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,20 +51,31 @@ constexpr int kThreadCounts[] = {1, 2};
 struct Timing {
   double median_ms = 0, min_ms = 0, max_ms = 0;
   std::size_t frames = 0;
+  double cpu_median_ms = 0;  // CPU time of all the process's threads per frame: the work, whatever the load
 };
+
+// CPU time of the whole process (every thread), ms.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 Timing time_frames(const std::function<void()>& frame, double min_seconds) {
   for (int i = 0; i < kWarmupFrames; ++i) frame();
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   const auto start = Clock::now();
   while (ms.size() < kMinFrames ||
          std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
     const auto t0 = Clock::now();
+    const double c0 = process_cpu_ms();
     frame();
+    cpu.push_back(process_cpu_ms() - c0);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());
-  return {ms[ms.size() / 2], ms.front(), ms.back(), ms.size()};
+  std::sort(cpu.begin(), cpu.end());
+  return {ms[ms.size() / 2], ms.front(), ms.back(), ms.size(), cpu[cpu.size() / 2]};
 }
 
 struct Config {
@@ -134,58 +146,66 @@ struct Measured {
 };
 
 #ifdef MTPSIM_HAVE_OSMESA
-// The child: every selected configuration through llvmpipe, one line each on stdout.
-int llvmpipe_child(double min_seconds, const char* filter) {
+// The child: configuration `index` through llvmpipe: its renderer's name and one line of times.
+int llvmpipe_child(double min_seconds, std::size_t index) {
   const std::vector<Config> all = configs();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const Config& c = all[i];
-    if (!selected(c, filter)) continue;
-    const Scene& scene = scene_for(c.stacks, c.textured);
-    try {
-      mtp::bench::LlvmpipeFrame gl(scene, benchmark_camera(c.width, c.height), c.width, c.height, c.samples);
-      static bool said = false;  // once per child: which renderer answered
-      if (!said) std::fprintf(stderr, "llvmpipe renderer: %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
-      said = true;
-      const Timing t = time_frames([&] { gl.draw(); }, min_seconds);
-      const CheckValues v = check_values(gl.image(), scene.clear_color);
-      std::printf("LP %zu %.6f %.6f %.6f %zu %.6f %.4f %.4f %.4f\n", i, t.median_ms, t.min_ms, t.max_ms,
-                  t.frames, v.coverage, v.mean_r, v.mean_g, v.mean_b);
-      std::fflush(stdout);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "llvmpipe: %s: %s\n", c.name().c_str(), e.what());
-      return 1;
-    }
+  if (index >= all.size()) return 2;
+  const Config& c = all[index];
+  const Scene& scene = scene_for(c.stacks, c.textured);
+  try {
+    mtp::bench::LlvmpipeFrame gl(scene, benchmark_camera(c.width, c.height), c.width, c.height, c.samples);
+    std::printf("LPR %s\n", mtp::bench::LlvmpipeFrame::renderer().c_str());
+    const Timing t = time_frames([&] { gl.draw(); }, min_seconds);
+    const CheckValues v = check_values(gl.image(), scene.clear_color);
+    std::printf("LP %.6f %.6f %.6f %zu %.6f %.6f %.4f %.4f %.4f\n", t.median_ms, t.min_ms, t.max_ms, t.frames,
+                t.cpu_median_ms, v.coverage, v.mean_r, v.mean_g, v.mean_b);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "llvmpipe: %s: %s\n", c.name().c_str(), e.what());
+    return 1;
   }
   return 0;
 }
 #endif
 
-// llvmpipe's times for one thread count, from a child process; empty if it is not available.
-std::map<std::size_t, Measured> llvmpipe_times([[maybe_unused]] int threads,
-                                               [[maybe_unused]] double min_seconds,
-                                               [[maybe_unused]] const char* filter) {
-  std::map<std::size_t, Measured> out;
+// llvmpipe's times for configuration `index` at a thread count, from a child process (measured just
+// before ours, so both see the machine's load of the same minute); nothing if it is not available.
+std::optional<Measured> llvmpipe_times([[maybe_unused]] int threads, [[maybe_unused]] double min_seconds,
+                                       [[maybe_unused]] std::size_t index) {
 #ifdef MTPSIM_HAVE_OSMESA
   setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
   char self[4096] = {};
-  if (readlink("/proc/self/exe", self, sizeof self - 1) <= 0) return out;
-  std::string cmd = std::string("'") + self + "' --llvmpipe-child " + std::to_string(min_seconds);
-  if (filter) cmd += std::string(" '") + filter + "'";
+  if (readlink("/proc/self/exe", self, sizeof self - 1) <= 0) return std::nullopt;
+  const std::string cmd = std::string("'") + self + "' --llvmpipe-child " + std::to_string(min_seconds) +
+                          " " + std::to_string(index);
   FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
+  if (!p) return std::nullopt;
+  std::optional<Measured> out;
   char line[512];
+  static bool said = false;  // the renderer's name, once per run
   while (std::fgets(line, sizeof line, p)) {
-    std::size_t i = 0, frames = 0;
     Measured m;
-    if (std::sscanf(line, "LP %zu %lf %lf %lf %zu %lf %lf %lf %lf", &i, &m.t.median_ms, &m.t.min_ms,
-                    &m.t.max_ms, &frames, &m.v.coverage, &m.v.mean_r, &m.v.mean_g, &m.v.mean_b) == 9) {
+    std::size_t frames = 0;
+    if (std::strncmp(line, "LPR ", 4) == 0 && !said) {
+      std::printf("llvmpipe renderer: %s", line + 4);
+      said = true;
+    } else if (std::sscanf(line, "LP %lf %lf %lf %zu %lf %lf %lf %lf %lf", &m.t.median_ms, &m.t.min_ms,
+                           &m.t.max_ms, &frames, &m.t.cpu_median_ms, &m.v.coverage, &m.v.mean_r, &m.v.mean_g,
+                           &m.v.mean_b) == 9) {
       m.t.frames = frames;
-      out[i] = m;
+      out = m;
     }
   }
   if (pclose(p) != 0) std::printf("llvmpipe: the child for %d threads failed (see stderr)\n", threads);
-#endif
   return out;
+#else
+  return std::nullopt;
+#endif
+}
+
+void print_load(const char* when) {
+  double load[3] = {};
+  if (getloadavg(load, 3) == 3)
+    std::printf("load average %s: %.2f %.2f %.2f (1, 5, 15 min)\n", when, load[0], load[1], load[2]);
 }
 
 }  // namespace
@@ -193,7 +213,8 @@ std::map<std::size_t, Measured> llvmpipe_times([[maybe_unused]] int threads,
 int main(int argc, char** argv) {
 #ifdef MTPSIM_HAVE_OSMESA
   if (argc > 1 && std::strcmp(argv[1], "--llvmpipe-child") == 0)
-    return llvmpipe_child(argc > 2 ? std::atof(argv[2]) : 1.5, argc > 3 ? argv[3] : nullptr);
+    return llvmpipe_child(argc > 2 ? std::atof(argv[2]) : 1.5,
+                          argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 0);
 #endif
   const double min_seconds = argc > 1 ? std::atof(argv[1]) : 1.5;
   const char* filter = argc > 2 ? argv[2] : nullptr;
@@ -220,16 +241,18 @@ int main(int argc, char** argv) {
   std::printf("llvmpipe: not available (built without OSMesa: install libosmesa6-dev)\n\n");
 #endif
 
-  std::printf("%-26s %3s %9s %17s %9s %17s %7s %6s  %-30s %-30s %s\n", "configuration", "thr", "ours ms",
-              "(min-max)", "llvm ms", "(min-max)", "ratio", "target", "ours: coverage, mean R G B",
-              "llvmpipe: coverage, mean R G B", "same picture / llvmpipe = spec");
+  std::printf("%-26s %3s %9s %17s %9s %17s %7s %6s %8s %8s %6s  %-30s %-30s %s\n", "configuration", "thr",
+              "ours ms", "(min-max)", "llvm ms", "(min-max)", "ratio", "target", "ours cpu", "llvm cpu",
+              "ratio", "ours: coverage, mean R G B", "llvmpipe: coverage, mean R G B",
+              "same picture / llvmpipe = spec");
   const std::vector<Config> all = configs();
   std::size_t met = 0, compared = 0;
+  print_load("at the start");
   for (const int threads : kThreadCounts) {
-    const std::map<std::size_t, Measured> lp = llvmpipe_times(threads, min_seconds, filter);
     for (std::size_t i = 0; i < all.size(); ++i) {
       const Config& c = all[i];
       if (!selected(c, filter)) continue;
+      const std::optional<Measured> lp = llvmpipe_times(threads, min_seconds, i);
       const Scene& scene = scene_for(c.stacks, c.textured);
       const Camera camera = benchmark_camera(c.width, c.height);
       Framebuffer fb(c.width, c.height, c.samples);
@@ -248,25 +271,28 @@ int main(int argc, char** argv) {
       fb.resolve_into(img);
       const CheckValues v = check_values(img, scene.clear_color);
       std::printf("%-26s %3d %9.2f %8.2f-%-8.2f", c.name().c_str(), threads, t.median_ms, t.min_ms, t.max_ms);
-      const auto it = lp.find(i);
-      if (it == lp.end()) {
-        std::printf(" %9s %17s %7s %6s  %.4f %6.2f %6.2f %6.2f\n", "n/a", "", "", "", v.coverage, v.mean_r,
-                    v.mean_g, v.mean_b);
+      if (!lp) {
+        std::printf(" %9s %17s %7s %6s %8.2f %8s %6s  %.4f %6.2f %6.2f %6.2f\n", "n/a", "", "", "",
+                    t.cpu_median_ms, "", "", v.coverage, v.mean_r, v.mean_g, v.mean_b);
         continue;
       }
-      const Measured& m = it->second;
+      const Measured& m = *lp;
       const double ratio = t.median_ms / m.t.median_ms;
       ++compared;
       met += ratio <= kTargetRatio;
       const CheckValues* spec = spec_row(c);
       std::printf(
-          " %9.2f %8.2f-%-8.2f %7.3f %6s  %.4f %6.2f %6.2f %6.2f    %.4f %6.2f %6.2f %6.2f    %s / %s\n",
-          m.t.median_ms, m.t.min_ms, m.t.max_ms, ratio, ratio <= kTargetRatio ? "met" : "MISS", v.coverage,
-          v.mean_r, v.mean_g, v.mean_b, m.v.coverage, m.v.mean_r, m.v.mean_g, m.v.mean_b,
-          agree(v, m.v) ? "yes" : "NO", spec ? (agree(m.v, *spec) ? "yes" : "NO") : "-");
+          " %9.2f %8.2f-%-8.2f %7.3f %6s %8.2f %8.2f %6.3f  %.4f %6.2f %6.2f %6.2f    %.4f %6.2f %6.2f %6.2f "
+          "   %s / "
+          "%s\n",
+          m.t.median_ms, m.t.min_ms, m.t.max_ms, ratio, ratio <= kTargetRatio ? "met" : "MISS",
+          t.cpu_median_ms, m.t.cpu_median_ms, t.cpu_median_ms / m.t.cpu_median_ms, v.coverage, v.mean_r,
+          v.mean_g, v.mean_b, m.v.coverage, m.v.mean_r, m.v.mean_g, m.v.mean_b, agree(v, m.v) ? "yes" : "NO",
+          spec ? (agree(m.v, *spec) ? "yes" : "NO") : "-");
       std::fflush(stdout);
     }
   }
+  print_load("at the end");
   if (compared)
     std::printf("\ntarget (ours <= %.2f x llvmpipe) met on %zu of %zu configurations\n", kTargetRatio, met,
                 compared);

@@ -4,6 +4,8 @@
 // scalar path's int64 values, held in int32 lanes where a triangle's values over the quads it touches
 // fit (checked per triangle and tile; otherwise that triangle takes the scalar path), so coverage is
 // bit-exact; barycentrics, depth and shading repeat the scalar path's float operations in its order.
+// Textures are sampled in lanes (gathers) where a quad's lanes share their two mip levels and the
+// levels are powers of two; other quads sample lane by lane with the scalar code.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/raster_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -41,8 +43,6 @@ struct V3 {
 };
 
 HWY_INLINE VF dot(const V3& a, const V3& b) {
-  const DF d;
-  (void)d;
   return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
 }
 // glm::normalize: v · (1 / sqrt(dot(v, v))).

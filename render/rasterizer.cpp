@@ -206,15 +206,23 @@ TileBins make_bins(int width, int height) {
   return b;
 }
 
-void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) {
+namespace {
+
+void bin_range(const SetupTriangle* triangles, std::size_t n, TileBins& bins) {
   for (auto& bin : bins.triangles) bin.clear();
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const SetupTriangle& t = triangles[i];
     for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
       for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
         bins.triangles[static_cast<std::size_t>(ty) * bins.columns + tx].push_back(
             static_cast<std::uint32_t>(i));
   }
+}
+
+}  // namespace
+
+void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) {
+  bin_range(triangles.data(), triangles.size(), bins);
 }
 
 namespace {
@@ -231,7 +239,10 @@ void on_threads(int n, Body&& body) {
 
 // One thread's share of an object's triangles, set up and binned, in submission order.
 struct Chunk {
+  // tris[0, count) are this draw's; the vector only grows, so its triangles are not value-initialised
+  // (zeroed) again every frame, which was a tenth of the 1M-triangle frame.
   std::vector<SetupTriangle> tris;
+  std::size_t count = 0;
   TileBins bins;
   RasterStats stats;  // its setup counts
 };
@@ -295,7 +306,11 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
     const std::size_t nt = object.mesh.triangle_count();
     on_threads(chunks, [&](int k) {
       Chunk& chunk = sc.chunks[std::size_t(k)];
-      chunk.tris.clear();
+      chunk.count = 0;
+      const auto slot = [&chunk]() -> SetupTriangle& {
+        if (chunk.count == chunk.tris.size()) chunk.tris.emplace_back();
+        return chunk.tris[chunk.count];
+      };
       chunk.stats = RasterStats{};
       RasterStats& st = chunk.stats;
       const auto count = [&st](SetupResult r) {
@@ -316,11 +331,10 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
           continue;
         }
         if ((c0 | c1 | c2) == 0) {
-          // Set up in place; taken back unless drawn.
-          SetupTriangle& in_place = chunk.tris.emplace_back();
+          // Set up in the next slot, kept if drawn.
           const SetupResult r = setup_snapped({sc.screen[idx[0]], sc.screen[idx[1]], sc.screen[idx[2]]}, idx,
-                                              W, H, options.cull, fb.samples() == 1, in_place);
-          if (r != SetupResult::drawn) chunk.tris.pop_back();
+                                              W, H, options.cull, fb.samples() == 1, slot());
+          if (r == SetupResult::drawn) ++chunk.count;
           count(r);
           continue;
         }
@@ -336,14 +350,17 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
           const std::array<std::uint32_t, 3> fan{base, base + std::uint32_t(j), base + std::uint32_t(j) + 1};
           const SetupResult r =
               setup_triangle({&verts[fan[0]], &verts[fan[1]], &verts[fan[2]]}, fan, W, H, options.cull, t);
-          if (r == SetupResult::drawn) chunk.tris.push_back(t);
+          if (r == SetupResult::drawn) {
+            slot() = t;
+            ++chunk.count;
+          }
           count(r);
         }
       }
       if (chunk.bins.columns != (W + kTileSize - 1) / kTileSize ||
           chunk.bins.rows != (H + kTileSize - 1) / kTileSize)
         chunk.bins = make_bins(W, H);
-      bin_triangles(chunk.tris, chunk.bins);
+      bin_range(chunk.tris.data(), chunk.count, chunk.bins);
     });
     for (int k = 0; k < chunks; ++k) {
       const RasterStats& st = sc.chunks[std::size_t(k)].stats;
@@ -353,7 +370,7 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
       stats.culled += st.culled;
       stats.zero_area += st.zero_area;
       stats.no_pixels += st.no_pixels;
-      stats.set_up += sc.chunks[std::size_t(k)].tris.size();
+      stats.set_up += sc.chunks[std::size_t(k)].count;
     }
     const detail::Shader shader{object.material, scene.lighting, glm::vec3(camera.position()),
                                 options.shading, verts};

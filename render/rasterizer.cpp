@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <functional>
 #include <thread>
 
 #include <glm/geometric.hpp>
@@ -12,8 +11,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "render/culling.h"
-#include "render/normal_mapping.h"
-#include "render/texture.h"
+#include "render/raster_tile.h"
 
 namespace mtp::render {
 namespace {
@@ -21,11 +19,6 @@ namespace {
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
   const std::int64_t q = a / b;
   return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
-}
-
-Rgba8 to_rgba8(const glm::vec3& c) {
-  const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-  return Rgba8(q(c.r), q(c.g), q(c.b), 255);
 }
 
 ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
@@ -46,14 +39,16 @@ std::array<glm::vec4, 6> planes(const glm::vec2& g) {
 
 }  // namespace
 
-std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& camera,
-                                           const Lighting& lighting, ShadingFrequency shading) {
+namespace {
+
+// The vertex stage over vertices [first, last) into out[first, last).
+void transform_range(const Object& object, const Camera& camera, const Lighting& lighting,
+                     ShadingFrequency shading, std::size_t first, std::size_t last, ClipVertex* out) {
   const glm::mat4 model(object.model);
   const glm::mat3 normal_matrix(glm::inverseTranspose(glm::dmat3(object.model)));
   const glm::mat4 clip_from_world(camera.clip_from_world());
   const glm::vec3 eye(camera.position());
-  std::vector<ClipVertex> out(object.mesh.vertices.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
+  for (std::size_t i = first; i < last; ++i) {
     const Vertex& v = object.mesh.vertices[i];
     ClipVertex& o = out[i];
     const glm::vec4 world = model * glm::vec4(v.position, 1.0f);
@@ -61,9 +56,44 @@ std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& c
     o.v.normal = normal_matrix * v.normal;
     o.v.uv = v.uv;
     o.clip = clip_from_world * world;
-    if (shading == ShadingFrequency::per_vertex)
-      o.v.colour = shade(object.material, lighting, o.v.world, glm::normalize(o.v.normal), eye);
+    o.v.colour = shading == ShadingFrequency::per_vertex
+                     ? shade(object.material, lighting, o.v.world, glm::normalize(o.v.normal), eye)
+                     : glm::vec3(0.0f);
   }
+}
+
+// A vertex after the viewport transform, snapped: what setup needs of it.
+struct ScreenVertex {
+  std::int64_t X = 0, Y = 0;  // sub-pixel units
+  float z = 0, inv_w = 0;     // window depth, 1/w
+};
+
+// std::llround exactly (half away from zero), without the library call: v - trunc(v) is exact.
+std::int64_t round_half_away(double v) {
+  const auto i = static_cast<std::int64_t>(v);
+  const double f = v - static_cast<double>(i);
+  // Branch-free: the fractions of a mesh's vertices are as good as random.
+  return i + static_cast<std::int64_t>(f >= 0.5) - static_cast<std::int64_t>(f <= -0.5);
+}
+
+ScreenVertex snap(const glm::vec4& c, int width, int height) {
+  const double iw = 1.0 / c.w;
+  const double px = (c.x * iw * 0.5 + 0.5) * width, py = (c.y * iw * 0.5 + 0.5) * height;
+  return {round_half_away(px * kSubpixelScale), round_half_away(py * kSubpixelScale),
+          static_cast<float>(c.z * iw * 0.5 + 0.5), static_cast<float>(iw)};
+}
+
+// centre_bounds: the pixel bounds hold the pixels whose centre is in the triangle's bounding box (one
+// sample per pixel), else those whose square meets it (any sample position).
+SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array<std::uint32_t, 3>& index,
+                          int width, int height, CullMode cull, bool centre_bounds, SetupTriangle& t);
+
+}  // namespace
+
+std::vector<ClipVertex> transform_vertices(const Object& object, const Camera& camera,
+                                           const Lighting& lighting, ShadingFrequency shading) {
+  std::vector<ClipVertex> out(object.mesh.vertices.size());
+  transform_range(object, camera, lighting, shading, 0, out.size(), out.data());
   return out;
 }
 
@@ -106,16 +136,20 @@ int clip_triangle(const std::array<ClipVertex, 3>& in, const glm::vec2& guard,
 SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
                            const std::array<std::uint32_t, 3>& index, int width, int height, CullMode cull,
                            SetupTriangle& t) {
-  std::array<std::int64_t, 3> X, Y;
-  for (int k = 0; k < 3; ++k) {
-    const glm::vec4& c = v[static_cast<std::size_t>(k)]->clip;
-    const double iw = 1.0 / c.w;
-    const double px = (c.x * iw * 0.5 + 0.5) * width, py = (c.y * iw * 0.5 + 0.5) * height;
-    X[static_cast<std::size_t>(k)] = std::llround(px * kSubpixelScale);
-    Y[static_cast<std::size_t>(k)] = std::llround(py * kSubpixelScale);
-    t.z[static_cast<std::size_t>(k)] = static_cast<float>(c.z * iw * 0.5 + 0.5);
-    t.inv_w[static_cast<std::size_t>(k)] = static_cast<float>(iw);
-    t.vertex[static_cast<std::size_t>(k)] = index[static_cast<std::size_t>(k)];
+  return setup_snapped(
+      {snap(v[0]->clip, width, height), snap(v[1]->clip, width, height), snap(v[2]->clip, width, height)},
+      index, width, height, cull, false, t);
+}
+
+namespace {
+
+SetupResult setup_snapped(const std::array<ScreenVertex, 3>& s, const std::array<std::uint32_t, 3>& index,
+                          int width, int height, CullMode cull, bool centre_bounds, SetupTriangle& t) {
+  std::array<std::int64_t, 3> X{s[0].X, s[1].X, s[2].X}, Y{s[0].Y, s[1].Y, s[2].Y};
+  for (std::size_t k = 0; k < 3; ++k) {
+    t.z[k] = s[k].z;
+    t.inv_w[k] = s[k].inv_w;
+    t.vertex[k] = index[k];
   }
   std::int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
   if (area2 == 0) return SetupResult::zero_area;
@@ -128,13 +162,22 @@ SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
     std::swap(t.vertex[1], t.vertex[2]);
     area2 = -area2;
   }
-  // Pixels whose square meets the bounding box (conservative for any sample position).
   const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
   const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
-  t.x0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_x, kSubpixelScale)));
-  t.y0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_y, kSubpixelScale)));
-  t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x, kSubpixelScale)));
-  t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y, kSubpixelScale)));
+  if (centre_bounds) {
+    // Pixels whose centre lies in the bounding box: all a single sample per pixel can cover.
+    constexpr std::int64_t half = kSubpixelScale / 2;
+    t.x0 = static_cast<int>(std::max<std::int64_t>(0, -floor_div(half - min_x, kSubpixelScale)));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(0, -floor_div(half - min_y, kSubpixelScale)));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x - half, kSubpixelScale)));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y - half, kSubpixelScale)));
+  } else {
+    // Pixels whose square meets the bounding box (conservative for any sample position).
+    t.x0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_x, kSubpixelScale)));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(0, floor_div(min_y, kSubpixelScale)));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(width - 1, floor_div(max_x, kSubpixelScale)));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(height - 1, floor_div(max_y, kSubpixelScale)));
+  }
   if (t.x0 > t.x1 || t.y0 > t.y1) return SetupResult::no_pixels;
   for (std::size_t i = 0; i < 3; ++i) {
     const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;  // edge i runs from vertex j to vertex k
@@ -153,6 +196,8 @@ SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
   return SetupResult::drawn;
 }
 
+}  // namespace
+
 TileBins make_bins(int width, int height) {
   TileBins b;
   b.columns = (width + kTileSize - 1) / kTileSize;
@@ -161,9 +206,11 @@ TileBins make_bins(int width, int height) {
   return b;
 }
 
-void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) {
+namespace {
+
+void bin_range(const SetupTriangle* triangles, std::size_t n, TileBins& bins) {
   for (auto& bin : bins.triangles) bin.clear();
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const SetupTriangle& t = triangles[i];
     for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
       for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
@@ -172,94 +219,41 @@ void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) 
   }
 }
 
+}  // namespace
+
+void bin_triangles(const std::vector<SetupTriangle>& triangles, TileBins& bins) {
+  bin_range(triangles.data(), triangles.size(), bins);
+}
+
 namespace {
 
-// The shade stage: interpolates the varyings at barycentrics l (perspective-correct) and shades.
-struct Shader {
-  const Material& material;
-  const Lighting& lighting;
-  glm::vec3 eye;
-  ShadingFrequency shading;
-  const std::vector<ClipVertex>& vertices;
+// Runs body(k) for k in [0, n) on n threads, body(0) on the caller's.
+template <class Body>
+void on_threads(int n, Body&& body) {
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(n - 1));
+  for (int k = 1; k < n; ++k) pool.emplace_back([&body, k] { body(k); });
+  body(0);
+  for (std::thread& th : pool) th.join();
+}
 
-  static glm::vec2 uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, glm::vec3 l) {
-    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
-    return (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) / (q.x + q.y + q.z);
-  }
-
-  glm::vec3 operator()(const SetupTriangle& t, glm::vec3 l) const {
-    const std::array<const Varyings*, 3> v{&vertices[t.vertex[0]].v, &vertices[t.vertex[1]].v,
-                                           &vertices[t.vertex[2]].v};
-    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
-    const float s = 1.0f / (q.x + q.y + q.z);
-    if (shading == ShadingFrequency::per_vertex)
-      return (q.x * v[0]->colour + q.y * v[1]->colour + q.z * v[2]->colour) * s;
-    const glm::vec3 world = (q.x * v[0]->world + q.y * v[1]->world + q.z * v[2]->world) * s;
-    glm::vec3 normal = glm::normalize(q.x * v[0]->normal + q.y * v[1]->normal + q.z * v[2]->normal);
-    glm::vec3 tex(1.0f);
-    if (!material.texture && !material.normal_map && !material.bump_map)
-      return shade(material, lighting, world, normal, eye, tex);
-    const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
-    if (material.texture) {
-      // LOD from the screen-space derivatives: uv one pixel to the right and one pixel up.
-      const glm::vec3 ldx =
-          glm::vec3(float(t.step_x[0]), float(t.step_x[1]), float(t.step_x[2])) * t.inv_area2;
-      const glm::vec3 ldy =
-          glm::vec3(float(t.step_y[0]), float(t.step_y[1]), float(t.step_y[2])) * t.inv_area2;
-      const glm::vec2 du_dx = (uv_at(v, t, l + ldx) - uv) * material.uv_scale;
-      const glm::vec2 du_dy = (uv_at(v, t, l + ldy) - uv) * material.uv_scale;
-      tex =
-          glm::vec3(material.texture->trilinear(uv * material.uv_scale, material.texture->lod(du_dx, du_dy)));
-    }
-    if (material.normal_map || material.bump_map) {
-      const glm::vec2 k = material.uv_scale;
-      normal = surface_normal(material, normal, uv,
-                              surface_derivatives(v[0]->world, v[1]->world, v[2]->world, v[0]->uv * k,
-                                                  v[1]->uv * k, v[2]->uv * k));
-    }
-    return shade(material, lighting, world, normal, eye, tex);
-  }
+// One thread's share of an object's triangles, set up and binned, in submission order.
+struct Chunk {
+  // tris[0, count) are this draw's; the vector only grows, so its triangles are not value-initialised
+  // (zeroed) again every frame, which was a tenth of the 1M-triangle frame.
+  std::vector<SetupTriangle> tris;
+  std::size_t count = 0;
+  TileBins bins;
+  RasterStats stats;  // its setup counts
 };
 
-template <int Samples>
-void draw_tile(const std::vector<SetupTriangle>& tris, const std::vector<std::uint32_t>& bin, int tx0,
-               int ty0, int tx1, int ty1, const Shader& shader, Framebuffer& fb, std::size_t& fragments) {
-  // Sample offsets from the pixel centre, in pixels.
-  std::array<glm::vec2, Samples> off;
-  for (int s = 0; s < Samples; ++s)
-    off[static_cast<std::size_t>(s)] =
-        (Samples == 1 ? kSamplePositions1[0] : kSamplePositions4[static_cast<std::size_t>(s)]) -
-        glm::vec2(0.5f);
-  for (const std::uint32_t index : bin) {
-    const SetupTriangle& t = tris[index];
-    const float dzdx = (t.step_x[0] * t.z[0] + t.step_x[1] * t.z[1] + t.step_x[2] * t.z[2]) * t.inv_area2;
-    const float dzdy = (t.step_y[0] * t.z[0] + t.step_y[1] * t.z[1] + t.step_y[2] * t.z[2]) * t.inv_area2;
-    traverse<Samples>(
-        t, tx0, ty0, tx1, ty1, [&](int x, int y, const std::array<std::int64_t, 3>& e, unsigned mask) {
-          const glm::vec3 l =
-              glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])) *
-              t.inv_area2;
-          const float z = l.x * t.z[0] + l.y * t.z[1] + l.z * t.z[2];
-          float* depth = fb.depth_at(x, y);
-          unsigned pass = 0;
-          std::array<float, Samples> zs;
-          for (int s = 0; s < Samples; ++s) {
-            const auto su = static_cast<std::size_t>(s);
-            zs[su] = Samples == 1 ? z : z + dzdx * off[su].x + dzdy * off[su].y;
-            if ((mask >> s & 1u) && zs[su] < depth[s]) pass |= 1u << s;
-          }
-          if (!pass) return;
-          ++fragments;
-          const Rgba8 c = to_rgba8(shader(t, l));
-          Rgba8* colour = fb.colour_at(x, y);
-          for (int s = 0; s < Samples; ++s)
-            if (pass >> s & 1u) {
-              colour[s] = c;
-              depth[s] = zs[static_cast<std::size_t>(s)];
-            }
-        });
-  }
-}
+// Memory kept between draws on the same thread, so a frame does not fault in fresh pages.
+struct Scratch {
+  std::vector<ClipVertex> verts;
+  std::vector<unsigned> codes;
+  std::vector<ScreenVertex> screen;
+  std::vector<Chunk> chunks;
+};
 
 }  // namespace
 
@@ -267,9 +261,14 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
   RasterStats stats;
   const int W = fb.width(), H = fb.height();
   const glm::vec2 guard = guard_band(W, H);
-  std::vector<SetupTriangle> tris;
-  TileBins bins = make_bins(W, H);
+  const int threads = std::clamp(options.threads, 1, kMaxThreads);
+  // The caller thread's scratch, named by reference: inside the lambdas below, `scratch` itself would
+  // name each helper thread's own.
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;
+  std::vector<ClipVertex>& verts = sc.verts;
   for (const Object& object : scene.objects) {
+    const bool more_objects = &object != &scene.objects.back();  // the occludees of this one's blocks
     ++stats.objects;
     if (options.cull_view_volume) {
       const CullResult c = cull_sphere(transformed(bounding_sphere(object.mesh), object.model), camera,
@@ -280,76 +279,140 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
         continue;
       }
     }
-    std::vector<ClipVertex> verts = transform_vertices(object, camera, scene.lighting, options.shading);
-    std::vector<unsigned> codes(verts.size());
-    for (std::size_t i = 0; i < verts.size(); ++i) codes[i] = outcode(verts[i].clip, guard);
-    tris.clear();
-    tris.reserve(object.mesh.triangle_count() / 2 + 16);
-    const auto count = [&stats](SetupResult r) {
-      if (r == SetupResult::culled) ++stats.culled;
-      if (r == SetupResult::zero_area) ++stats.zero_area;
-      if (r == SetupResult::no_pixels) ++stats.no_pixels;
-    };
-    for (std::size_t f = 0; f + 2 < object.mesh.indices.size(); f += 3) {
-      ++stats.triangles;
-      const std::array<std::uint32_t, 3> idx{object.mesh.indices[f], object.mesh.indices[f + 1],
-                                             object.mesh.indices[f + 2]};
-      const unsigned c0 = codes[idx[0]], c1 = codes[idx[1]], c2 = codes[idx[2]];
-      if (c0 & c1 & c2) {
-        ++stats.outside;
-        continue;
-      }
-      SetupTriangle t;
-      if ((c0 | c1 | c2) == 0) {
-        const SetupResult r =
-            setup_triangle({&verts[idx[0]], &verts[idx[1]], &verts[idx[2]]}, idx, W, H, options.cull, t);
-        if (r == SetupResult::drawn) tris.push_back(t);
-        count(r);
-        continue;
-      }
-      ++stats.clipped;
-      std::array<ClipVertex, kMaxClipVertices> poly;
-      const int n = clip_triangle({verts[idx[0]], verts[idx[1]], verts[idx[2]]}, guard, poly);
-      if (n == 0) continue;
-      const auto base = static_cast<std::uint32_t>(verts.size());
-      // verts may reallocate here; setup_triangle below takes pointers after the push.
-      for (int k = 0; k < n; ++k) verts.push_back(poly[static_cast<std::size_t>(k)]);
-      for (int k = 1; k + 1 < n; ++k) {
-        const std::array<std::uint32_t, 3> fan{base, base + std::uint32_t(k), base + std::uint32_t(k) + 1};
-        const SetupResult r =
-            setup_triangle({&verts[fan[0]], &verts[fan[1]], &verts[fan[2]]}, fan, W, H, options.cull, t);
-        if (r == SetupResult::drawn) tris.push_back(t);
-        count(r);
-      }
-    }
-    stats.set_up += tris.size();
-    bin_triangles(tris, bins);
-    const Shader shader{object.material, scene.lighting, glm::vec3(camera.position()), options.shading,
-                        verts};
-    // Traverse and shade: tiles are handed out in order from one counter to `threads` workers.
-    const int tiles = bins.rows * bins.columns;
-    std::atomic<int> next{0};
-    const auto worker = [&](std::size_t& fragments) {
-      for (int k = next++; k < tiles; k = next++) {
-        const auto& bin = bins.triangles[static_cast<std::size_t>(k)];
-        if (bin.empty()) continue;
-        const int x0 = (k % bins.columns) * kTileSize, y0 = (k / bins.columns) * kTileSize;
-        const int x1 = std::min(W, x0 + kTileSize) - 1, y1 = std::min(H, y0 + kTileSize) - 1;
-        if (fb.samples() == 1)
-          draw_tile<1>(tris, bin, x0, y0, x1, y1, shader, fb, fragments);
+    // Vertex stage, outcodes and snapping, vertices split evenly over the threads.
+    const std::size_t nv = object.mesh.vertices.size();
+    verts.resize(nv);
+    sc.codes.resize(nv);
+    sc.screen.resize(nv);
+    std::atomic<bool> any_clipped{false};
+    on_threads(threads, [&](int k) {
+      const std::size_t first = nv * std::size_t(k) / std::size_t(threads),
+                        last = nv * std::size_t(k + 1) / std::size_t(threads);
+      transform_range(object, camera, scene.lighting, options.shading, first, last, verts.data());
+      bool clipped = false;
+      for (std::size_t i = first; i < last; ++i) {
+        sc.codes[i] = outcode(verts[i].clip, guard);
+        if (sc.codes[i] == 0)
+          sc.screen[i] = snap(verts[i].clip, W, H);
         else
-          draw_tile<4>(tris, bin, x0, y0, x1, y1, shader, fb, fragments);
+          clipped = true;
       }
-    };
-    const int helpers = std::clamp(options.threads, 1, kMaxThreads) - 1;
-    std::vector<std::size_t> fragments(static_cast<std::size_t>(helpers) + 1, 0);
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(helpers));
-    for (int i = 0; i < helpers; ++i)
-      pool.emplace_back(worker, std::ref(fragments[static_cast<std::size_t>(i) + 1]));
-    worker(fragments[0]);
-    for (std::thread& th : pool) th.join();
-    for (const std::size_t n : fragments) stats.fragments += n;
+      if (clipped) any_clipped = true;
+    });
+    // Setup and bin stages, triangles split into consecutive chunks (one per thread, or one when any
+    // vertex is outside the guard band: clipping appends vertices).
+    const int chunks = any_clipped ? 1 : threads;
+    if (sc.chunks.size() < std::size_t(chunks)) sc.chunks.resize(std::size_t(chunks));
+    const std::size_t nt = object.mesh.triangle_count();
+    on_threads(chunks, [&](int k) {
+      Chunk& chunk = sc.chunks[std::size_t(k)];
+      chunk.count = 0;
+      const auto slot = [&chunk]() -> SetupTriangle& {
+        if (chunk.count == chunk.tris.size()) chunk.tris.emplace_back();
+        return chunk.tris[chunk.count];
+      };
+      chunk.stats = RasterStats{};
+      RasterStats& st = chunk.stats;
+      const auto count = [&st](SetupResult r) {
+        if (r == SetupResult::culled) ++st.culled;
+        if (r == SetupResult::zero_area) ++st.zero_area;
+        if (r == SetupResult::no_pixels) ++st.no_pixels;
+      };
+      const std::size_t first = nt * std::size_t(k) / std::size_t(chunks),
+                        last = nt * std::size_t(k + 1) / std::size_t(chunks);
+      const std::vector<std::uint32_t>& indices = object.mesh.indices;
+      for (std::size_t tri = first; tri < last; ++tri) {
+        const std::size_t f = 3 * tri;
+        ++st.triangles;
+        const std::array<std::uint32_t, 3> idx{indices[f], indices[f + 1], indices[f + 2]};
+        const unsigned c0 = sc.codes[idx[0]], c1 = sc.codes[idx[1]], c2 = sc.codes[idx[2]];
+        if (c0 & c1 & c2) {
+          ++st.outside;
+          continue;
+        }
+        if ((c0 | c1 | c2) == 0) {
+          // Set up in the next slot, kept if drawn.
+          const SetupResult r = setup_snapped({sc.screen[idx[0]], sc.screen[idx[1]], sc.screen[idx[2]]}, idx,
+                                              W, H, options.cull, fb.samples() == 1, slot());
+          if (r == SetupResult::drawn) ++chunk.count;
+          count(r);
+          continue;
+        }
+        SetupTriangle t;
+        ++st.clipped;
+        std::array<ClipVertex, kMaxClipVertices> poly;
+        const int n = clip_triangle({verts[idx[0]], verts[idx[1]], verts[idx[2]]}, guard, poly);
+        if (n == 0) continue;
+        const auto base = static_cast<std::uint32_t>(verts.size());
+        // verts may reallocate here; setup_triangle below takes pointers after the push.
+        for (int j = 0; j < n; ++j) verts.push_back(poly[static_cast<std::size_t>(j)]);
+        for (int j = 1; j + 1 < n; ++j) {
+          const std::array<std::uint32_t, 3> fan{base, base + std::uint32_t(j), base + std::uint32_t(j) + 1};
+          const SetupResult r =
+              setup_triangle({&verts[fan[0]], &verts[fan[1]], &verts[fan[2]]}, fan, W, H, options.cull, t);
+          if (r == SetupResult::drawn) {
+            slot() = t;
+            ++chunk.count;
+          }
+          count(r);
+        }
+      }
+      if (chunk.bins.columns != (W + kTileSize - 1) / kTileSize ||
+          chunk.bins.rows != (H + kTileSize - 1) / kTileSize)
+        chunk.bins = make_bins(W, H);
+      bin_range(chunk.tris.data(), chunk.count, chunk.bins);
+    });
+    for (int k = 0; k < chunks; ++k) {
+      const RasterStats& st = sc.chunks[std::size_t(k)].stats;
+      stats.triangles += st.triangles;
+      stats.outside += st.outside;
+      stats.clipped += st.clipped;
+      stats.culled += st.culled;
+      stats.zero_area += st.zero_area;
+      stats.no_pixels += st.no_pixels;
+      stats.set_up += sc.chunks[std::size_t(k)].count;
+    }
+    const detail::Shader shader{object.material, scene.lighting, glm::vec3(camera.position()),
+                                options.shading, verts};
+    // Traverse and shade: tiles are handed out in order from one counter to `threads` workers; a tile
+    // draws the chunks' triangles in chunk order, so in submission order.
+    const TileBins& layout = sc.chunks[0].bins;
+    const int tiles = layout.rows * layout.columns;
+    std::atomic<int> next{0};
+    std::vector<detail::TileCounts> counts(static_cast<std::size_t>(threads));
+    on_threads(threads, [&](int worker) {
+      detail::TileCounts& c = counts[static_cast<std::size_t>(worker)];
+      for (int k = next++; k < tiles; k = next++) {
+        const int x0 = (k % layout.columns) * kTileSize, y0 = (k / layout.columns) * kTileSize;
+        const int x1 = std::min(W, x0 + kTileSize) - 1, y1 = std::min(H, y0 + kTileSize) - 1;
+        for (int ch = 0; ch < chunks; ++ch) {
+          const Chunk& chunk = sc.chunks[std::size_t(ch)];
+          const auto& bin = chunk.bins.triangles[static_cast<std::size_t>(k)];
+          if (bin.empty()) continue;
+          const detail::TileArgs args{chunk.tris,
+                                      bin,
+                                      x0,
+                                      y0,
+                                      x1,
+                                      y1,
+                                      shader,
+                                      fb,
+                                      options.cull_occluded,
+                                      options.cull_occluded && more_objects};
+          if (options.simd && detail::draw_tile_simd(fb.samples(), args, c)) continue;
+          if (fb.samples() == 1)
+            detail::draw_tile_scalar<1>(args, c);
+          else
+            detail::draw_tile_scalar<4>(args, c);
+        }
+      }
+    });
+    for (const detail::TileCounts& c : counts) {
+      stats.fragments += c.fragments;
+      stats.occluded_tile_triangles += c.occluded_tile_triangles;
+      stats.occluded_quads += c.occluded_quads;
+      stats.simd_tiles += c.simd_tiles;
+    }
   }
   return stats;
 }

@@ -7,6 +7,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
+# The Kalman predictor's small fixed-size matrices (tracking/kalman_predictor.cpp).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)

@@ -29,7 +29,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!r) break;
         parser.decode(*r, out);
       }
-      for (const ImuSample& s : out) MTPSIM_FUZZ_CHECK(s.sample_time <= s.arrival_time);
+      parser.finish(out);
+      // Causal times except where the parser counts a sample stamped after its arrival (vive_imu.h:
+      // a clock step taken over later reports), and strictly increasing sample times.
+      std::uint64_t after_arrival = 0;
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        after_arrival += out[i].sample_time > out[i].arrival_time;
+        if (i > 0) MTPSIM_FUZZ_CHECK(out[i - 1].sample_time < out[i].sample_time);
+      }
+      MTPSIM_FUZZ_CHECK(parser.stats().after_arrival == after_arrival);
     });
     fuzz::guarded([&] {
       auto t = open_usbmon_replay(cap, d.busnum, d.devnum);

@@ -7,7 +7,7 @@
 file(GLOB tracking_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mtpsim_tracking STATIC ${tracking_sources})
 add_library(mtpsim::tracking ALIAS mtpsim_tracking)
-target_link_libraries(mtpsim_tracking PUBLIC mtpsim::core)
+target_link_libraries(mtpsim_tracking PUBLIC mtpsim::core PRIVATE Eigen3::Eigen)
 mtpsim_warnings(mtpsim_tracking)
 
 file(GLOB traces_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/traces/*.cpp)

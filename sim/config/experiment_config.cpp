@@ -7,6 +7,8 @@
 #include "sim/config/motion_config.h"
 #include "sim/config/tracker_config.h"
 #include "tracking/extrapolating_predictor.h"
+#include "tracking/kalman_predictor.h"
+#include "tracking/smoothing_predictors.h"
 
 namespace mtp::sim {
 
@@ -159,14 +161,53 @@ std::function<std::unique_ptr<RenderCost>(std::uint64_t)> make_render_cost(const
 std::function<std::unique_ptr<tracking::Predictor>()> read_predictor(const config::Table& root, nlohmann::json& report) {
   const config::Table t = root.table("predictor");
   const std::string kind = t.get_choice(
-      "kind", "none", {"none", "constant_velocity", "constant_acceleration"},
+      "kind", "none",
+      {"none", "constant_velocity", "constant_acceleration", "double_exponential", "alpha_beta_gamma", "kalman"},
       "none: the newest tracker report, held; constant_velocity, constant_acceleration: extrapolated "
-      "(tracking/extrapolating_predictor.h)");
+      "(tracking/extrapolating_predictor.h); double_exponential (LaViola 2003), alpha_beta_gamma: "
+      "smoothed (tracking/smoothing_predictors.h); kalman: an error-state Kalman filter on SO(3) "
+      "(tracking/kalman_predictor.h)");
+  auto only = [&](std::initializer_list<const char*> keys, const char* kinds) {
+    for (const char* k : keys)
+      if (t.has(k)) t.fail(k, std::string("applies only with kind = ") + kinds);
+  };
+  const bool extrapolating = kind == "constant_velocity" || kind == "constant_acceleration";
+  if (!extrapolating)
+    only({"rate", "dampening", "adaptive_speed_deg_s"}, "\"constant_velocity\" or \"constant_acceleration\"");
+  if (kind == "none") only({"max_horizon_ms"}, "a predicting kind");
+  if (kind != "double_exponential") only({"alpha"}, "\"double_exponential\"");
+  if (kind != "alpha_beta_gamma") only({"theta"}, "\"alpha_beta_gamma\"");
+  if (kind != "kalman") only({"accel_noise_deg_s2", "orientation_noise_deg", "gyro_noise_deg_s", "use_gyro"}, "\"kalman\"");
   if (kind == "none") {
-    for (const char* k : {"rate", "dampening", "adaptive_speed_deg_s", "max_horizon_ms"})
-      if (t.has(k)) t.fail(k, "applies only to a predicting kind (constant_velocity, constant_acceleration)");
     report["predictor"] = {{"kind", kind}, {"describe", tracking::HoldPredictor().describe()}};
     return [] { return std::make_unique<tracking::HoldPredictor>(); };
+  }
+  if (!extrapolating) {
+    const auto when = t.applies_when("kind = \"" + kind + "\"");
+    const Duration max_h = t.get_ms("max_horizon_ms", 1000.0, Range::closed(0, 1e4), "the longest horizon");
+    std::function<std::unique_ptr<tracking::Predictor>()> make;
+    if (kind == "double_exponential") {
+      const double alpha = t.get_double("alpha", 0.2, Range{0.0, 1.0, true, true}, "the smoothing factor, in (0, 1)");
+      make = [alpha, max_h] { return std::make_unique<tracking::DoubleExponentialPredictor>(alpha, max_h); };
+    } else if (kind == "alpha_beta_gamma") {
+      const double theta = t.get_double("theta", 0.8, Range{0.0, 1.0, true, true},
+                                        "the critically damped gains' parameter, in (0, 1): smaller is faster");
+      make = [theta, max_h] { return std::make_unique<tracking::AlphaBetaGammaPredictor>(theta, max_h); };
+    } else {
+      tracking::KalmanConfig k;
+      k.max_horizon = max_h;
+      k.accel_noise_rad_s2 = deg_to_rad(t.get_double("accel_noise_deg_s2", rad_to_deg(k.accel_noise_rad_s2),
+                                                     Range{0.0, 1e7, true, false},
+                                                     "white angular acceleration, deg/s² per √Hz"));
+      k.orientation_noise_rad = deg_to_rad(t.get_double("orientation_noise_deg", rad_to_deg(k.orientation_noise_rad),
+                                                        Range{0.0, 180.0, true, false}, "σ of an orientation report"));
+      k.gyro_noise_rad_s = deg_to_rad(t.get_double("gyro_noise_deg_s", rad_to_deg(k.gyro_noise_rad_s),
+                                                   Range{0.0, 1e5, true, false}, "σ of a gyro reading"));
+      k.use_gyro = t.get_bool("use_gyro", k.use_gyro, "fuse the gyro where a report has an unsaturated one");
+      make = [k] { return std::make_unique<tracking::KalmanPredictor>(k); };
+    }
+    report["predictor"] = {{"kind", kind}, {"describe", make()->describe()}};
+    return make;
   }
   const auto when = t.applies_when("kind = \"constant_velocity\" or \"constant_acceleration\"");
   tracking::ExtrapolatingConfig c;

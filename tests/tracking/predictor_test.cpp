@@ -9,7 +9,9 @@
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/ideal_tracker.h"
 #include "tracking/predictor.h"
+#include "tracking/kalman_predictor.h"
 #include "tracking/smoothing_predictors.h"
+#include "sim/core/random.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;
@@ -203,4 +205,51 @@ TEST_CASE("The alpha-beta-gamma tracker converges to exact on a uniformly accele
     INFO("theta " << theta << ", h " << h_ms << " ms, after " << n << " reports");
     CHECK(angle_between(p.predict(target)->pose.orientation, motion.pose_at(target).pose.orientation) < 1e-5);
   }
+}
+
+TEST_CASE("The Kalman filter converges to exact on a constant turn within its stated settling time", "[tracking]") {
+  const bool gyro = GENERATE(false, true);
+  const ConstantTurn turn(120.0, glm::normalize(Vec3(-0.3, 1, 0.5)));
+  KalmanConfig c;
+  KalmanPredictor p(c);
+  const int n = p.settling_reports(Duration::ms(1)) * 3;
+  INFO("settling in " << n / 3 << " reports, gyro " << gyro);
+  for (int i = 0; i <= n; ++i) p.observe(report_at(turn, TimePoint::from_seconds(i * 1e-3), gyro));
+  CHECK_THAT(glm::length(p.angular_velocity()), WithinRel(deg_to_rad(120.0), 1e-6));
+  const TimePoint last = TimePoint::from_seconds(n * 1e-3);
+  for (double h_ms : {0.0, 20.0, 50.0}) {
+    const TimePoint target = last + Duration::from_seconds(h_ms * 1e-3);
+    CHECK(angle_between(p.predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-6);
+  }
+}
+
+TEST_CASE("On noisy reports the Kalman filter predicts far better than differencing consecutive reports", "[tracking]") {
+  const ConstantTurn turn(100.0);
+  mtp::RandomStream rng(11);
+  const double sigma = deg_to_rad(0.05);  // orientation noise per report
+  KalmanConfig kc;
+  kc.orientation_noise_rad = sigma;
+  kc.accel_noise_rad_s2 = 0.5;  // a steady head: little angular acceleration expected
+  KalmanPredictor kalman(kc);
+  ExtrapolatingConfig ec;
+  ec.rate = RateSource::reports;
+  ExtrapolatingPredictor cv(ec);
+  double sum_k = 0, sum_cv = 0;
+  int n = 0;
+  for (int i = 0; i < 3000; ++i) {
+    TrackerReport r = report_at(turn, TimePoint::from_seconds(i * 1e-3), false);
+    r.pose.orientation = quat_from_rotation_vector(Vec3(rng.normal(), rng.normal(), rng.normal()) * sigma) * r.pose.orientation;
+    kalman.observe(r);
+    cv.observe(r);
+    if (i < 1000) continue;  // settled
+    const TimePoint target = r.sensor_time + Duration::ms(20);
+    const Quat truth = turn.pose_at(target).pose.orientation;
+    sum_k += std::pow(angle_between(kalman.predict(target)->pose.orientation, truth), 2);
+    sum_cv += std::pow(angle_between(cv.predict(target)->pose.orientation, truth), 2);
+    ++n;
+  }
+  const double rms_k = std::sqrt(sum_k / n), rms_cv = std::sqrt(sum_cv / n);
+  INFO("RMS at 20 ms: Kalman " << rad_to_deg(rms_k) << " deg, constant velocity " << rad_to_deg(rms_cv) << " deg");
+  CHECK(rms_k * 5 < rms_cv);
+  CHECK(rms_k < 2 * sigma);  // no worse than the noise of a single report, twice over
 }

@@ -23,6 +23,8 @@ list(FILTER app_sources EXCLUDE REGEX "/main\\.cpp$")
 add_library(mtpsim_app STATIC ${app_sources})
 add_library(mtpsim::app ALIAS mtpsim_app)
 target_link_libraries(mtpsim_app PUBLIC mtpsim::config mtpsim::pipeline CLI11::CLI11)
+# `mtpsim predict` draws its plot with scripts/plot_predict.py (or $MTPSIM_SCRIPTS_DIR's).
+target_compile_definitions(mtpsim_app PRIVATE MTPSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 mtpsim_warnings(mtpsim_app)
 
 add_executable(mtpsim ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)

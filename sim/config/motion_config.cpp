@@ -1,5 +1,6 @@
 #include "sim/config/motion_config.h"
 
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <unordered_set>
@@ -512,6 +513,43 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
   setup.report["kind"] = std::string(name_of(kMotionKindNames, kind));
   setup.report["source"] = setup.truth->describe();
   return setup;
+}
+
+std::unique_ptr<tracking::PoseHistory> load_trace(const std::filesystem::path& path, const std::string& format,
+                                                  const std::vector<std::string>& keys,
+                                                  const std::string& what, nlohmann::json* report) {
+  // A TOML basic string: backslashes and quotes escaped, control characters as \uXXXX.
+  auto quote = [](const std::string& s) {
+    std::string q = "\"";
+    for (const unsigned char c : s) {
+      if (c == '\\' || c == '"') {
+        q += '\\';
+        q += static_cast<char>(c);
+      } else if (c < 0x20 || c == 0x7f) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+        q += buf;
+      } else {
+        q += static_cast<char>(c);
+      }
+    }
+    return q + "\"";
+  };
+  std::string text = "[motion]\nkind = \"trace\"\nformat = " + quote(format) +
+                     "\npath = " + quote(std::filesystem::absolute(path).string()) + "\n";
+  for (const std::string& k : keys) {
+    if (k.find('\n') != std::string::npos) throw config::ConfigError(what + ": '" + k + "': one key per line");
+    text += k + "\n";
+  }
+  const auto doc = config::Document::parse(text, what);
+  MotionSetup setup = read_motion(doc->root(), 0, TimePoint::origin());
+  doc->check_all_used();
+  load_motion(setup);
+  if (!dynamic_cast<tracking::PoseHistory*>(setup.truth.get()))
+    throw config::ConfigError(what + ": not a recorded trace");
+  std::unique_ptr<tracking::PoseHistory> history(static_cast<tracking::PoseHistory*>(setup.truth.release()));
+  if (report) *report = std::move(setup.report);
+  return history;
 }
 
 void load_motion(MotionSetup& setup) {

@@ -22,6 +22,7 @@
 #include "sim/config/config.h"
 #include "sim/pipeline/motion_setup.h"
 #include "tracking/motion_source.h"
+#include "tracking/traces/pose_history.h"
 #include "tracking/traces/trace_data.h"
 
 namespace mtp::sim {
@@ -33,6 +34,15 @@ MotionSetup read_motion(const config::Table& root, std::uint64_t seed, TimePoint
 // Reads the trace, if any, and sets `truth`. Trace problems surface as ConfigError at the `path` key,
 // carrying the trace's own "file:line: ...". The config's Document must still be alive.
 void load_motion(MotionSetup& setup);
+
+// A trace read exactly as an experiment's [motion] kind = "trace" reads it (the same keys, checks and
+// repairs), outside an experiment: `format` and `path` as those keys, `keys` further [motion] keys as
+// TOML lines (`device = "T20"`, `end_s = 30`). The trace's first sample is put at t = 0. Problems throw
+// ConfigError naming `what` (the caller's name for the options) and the key, or the trace's
+// "file:line: ...". `report`, when given, receives what motion.* in summary.json would hold.
+std::unique_ptr<tracking::PoseHistory> load_trace(const std::filesystem::path& path, const std::string& format,
+                                                  const std::vector<std::string>& keys,
+                                                  const std::string& what, nlohmann::json* report = nullptr);
 
 // The validation report as JSON (counts of each check and repair, notes), for summary.json.
 nlohmann::json to_json(const tracking::ValidationReport& r);

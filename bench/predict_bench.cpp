@@ -1,0 +1,108 @@
+// predict_bench: ranks the predictors (sim/app/predict_eval.h) on every public trace in
+// ../shared/traces/public (or $MTPSIM_SHARED_DIR/traces/public) and on the synthetic motions, printing
+// `mtpsim predict`'s table and ranking for each. Gyro-fed predictors get a gyro simulated by the IMU model
+// from each motion. Not a test: never part of ctest.
+//   predict_bench [HORIZONS_MS,...]   (default 5,10,20,30,50,75,100)
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim/app/predict_eval.h"
+#include "sim/config/motion_config.h"
+#include "tracking/synthetic_motion.h"
+#include "tracking/traces/pose_history.h"
+
+namespace fs = std::filesystem;
+using mtp::Duration;
+using mtp::TimePoint;
+
+namespace {
+
+fs::path public_dir() {
+  if (const char* d = std::getenv("MTPSIM_SHARED_DIR")) return fs::path(d) / "traces" / "public";
+  return fs::path(MTPSIM_SOURCE_DIR).parent_path() / "shared" / "traces" / "public";
+}
+
+void rank(mtp::sim::PredictMotion& m, const mtp::tracking::MotionSource& truth, const mtp::sim::PredictOptions& o) {
+  m.gyro_source = mtp::sim::add_simulated_gyro(m.reports, truth, m.begin, m.end, {}, 1);
+  const mtp::sim::PredictResult r = mtp::sim::evaluate_predictors(m, o);
+  std::cout << mtp::sim::predict_table(m, r) << "ranking by RMS:\n" << mtp::sim::predict_ranking(r) << "\n"
+            << std::flush;
+}
+
+void rank_trace(const fs::path& file, const std::string& format, const mtp::sim::PredictOptions& o) {
+  const auto truth = mtp::sim::load_trace(file, format, {}, "predict_bench");
+  mtp::sim::PredictMotion m;
+  m.name = fs::relative(file, public_dir()).string() + " (" + format + ")";
+  m.truth = truth.get();
+  m.begin = truth->begin();
+  m.end = truth->end();
+  std::vector<TimePoint> times;
+  for (std::size_t i = 0; i < truth->size(); ++i) times.push_back(truth->time(i));
+  m.reports = mtp::sim::reports_at(*truth, times);
+  rank(m, *truth, o);
+}
+
+void rank_synthetic(const mtp::tracking::MotionSource& truth, const mtp::sim::PredictOptions& o) {
+  const Duration span = Duration::s(30), period = Duration::ns(16'666'667);  // 60 Hz reports, as the traces
+  std::vector<TimePoint> times;
+  for (TimePoint t = TimePoint::origin(); t <= TimePoint::origin() + span; t += period) times.push_back(t);
+  mtp::sim::PredictMotion m;
+  m.name = truth.describe() + " (synthetic, 60 Hz reports)";
+  m.truth = &truth;
+  m.reports = mtp::sim::reports_at(truth, times);
+  m.begin = times.front();
+  m.end = times.back();
+  rank(m, truth, o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mtp::sim::PredictOptions o;
+  if (argc > 1) {
+    o.horizons_ms.clear();
+    std::stringstream s(argv[1]);
+    std::string h;
+    while (std::getline(s, h, ',')) o.horizons_ms.push_back(std::atof(h.c_str()));
+  }
+  int failures = 0;
+  const fs::path pub = public_dir();
+  if (!fs::is_directory(pub)) {
+    std::cout << "public traces: not found at " << pub.string() << " (set MTPSIM_SHARED_DIR); synthetic only\n\n";
+  } else {
+    // The formats the public README lists: Nasrabadi CSV, libsurvive .rec.gz (POSE lines), and a usbmon
+    // pcap of a Vive's IMU, which holds no poses (and a stationary headset): nothing to rank there.
+    std::vector<std::pair<fs::path, std::string>> traces;
+    for (const auto& e : fs::recursive_directory_iterator(pub / "nasrabadi2019"))
+      if (e.is_regular_file() && e.path().extension() == ".csv") traces.emplace_back(e.path(), "nasrabadi");
+    std::sort(traces.begin(), traces.end());
+    traces.emplace_back(pub / "libsurvive-extras-data" / "tests" / "index-yank-up-down.rec.gz", "libsurvive");
+    for (const auto& [file, format] : traces) {
+      try {
+        rank_trace(file, format, o);
+      } catch (const std::exception& e) {
+        std::cout << file.string() << ": error: " << e.what() << "\n\n";
+        ++failures;
+      }
+    }
+    std::cout << "libsurvive-extras-data/tests/vive_cal.pcap.gz: not ranked: a USB capture of a stationary HMD's "
+                 "IMU (no poses, no motion)\n\n";
+  }
+  mtp::tracking::ConstantTurn turn(120.0);
+  mtp::tracking::Sinusoid sine(20.0, 0.5);
+  mtp::tracking::MinJerkTurns minjerk(mtp::tracking::MinJerkConfig{});
+  const auto band = mtp::tracking::band_limited_motion({});
+  const auto tremor = mtp::tracking::standing_tremor({});
+  for (const mtp::tracking::MotionSource* m :
+       std::initializer_list<const mtp::tracking::MotionSource*>{&turn, &sine, &minjerk, &band, &tremor})
+    rank_synthetic(*m, o);
+  return failures ? 1 : 0;
+}

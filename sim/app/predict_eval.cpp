@@ -1,0 +1,381 @@
+#include "sim/app/predict_eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "tracking/extrapolating_predictor.h"
+#include "tracking/smoothing_predictors.h"
+
+namespace mtp::sim {
+
+using tracking::Predictor;
+using tracking::TrackerReport;
+
+namespace {
+
+// A predictor by name, and the grid of its tuned parameter (empty: none tuned).
+struct Kind {
+  std::string name, label;
+  bool gyro = false;
+  std::string parameter;      // "alpha", "theta", "adaptive_deg_s"; "" when nothing is tuned
+  std::vector<double> grid;   // the values tried on the first half
+  std::function<std::unique_ptr<Predictor>(double)> make;
+};
+
+std::vector<double> steps(double lo, double hi, double step) {
+  std::vector<double> v;
+  for (int i = 0; lo + i * step <= hi + 1e-9; ++i) v.push_back(std::round((lo + i * step) * 1e6) / 1e6);
+  return v;
+}
+
+std::unique_ptr<Predictor> extrapolating(tracking::ExtrapolationModel m, tracking::RateSource r,
+                                         double adaptive_deg_s = 0) {
+  tracking::ExtrapolatingConfig c;
+  c.model = m;
+  c.rate = r;
+  c.adaptive_speed_rad_s = deg_to_rad(adaptive_deg_s);
+  return std::make_unique<tracking::ExtrapolatingPredictor>(c);
+}
+
+const std::vector<Kind>& kinds() {
+  using M = tracking::ExtrapolationModel;
+  using R = tracking::RateSource;
+  static const std::vector<Kind> k = {
+      {"none", "the newest report, held", false, "", {}, [](double) {
+         return std::unique_ptr<Predictor>(std::make_unique<tracking::HoldPredictor>());
+       }},
+      {"constant_velocity", "constant velocity, rate from the last two reports", false, "", {},
+       [](double) { return extrapolating(M::constant_velocity, R::reports); }},
+      {"constant_acceleration", "constant acceleration, from the last three reports", false, "", {},
+       [](double) { return extrapolating(M::constant_acceleration, R::reports); }},
+      {"constant_velocity_adaptive", "constant velocity from reports, horizon shortened below a tuned speed",
+       false, "adaptive_deg_s", {0, 2, 5, 10, 20, 40, 80},
+       [](double s) { return extrapolating(M::constant_velocity, R::reports, s); }},
+      {"double_exponential", "double exponential smoothing (LaViola 2003), tuned alpha", false, "alpha",
+       steps(0.05, 0.95, 0.05),
+       [](double a) { return std::unique_ptr<Predictor>(std::make_unique<tracking::DoubleExponentialPredictor>(a)); }},
+      {"alpha_beta_gamma", "alpha-beta-gamma tracker (critically damped), tuned theta", false, "theta",
+       steps(0.05, 0.95, 0.05),
+       [](double t) { return std::unique_ptr<Predictor>(std::make_unique<tracking::AlphaBetaGammaPredictor>(t)); }},
+      {"constant_velocity_gyro", "constant velocity, rate from the (simulated) gyro", true, "", {},
+       [](double) { return extrapolating(M::constant_velocity, R::gyro); }},
+      {"constant_acceleration_gyro", "constant acceleration from the last two (simulated) gyro readings", true, "",
+       {}, [](double) { return extrapolating(M::constant_acceleration, R::gyro); }},
+  };
+  return k;
+}
+
+const Kind& kind(const std::string& name) {
+  for (const Kind& k : kinds())
+    if (k.name == name) return k;
+  std::string all;
+  for (const Kind& k : kinds()) all += (all.empty() ? "" : ", ") + k.name;
+  throw std::invalid_argument("unknown predictor '" + name + "' (known: " + all + ")");
+}
+
+// Error vectors (degrees) at the evaluation instants of one timing, in order; `valid` false where no
+// prediction was made or the instant is outside the scored set (so jitter pairs only consecutive ones).
+struct Errors {
+  std::vector<Vec3> e;
+  std::vector<std::uint8_t> valid;
+};
+
+enum class Scored { fit, report, all };
+
+// Which instants count: fit = targets up to the split; report = instants from the split.
+bool counts(Scored s, TimePoint instant, TimePoint target, TimePoint split) {
+  switch (s) {
+    case Scored::fit:
+      return target <= split;
+    case Scored::report:
+      return instant >= split;
+    case Scored::all:
+      break;
+  }
+  return true;
+}
+
+Vec3 error_deg(const Quat& predicted, const Quat& truth) {
+  return rotation_vector(predicted * glm::conjugate(truth)) * (180.0 / kPi);
+}
+
+Errors per_report(const PredictMotion& m, const Kind& k, double param, Duration h, Scored s, TimePoint split) {
+  const auto p = k.make(param);
+  Errors out;
+  out.e.reserve(m.reports.size());
+  for (const TrackerReport& r : m.reports) {
+    p->observe(r);
+    const TimePoint target = r.sensor_time + h;
+    const auto pred = p->predict(target);
+    const bool ok = pred && target <= m.end && counts(s, r.sensor_time, target, split);
+    out.e.push_back(ok ? error_deg(pred->pose.orientation, m.truth->pose_at(target).pose.orientation) : Vec3(0));
+    out.valid.push_back(ok ? 1 : 0);
+  }
+  return out;
+}
+
+Errors display(const PredictMotion& m, const Kind& k, double param, Duration h, double hz, Scored s,
+               TimePoint split) {
+  const auto p = k.make(param);
+  Errors out;
+  std::size_t next = 0;
+  for (std::int64_t f = 0;; ++f) {
+    const TimePoint t = m.begin + Duration::from_seconds(static_cast<double>(f) / hz);
+    const TimePoint target = t + h;
+    if (target > m.end) break;
+    while (next < m.reports.size() && m.reports[next].sensor_time <= t) p->observe(m.reports[next++]);
+    std::optional<tracking::Prediction> pred;
+    if (next > 0) pred = p->predict(target);
+    const bool ok = pred && counts(s, t, target, split);
+    out.e.push_back(ok ? error_deg(pred->pose.orientation, m.truth->pose_at(target).pose.orientation) : Vec3(0));
+    out.valid.push_back(ok ? 1 : 0);
+  }
+  return out;
+}
+
+double rms_of(const Errors& x) {
+  double sum = 0;
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < x.e.size(); ++i)
+    if (x.valid[i]) {
+      sum += glm::dot(x.e[i], x.e[i]);
+      ++n;
+    }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : std::numeric_limits<double>::infinity();
+}
+
+void fill_stats(const Errors& x, double ppd, PredictRow& row) {
+  std::vector<double> a;
+  double jitter_sum = 0;
+  std::int64_t pairs = 0;
+  for (std::size_t i = 0; i < x.e.size(); ++i) {
+    if (!x.valid[i]) continue;
+    a.push_back(glm::length(x.e[i]));
+    if (i > 0 && x.valid[i - 1]) {
+      const Vec3 d = x.e[i] - x.e[i - 1];
+      jitter_sum += glm::dot(d, d);
+      ++pairs;
+    }
+  }
+  row.predictions = static_cast<std::int64_t>(a.size());
+  if (a.empty()) {
+    row.rms_deg = row.p95_deg = row.p99_deg = row.max_deg = row.rms_px = row.jitter_deg =
+        std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  row.rms_deg = rms_of(x);
+  std::sort(a.begin(), a.end());
+  auto rank = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(a.size())));
+    return a[std::clamp<std::size_t>(i, 1, a.size()) - 1];
+  };
+  row.p95_deg = rank(0.95);
+  row.p99_deg = rank(0.99);
+  row.max_deg = a.back();
+  row.rms_px = row.rms_deg * ppd;
+  row.jitter_deg = pairs ? std::sqrt(jitter_sum / static_cast<double>(pairs)) : 0.0;
+}
+
+// Keeps the timed predictions from being optimised away.
+volatile double g_sink = 0;
+
+// Observe every report and predict h after each; the fastest of three passes, ns per prediction.
+double cost_ns(const PredictMotion& m, const Kind& k, double param, Duration h) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto p = k.make(param);
+    double acc = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const TrackerReport& r : m.reports) {
+      p->observe(r);
+      if (const auto pred = p->predict(r.sensor_time + h)) acc += pred->pose.orientation.w;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    g_sink = acc;
+    best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() /
+                              static_cast<double>(m.reports.size()));
+  }
+  return best;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<std::string>& predictor_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const Kind& k : kinds()) n.push_back(k.name);
+    return n;
+  }();
+  return names;
+}
+
+std::string predictor_label(const std::string& name) { return kind(name).label; }
+bool predictor_uses_gyro(const std::string& name) { return kind(name).gyro; }
+
+std::vector<TrackerReport> reports_at(const tracking::MotionSource& truth, const std::vector<TimePoint>& times) {
+  std::vector<TrackerReport> out;
+  out.reserve(times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    TrackerReport r;
+    r.sensor_time = r.arrival = times[i];
+    r.pose = truth.pose_at(times[i]).pose;
+    r.sequence = i;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string add_simulated_gyro(std::vector<TrackerReport>& reports, const tracking::MotionSource& truth,
+                               TimePoint begin, TimePoint end, const tracking::ImuModelConfig& imu,
+                               std::uint64_t seed) {
+  tracking::ImuModel model(truth, imu, seed, begin, "predict_imu");
+  const std::vector<tracking::ImuSample> s = model.generate_until(end);
+  std::size_t j = 0;
+  for (TrackerReport& r : reports) {
+    while (j < s.size() && s[j].sample_time <= r.sensor_time) ++j;
+    if (j == 0) continue;
+    r.gyro_rad_s = s[j - 1].gyro_rad_s;
+    r.gyro_saturated = s[j - 1].gyro_saturated;
+  }
+  return "gyro simulated by the IMU model from the recorded motion (" + fmt("%.0f", imu.rate_hz) + " Hz, noise " +
+         fmt("%.3g", imu.gyro_noise_deg_s_rt_hz) + " deg/s/sqrt(Hz), +-" + fmt("%.0f", imu.gyro_full_scale_deg_s) +
+         " deg/s, seed " + std::to_string(seed) + ")";
+}
+
+PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& o) {
+  if (m.reports.size() < 4) throw std::invalid_argument(m.name + ": too few reports to rank predictors (at least 4)");
+  if (!(o.display_hz > 0)) throw std::invalid_argument("--display-hz must be > 0");
+  if (!(o.ppd > 0)) throw std::invalid_argument("--ppd must be > 0");
+  for (const double h : o.horizons_ms)
+    if (!(h > 0) || h > 10'000) throw std::invalid_argument("horizon " + fmt("%g", h) + " ms: must be in (0, 10000]");
+  for (const std::string& n : o.predictors) kind(n);
+  PredictResult r;
+  // The middle sample's time: the halves hold the same number of reports.
+  r.split = m.reports[m.reports.size() / 2].sensor_time;
+  r.split_text = o.hold_out
+                     ? "tuned on targets in [0.000, " +
+                           fmt("%.3f", (r.split - m.begin).seconds()) + "] s, reported on instants in [" +
+                           fmt("%.3f", (r.split - m.begin).seconds()) + ", " + fmt("%.3f", (m.end - m.begin).seconds()) +
+                           "] s (split at report " + std::to_string(m.reports.size() / 2) + " of " +
+                           std::to_string(m.reports.size()) + ")"
+                     : "no hold-out: tuned and reported over the whole motion";
+  const Scored fit = o.hold_out ? Scored::fit : Scored::all;
+  const Scored rep = o.hold_out ? Scored::report : Scored::all;
+  for (const std::string& name : o.predictors) {
+    const Kind& k = kind(name);
+    for (const double h_ms : o.horizons_ms) {
+      const Duration h = Duration::from_ms(h_ms);
+      double param = 0;
+      std::string shown;
+      if (!k.grid.empty()) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const double v : k.grid) {
+          const double e = rms_of(per_report(m, k, v, h, fit, r.split));
+          if (e < best) {
+            best = e;
+            param = v;
+          }
+        }
+        shown = k.parameter + "=" + fmt("%g", param);
+      }
+      const double ns = cost_ns(m, k, param, h);
+      for (const char* timing : {"per_report", "display"}) {
+        PredictRow row;
+        row.predictor = name;
+        row.horizon_ms = h_ms;
+        row.timing = timing;
+        row.parameter = shown;
+        row.ns_per_prediction = ns;
+        const Errors e = row.timing == "per_report" ? per_report(m, k, param, h, rep, r.split)
+                                                    : display(m, k, param, h, o.display_hz, rep, r.split);
+        fill_stats(e, o.ppd, row);
+        r.rows.push_back(row);
+      }
+    }
+  }
+  return r;
+}
+
+const PredictRow* find_row(const PredictResult& r, const std::string& predictor, double horizon_ms,
+                           const std::string& timing) {
+  for (const PredictRow& row : r.rows)
+    if (row.predictor == predictor && std::abs(row.horizon_ms - horizon_ms) < 1e-9 && row.timing == timing)
+      return &row;
+  return nullptr;
+}
+
+std::string predict_table(const PredictMotion& m, const PredictResult& r) {
+  std::ostringstream s;
+  s << m.name << ": " << m.reports.size() << " reports over " << fmt("%.3f", (m.end - m.begin).seconds())
+    << " s\n  split: " << r.split_text << "\n";
+  if (!m.gyro_source.empty()) s << "  gyro-fed predictors (*_gyro): " << m.gyro_source << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-27s %6s %-10s %8s %8s %8s %8s %8s %9s %8s  %s\n", "predictor", "h ms", "timing",
+                "rms deg", "p95 deg", "p99 deg", "max deg", "rms px", "jitter", "ns/pred", "tuned");
+  s << line;
+  for (const PredictRow& row : r.rows) {
+    std::snprintf(line, sizeof line, "  %-27s %6g %-10s %8.3f %8.3f %8.3f %8.3f %8.2f %9.4f %8.1f  %s\n",
+                  row.predictor.c_str(), row.horizon_ms, row.timing.c_str(), row.rms_deg, row.p95_deg, row.p99_deg,
+                  row.max_deg, row.rms_px, row.jitter_deg, row.ns_per_prediction, row.parameter.c_str());
+    s << line;
+  }
+  s << "  jitter: RMS of |e_k - e_(k-1)| over consecutive display frames (per_report: consecutive reports), e the "
+       "error rotation vector in degrees\n";
+  return s.str();
+}
+
+std::string predict_csv(const PredictResult& r) {
+  std::ostringstream s;
+  s << "predictor,horizon_ms,timing,rms_deg,p95_deg,p99_deg,max_deg,rms_px,jitter_deg,ns_per_prediction\n";
+  for (const PredictRow& row : r.rows)
+    s << row.predictor << ',' << fmt("%g", row.horizon_ms) << ',' << row.timing << ',' << fmt("%.6g", row.rms_deg)
+      << ',' << fmt("%.6g", row.p95_deg) << ',' << fmt("%.6g", row.p99_deg) << ',' << fmt("%.6g", row.max_deg)
+      << ',' << fmt("%.6g", row.rms_px) << ',' << fmt("%.6g", row.jitter_deg) << ','
+      << fmt("%.4g", row.ns_per_prediction) << '\n';
+  return s.str();
+}
+
+std::string predict_ranking(const PredictResult& r) {
+  std::ostringstream s;
+  for (const char* timing : {"per_report", "display"})
+    for (const double h : {20.0, 50.0}) {
+      const PredictRow* best = nullptr;
+      for (const PredictRow& row : r.rows)
+        if (row.timing == timing && std::abs(row.horizon_ms - h) < 1e-9 && std::isfinite(row.rms_deg) &&
+            (!best || row.rms_deg < best->rms_deg))
+          best = &row;
+      if (!best) {
+        s << "  " << timing << ", " << h << " ms: not evaluated (add it to --horizons)\n";
+        continue;
+      }
+      s << "  " << timing << ", " << h << " ms: first: " << best->predictor << " (rms " << fmt("%.3f", best->rms_deg)
+        << " deg";
+      if (!best->parameter.empty()) s << ", " << best->parameter;
+      s << ")";
+      if (const PredictRow* cv = find_row(r, "constant_velocity", h, timing)) {
+        s << "; constant_velocity " << fmt("%.3f", cv->rms_deg) << " deg";
+        if (best != cv)
+          s << ": the best is " << fmt("%.3f", cv->rms_deg - best->rms_deg) << " deg ("
+            << fmt("%.1f", 100.0 * (cv->rms_deg - best->rms_deg) / cv->rms_deg) << "%) lower";
+      } else {
+        s << "; constant_velocity not evaluated";
+      }
+      s << "\n";
+    }
+  return s.str();
+}
+
+}  // namespace mtp::sim

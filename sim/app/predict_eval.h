@@ -1,0 +1,103 @@
+// predict_eval.h: ranking head-pose predictors on a recorded (or synthetic) motion, as `mtpsim predict`
+// and bench/predict_bench.cpp do.
+//
+// Models: a tracker that reports the motion at given sensor times (a recording's own samples, arriving
+// at once), each predictor fed every report, and the angular error of its prediction h ahead against
+// ground truth (the motion itself: for a recording, PoseHistory's interpolation of it), under two
+// timings:
+//   per report  at each report's sensor time t, having observed that report and those before, predict
+//               t + h;
+//   display     at display-frame times t_f = t0 + k / display_hz, having observed every report with
+//               sensor time <= t_f, predict t_f + h.
+// The error of one prediction is the rotation vector e = log(q_pred ⊗ q_true⁻¹) (world frame, degrees);
+// its angle |e| gives RMS, p95, p99 (nearest rank) and max, and RMS × ppd gives pixels. Jitter is the
+// RMS over consecutive evaluation instants (display frames; consecutive reports in the per-report
+// timing) of |e_k − e_{k−1}|: how much the error moves from one frame to the next, which a user sees as
+// shimmer even where the mean error is small. Cost is the wall time of a pass that observes every
+// report and predicts once after each (no error computation), divided by the predictions, the fastest
+// of three passes, measured in the same process as `none`.
+// Hold-out: the recording is split at its middle sample time. Tuned parameters (DESP α, ABG θ, the
+// adaptive speed) are chosen per horizon by grid search minimising the per-report RMS over predictions
+// whose target lies in the first half; every reported number, tuned or not, is over evaluation instants
+// at or after the split (predictors still observe the first half: that is state, not scoring).
+// Gyro-fed predictors take the gyro from the report, which add_simulated_gyro fills from an ImuModel run
+// on the motion (its newest sample at or before each report): a simulated gyro, labelled so.
+// Ignores: position error, transport latency (reports arrive at their sensor time), frame drops.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/core/time.h"
+#include "tracking/imu/imu_model.h"
+#include "tracking/motion_source.h"
+#include "tracking/predictor.h"
+#include "tracking/tracker.h"
+
+namespace mtp::sim {
+
+// The predictors `mtpsim predict` knows, by name, in their default order.
+const std::vector<std::string>& predictor_names();
+// What the name means (for the table's legend); throws std::invalid_argument for an unknown name.
+std::string predictor_label(const std::string& name);
+bool predictor_uses_gyro(const std::string& name);
+
+struct PredictMotion {
+  std::string name;                          // for the tables: the file, or the synthetic motion
+  const tracking::MotionSource* truth = nullptr;  // ground truth, outliving the evaluation
+  std::vector<tracking::TrackerReport> reports;   // in sensor-time order
+  TimePoint begin, end;                      // the span ground truth covers
+  std::string gyro_source;                   // how the reports' gyro was made; "" when they have none
+};
+
+// Reports of `truth` at `times` (increasing), arriving at their sensor time, orientation only.
+std::vector<tracking::TrackerReport> reports_at(const tracking::MotionSource& truth,
+                                                const std::vector<TimePoint>& times);
+// Fills every report's gyro from an ImuModel sampling `truth` (its newest sample at or before the report's
+// sensor time; none before the first) and returns the description for gyro_source.
+std::string add_simulated_gyro(std::vector<tracking::TrackerReport>& reports, const tracking::MotionSource& truth,
+                               TimePoint begin, TimePoint end, const tracking::ImuModelConfig& imu,
+                               std::uint64_t seed);
+
+struct PredictOptions {
+  std::vector<double> horizons_ms{5, 10, 20, 30, 50, 75, 100};
+  std::vector<std::string> predictors = predictor_names();
+  double ppd = 15;  // pixels per degree
+  double display_hz = 90;
+  bool hold_out = true;  // false: tune and report over the whole motion (closed-form tests only)
+};
+
+struct PredictRow {
+  std::string predictor;
+  double horizon_ms = 0;
+  std::string timing;  // "per_report" or "display"
+  double rms_deg = 0, p95_deg = 0, p99_deg = 0, max_deg = 0, rms_px = 0, jitter_deg = 0;
+  double ns_per_prediction = 0;
+  std::int64_t predictions = 0;
+  std::string parameter;  // the tuned value ("alpha=0.4"), or ""
+};
+
+struct PredictResult {
+  std::vector<PredictRow> rows;  // by predictor, then horizon, then timing (per_report first)
+  TimePoint split;               // tuning before (targets), reporting from (instants)
+  std::string split_text;        // how the split was made, for the output
+};
+
+// Throws std::invalid_argument for an unknown predictor, a horizon <= 0, a display rate <= 0, or a motion
+// with fewer than 4 reports.
+PredictResult evaluate_predictors(const PredictMotion& motion, const PredictOptions& options);
+
+// The row of (predictor, horizon, timing), or nullptr.
+const PredictRow* find_row(const PredictResult& r, const std::string& predictor, double horizon_ms,
+                           const std::string& timing);
+
+// The results as a table (fixed-width text), as CSV (the columns: predictor, horizon_ms, timing, rms_deg,
+// p95_deg, p99_deg, max_deg, rms_px, jitter_deg, ns_per_prediction), and the ranking lines: which
+// predictor ranks first by RMS at 20 and 50 ms in each timing and how it compares with constant velocity.
+std::string predict_table(const PredictMotion& motion, const PredictResult& r);
+std::string predict_csv(const PredictResult& r);
+std::string predict_ranking(const PredictResult& r);
+
+}  // namespace mtp::sim

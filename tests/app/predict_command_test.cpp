@@ -1,0 +1,139 @@
+// End-to-end tests of `mtpsim predict` (sim/app/predict_command.cpp): its outputs on a trace of known
+// motion, and its refusals of bad input.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+using Catch::Matchers::Contains;
+using mtp::test::quoted;
+using mtp::test::run_mtpsim;
+
+namespace {
+
+// A Nasrabadi-format trace of a constant 90 deg/s turn about the file's y axis, sampled every 16 ms (4 s).
+std::filesystem::path write_turn(const std::filesystem::path& dir) {
+  const auto file = dir / "turn.csv";
+  std::ofstream out(file);
+  for (int i = 0; i <= 250; ++i) {
+    const double t = 0.016 * i, angle = 90.0 * t * (3.14159265358979323846 / 180.0);
+    // q = (qx, qy, qz, qw) about +y; the view vector v = diag(-1, 1, -1)·R(q)·(0, 0, -1) = (sin, 0, cos).
+    char line[200];
+    std::snprintf(line, sizeof line, "%.3f,0,%.12f,0,%.12f,%.12f,0,%.12f\n", t, std::sin(angle / 2),
+                  std::cos(angle / 2), std::sin(angle), std::cos(angle));
+    out << line;
+  }
+  return file;
+}
+
+// The CSV's lines, split at commas.
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& f) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(mtp::test::read_text(f));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("mtpsim predict on a constant turn writes the table, the CSV and a summary with the right errors",
+          "[app]") {
+  mtp::test::ScratchDir dir("predict_turn");
+  const auto trace = write_turn(dir.path());
+  const auto r = run_mtpsim("predict " + quoted(trace) +
+                            " --format nasrabadi --horizons 20,50 --predictors none,constant_velocity -o " +
+                            quoted(dir.path() / "out"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("split: tuned on targets in"));
+  CHECK_THAT(r.output, Contains("per_report, 50 ms: first: constant_velocity"));
+  const auto rows = read_csv(dir.path() / "out" / "predict.csv");
+  REQUIRE(rows.size() == 1 + 2 * 2 * 2);
+  const std::vector<std::string> header = {"predictor", "horizon_ms", "timing", "rms_deg", "p95_deg", "p99_deg",
+                                           "max_deg", "rms_px", "jitter_deg", "ns_per_prediction"};
+  CHECK(rows[0] == header);
+  int checked = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& c = rows[i];
+    REQUIRE(c.size() == 10);
+    INFO(c[0] << " " << c[1] << " " << c[2]);
+    const double h = std::stod(c[1]), rms = std::stod(c[3]);
+    if (c[0] == "constant_velocity") CHECK(rms < 1e-4);
+    if (c[0] == "none" && c[2] == "per_report") {
+      CHECK(rms == Approx(90.0 * h / 1000).epsilon(1e-4));
+      CHECK(std::stod(c[7]) == Approx(15 * 90.0 * h / 1000).epsilon(1e-4));
+    }
+    // Display frames see reports up to 16 ms old: the held error lies between 90·h and 90·(h + 16 ms).
+    if (c[0] == "none" && c[2] == "display") {
+      CHECK(rms > 90.0 * h / 1000);
+      CHECK(std::stod(c[6]) <= 90.0 * (h + 16) / 1000 + 1e-4);
+    }
+    CHECK(std::stod(c[9]) > 0);
+    ++checked;
+  }
+  CHECK(checked == 8);
+  nlohmann::json s;
+  std::ifstream(dir.path() / "out" / "summary.json") >> s;
+  CHECK(s["program"] == "mtpsim");
+  CHECK(s["command"] == "predict");
+  CHECK(s["reports"] == 251);
+  CHECK_THAT(s["definitions"]["jitter_deg"].get<std::string>(), Contains("consecutive"));
+  // The plot is drawn where matplotlib is available; otherwise the command says so and still succeeds.
+  if (!std::filesystem::exists(dir.path() / "out" / "predict_rms.png"))
+    CHECK_THAT(r.output, Contains("no plot:"));
+}
+
+TEST_CASE("mtpsim predict refuses a bad trace, option or key with a message naming it and writes nothing",
+          "[app]") {
+  mtp::test::ScratchDir dir("predict_bad");
+  const auto out = dir.path() / "out";
+  const auto missing = run_mtpsim("predict " + quoted(dir.path() / "nope.csv") + " --format nasrabadi -o " + quoted(out));
+  CHECK(missing.exit_code == 1);
+  CHECK_THAT(missing.output, Contains("nope.csv"));
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  const auto bad_row = mtp::test::source_dir() / "tests" / "data" / "traces" / "nasrabadi_bad_number.csv";
+  const auto row = run_mtpsim("predict " + quoted(bad_row) + " --format nasrabadi -o " + quoted(out));
+  CHECK(row.exit_code == 1);
+  CHECK_THAT(row.output, Contains("nasrabadi_bad_number.csv:"));
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  const auto trace = write_turn(dir.path());
+  const auto pred = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --predictors none,kalman -o " + quoted(out));
+  CHECK(pred.exit_code == 2);
+  CHECK_THAT(pred.output, Contains("--predictors: unknown predictor 'kalman'"));
+
+  const auto hor = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --horizons 20,-5 -o " + quoted(out));
+  CHECK(hor.exit_code == 2);
+  CHECK_THAT(hor.output, Contains("--horizons: -5 ms"));
+
+  const auto key = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --set 'end_sec=3' -o " + quoted(out));
+  CHECK(key.exit_code == 1);
+  CHECK_THAT(key.output, Contains("end_sec"));
+
+  const auto fmt = run_mtpsim("predict " + quoted(trace) + " --format nasa -o " + quoted(out));
+  CHECK(fmt.exit_code != 0);
+  CHECK_THAT(fmt.output, Contains("--format"));
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  // A folder mtpsim did not write is never replaced.
+  std::filesystem::create_directories(out);
+  mtp::test::write_text(out / "notes.txt", "mine");
+  const std::string before = mtp::test::snapshot(out);
+  const auto user = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi -o " + quoted(out));
+  CHECK(user.exit_code == 1);
+  CHECK(mtp::test::snapshot(out) == before);
+}

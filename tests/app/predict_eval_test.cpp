@@ -1,0 +1,153 @@
+// Tests of sim/app/predict_eval: closed-form errors on a constant turn, the hold-out split, and the
+// size of the errors on the public Nasrabadi sample against an independent reference computation.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/app/predict_eval.h"
+#include "sim/config/motion_config.h"
+#include "test_support.h"
+#include "tracking/synthetic_motion.h"
+
+namespace {
+
+using mtp::Duration;
+using mtp::TimePoint;
+using mtp::sim::PredictMotion;
+using mtp::sim::PredictOptions;
+using mtp::sim::PredictResult;
+
+// A constant yaw turn reported every `period` for `span`.
+struct Turn {
+  mtp::tracking::ConstantTurn truth;
+  PredictMotion m;
+  Turn(double speed_deg_s, Duration period, Duration span) : truth(speed_deg_s) {
+    std::vector<TimePoint> times;
+    for (TimePoint t = TimePoint::origin(); t <= TimePoint::origin() + span; t += period) times.push_back(t);
+    m.name = "constant turn";
+    m.truth = &truth;
+    m.reports = mtp::sim::reports_at(truth, times);
+    m.begin = times.front();
+    m.end = times.back();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("Constant velocity predicts a constant turn with no error at every horizon in both timings", "[app]") {
+  Turn turn(120.0, Duration::ms(20), Duration::s(4));
+  mtp::tracking::ImuModelConfig imu;  // noise-free: the gyro is the exact body rate
+  imu.gyro_noise_deg_s_rt_hz = 0;
+  imu.accel_noise_m_s2_rt_hz = 0;
+  imu.quantize = false;
+  turn.m.gyro_source = mtp::sim::add_simulated_gyro(turn.m.reports, turn.truth, turn.m.begin, turn.m.end, imu, 1);
+  PredictOptions o;
+  o.predictors = {"constant_velocity", "constant_acceleration", "constant_velocity_gyro"};
+  o.display_hz = 100;
+  const PredictResult r = mtp::sim::evaluate_predictors(turn.m, o);
+  REQUIRE(r.rows.size() == 3 * o.horizons_ms.size() * 2);
+  for (const auto& row : r.rows) {
+    INFO(row.predictor << " " << row.horizon_ms << " ms " << row.timing);
+    CHECK(row.predictions > 50);
+    CHECK(row.max_deg < 1e-6);
+    CHECK(row.jitter_deg < 1e-6);
+  }
+}
+
+TEST_CASE("Holding the newest report errs by speed times horizon, plus the report's age at display frames", "[app]") {
+  const double speed = 90.0;  // deg/s
+  Turn turn(speed, Duration::ms(20), Duration::s(4));
+  PredictOptions o;
+  o.predictors = {"none"};
+  o.display_hz = 100;  // frames every 10 ms: the newest 50 Hz report is alternately 0 and 10 ms old
+  const PredictResult r = mtp::sim::evaluate_predictors(turn.m, o);
+  for (const double h : o.horizons_ms) {
+    INFO(h << " ms");
+    const auto* pr = mtp::sim::find_row(r, "none", h, "per_report");
+    REQUIRE(pr);
+    CHECK(pr->rms_deg == Approx(speed * h / 1000).epsilon(1e-9));
+    CHECK(pr->max_deg == Approx(speed * h / 1000).epsilon(1e-9));
+    CHECK(pr->rms_px == Approx(15 * speed * h / 1000).epsilon(1e-9));
+    CHECK(pr->jitter_deg < 1e-9);
+    const auto* d = mtp::sim::find_row(r, "none", h, "display");
+    REQUIRE(d);
+    const double a = speed * h / 1000, b = speed * (h + 10) / 1000;
+    CHECK(d->rms_deg == Approx(std::sqrt((a * a + b * b) / 2)).epsilon(0.01));
+    CHECK(d->max_deg == Approx(b).epsilon(1e-9));
+    // The error steps by speed × 10 ms from every frame to the next.
+    CHECK(d->jitter_deg == Approx(speed * 0.010).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("Every reported number is over the second half, and tuning sees only the first", "[app]") {
+  Turn turn(60.0, Duration::ms(10), Duration::s(2));  // 201 reports, split at report 100 (t = 1 s)
+  PredictOptions o;
+  o.predictors = {"none", "double_exponential"};
+  o.horizons_ms = {50};
+  const PredictResult r = mtp::sim::evaluate_predictors(turn.m, o);
+  CHECK(r.split == TimePoint::origin() + Duration::s(1));
+  CHECK_THAT(r.split_text, Catch::Matchers::Contains("split at report 100 of 201"));
+  // Per report: instants t in [1 s, 2 s − 50 ms], every 10 ms: 96 of them.
+  CHECK(mtp::sim::find_row(r, "none", 50, "per_report")->predictions == 96);
+  const auto* desp = mtp::sim::find_row(r, "double_exponential", 50, "per_report");
+  CHECK_THAT(desp->parameter, Catch::Matchers::StartsWith("alpha="));
+}
+
+TEST_CASE("An unknown predictor or a non-positive horizon is refused by name", "[app]") {
+  Turn turn(60.0, Duration::ms(10), Duration::s(1));
+  PredictOptions o;
+  o.predictors = {"kalman"};
+  CHECK_THROWS_WITH(mtp::sim::evaluate_predictors(turn.m, o), Catch::Matchers::Contains("unknown predictor 'kalman'"));
+  o.predictors = {"none"};
+  o.horizons_ms = {0};
+  CHECK_THROWS_WITH(mtp::sim::evaluate_predictors(turn.m, o), Catch::Matchers::Contains("horizon 0 ms"));
+}
+
+// An independent reference computation (slerp ground truth, the last sample held, and constant velocity
+// from the last two samples, at each sample's time) over the six public Nasrabadi files gives, at 50 ms,
+// an RMS of about 2.5 deg held and 0.45 deg with constant velocity.
+TEST_CASE("On the public Nasrabadi sample the 50 ms errors of none and constant velocity have the reference size",
+          "[app]") {
+  const char* files[] = {"0EUCC2/0EUCC2_4.csv", "0EUCC2/0EUCC2_19.csv", "322SAJ/322SAJ_4.csv",
+                         "322SAJ/322SAJ_19.csv", "FPE9VT/FPE9VT_4.csv", "FPE9VT/FPE9VT_19.csv"};
+  double sum_none = 0, sum_cv = 0;
+  std::int64_t n = 0;
+  for (const char* f : files) {
+    const auto path = mtp::test::shared_file(std::string("traces/public/nasrabadi2019/Traces/") + f);
+    if (!path) return;
+    const auto truth = mtp::sim::load_trace(*path, "nasrabadi", {}, "test");
+    PredictMotion m;
+    m.name = f;
+    m.truth = truth.get();
+    m.begin = truth->begin();
+    m.end = truth->end();
+    std::vector<TimePoint> times;
+    for (std::size_t i = 0; i < truth->size(); ++i) times.push_back(truth->time(i));
+    m.reports = mtp::sim::reports_at(*truth, times);
+    PredictOptions o;
+    o.predictors = {"none", "constant_velocity"};
+    o.horizons_ms = {50};
+    o.hold_out = false;  // nothing is tuned: over the whole recording, as the reference
+    const PredictResult r = mtp::sim::evaluate_predictors(m, o);
+    const auto* none = mtp::sim::find_row(r, "none", 50, "per_report");
+    const auto* cv = mtp::sim::find_row(r, "constant_velocity", 50, "per_report");
+    REQUIRE(none);
+    REQUIRE(cv);
+    INFO(f << ": none " << none->rms_deg << " deg, constant velocity " << cv->rms_deg << " deg");
+    CHECK(cv->rms_deg < none->rms_deg / 3);
+    const auto k = static_cast<double>(none->predictions);
+    sum_none += none->rms_deg * none->rms_deg * k;
+    sum_cv += cv->rms_deg * cv->rms_deg * static_cast<double>(cv->predictions);
+    n += none->predictions;
+  }
+  const double none_rms = std::sqrt(sum_none / static_cast<double>(n));
+  const double cv_rms = std::sqrt(sum_cv / static_cast<double>(n));
+  INFO("pooled: none " << none_rms << " deg, constant velocity " << cv_rms << " deg");
+  CHECK(none_rms >= 1.8);
+  CHECK(none_rms <= 3.2);
+  CHECK(cv_rms >= 0.3);
+  CHECK(cv_rms <= 0.65);
+}

@@ -59,7 +59,7 @@ const std::vector<Kind>& kinds() {
        false, "adaptive_deg_s", {0, 2, 5, 10, 20, 40, 80},
        [](double s) { return extrapolating(M::constant_velocity, R::reports, s); }},
       {"double_exponential", "double exponential smoothing (LaViola 2003), tuned alpha", false, "alpha",
-       steps(0.05, 0.95, 0.05),
+       steps(0.05, 0.99, 0.02),
        [](double a) { return std::unique_ptr<Predictor>(std::make_unique<tracking::DoubleExponentialPredictor>(a)); }},
       {"alpha_beta_gamma", "alpha-beta-gamma tracker (critically damped), tuned theta", false, "theta",
        steps(0.05, 0.95, 0.05),

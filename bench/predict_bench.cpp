@@ -37,8 +37,9 @@ void rank(mtp::sim::PredictMotion& m, const mtp::tracking::MotionSource& truth, 
             << std::flush;
 }
 
-void rank_trace(const fs::path& file, const std::string& format, const mtp::sim::PredictOptions& o) {
-  const auto truth = mtp::sim::load_trace(file, format, {}, "predict_bench");
+void rank_trace(const fs::path& file, const std::string& format, const std::vector<std::string>& keys,
+                const mtp::sim::PredictOptions& o) {
+  const auto truth = mtp::sim::load_trace(file, format, keys, "predict_bench");
   mtp::sim::PredictMotion m;
   m.name = fs::relative(file, public_dir()).string() + " (" + format + ")";
   m.truth = truth.get();
@@ -80,16 +81,28 @@ int main(int argc, char** argv) {
   } else {
     // The formats the public README lists: Nasrabadi CSV, libsurvive .rec.gz (POSE lines), and a usbmon
     // pcap of a Vive's IMU, which holds no poses (and a stationary headset): nothing to rank there.
-    std::vector<std::pair<fs::path, std::string>> traces;
+    struct Trace {
+      fs::path file;
+      std::string format;
+      std::vector<std::string> keys;  // further [motion] keys
+      bool operator<(const Trace& o) const { return file < o.file; }
+    };
+    std::vector<Trace> traces;
     for (const auto& e : fs::recursive_directory_iterator(pub / "nasrabadi2019"))
-      if (e.is_regular_file() && e.path().extension() == ".csv") traces.emplace_back(e.path(), "nasrabadi");
+      if (e.is_regular_file() && e.path().extension() == ".csv") traces.push_back({e.path(), "nasrabadi", {}});
     std::sort(traces.begin(), traces.end());
-    traces.emplace_back(pub / "libsurvive-extras-data" / "tests" / "index-yank-up-down.rec.gz", "libsurvive");
-    for (const auto& [file, format] : traces) {
+    // The Index recording repeats a few POSE timestamps: the first of each is kept, as the README's
+    // example trace configs do.
+    traces.push_back({pub / "libsurvive-extras-data" / "tests" / "index-yank-up-down.rec.gz", "libsurvive",
+                      {"on_time_repeat = \"drop\""}});
+    for (const Trace& t : traces) {
       try {
-        rank_trace(file, format, o);
+        std::cout << "== " << t.file.string() << " --format " << t.format;
+        for (const std::string& k : t.keys) std::cout << " --set '" << k << "'";
+        std::cout << "\n";
+        rank_trace(t.file, t.format, t.keys, o);
       } catch (const std::exception& e) {
-        std::cout << file.string() << ": error: " << e.what() << "\n\n";
+        std::cout << t.file.string() << ": error: " << e.what() << "\n\n";
         ++failures;
       }
     }

@@ -367,7 +367,9 @@ std::string predict_ranking(const PredictResult& r) {
       s << ")";
       if (const PredictRow* cv = find_row(r, "constant_velocity", h, timing)) {
         s << "; constant_velocity " << fmt("%.3f", cv->rms_deg) << " deg";
-        if (best != cv)
+        if (cv->rms_deg < 1e-6)
+          s << ": both exact (below 1e-6 deg)";
+        else if (best != cv)
           s << ": the best is " << fmt("%.3f", cv->rms_deg - best->rms_deg) << " deg ("
             << fmt("%.1f", 100.0 * (cv->rms_deg - best->rms_deg) / cv->rms_deg) << "%) lower";
       } else {

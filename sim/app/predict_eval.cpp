@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "tracking/extrapolating_predictor.h"
+#include "tracking/kalman_predictor.h"
 #include "tracking/smoothing_predictors.h"
 
 namespace mtp::sim {
@@ -64,6 +65,21 @@ const std::vector<Kind>& kinds() {
       {"alpha_beta_gamma", "alpha-beta-gamma tracker (critically damped), tuned theta", false, "theta",
        steps(0.05, 0.95, 0.05),
        [](double t) { return std::unique_ptr<Predictor>(std::make_unique<tracking::AlphaBetaGammaPredictor>(t)); }},
+      {"kalman", "error-state Kalman filter on SO(3), orientation reports, tuned acceleration noise", false,
+       "accel_noise_deg_s2", {10, 30, 100, 300, 1000, 3000, 10000},
+       [](double a) {
+         tracking::KalmanConfig c;
+         c.accel_noise_rad_s2 = deg_to_rad(a);
+         c.use_gyro = false;
+         return std::unique_ptr<Predictor>(std::make_unique<tracking::KalmanPredictor>(c));
+       }},
+      {"kalman_gyro", "error-state Kalman filter fusing the (simulated) gyro, tuned acceleration noise", true,
+       "accel_noise_deg_s2", {10, 30, 100, 300, 1000, 3000, 10000},
+       [](double a) {
+         tracking::KalmanConfig c;
+         c.accel_noise_rad_s2 = deg_to_rad(a);
+         return std::unique_ptr<Predictor>(std::make_unique<tracking::KalmanPredictor>(c));
+       }},
       {"constant_velocity_gyro", "constant velocity, rate from the (simulated) gyro", true, "", {},
        [](double) { return extrapolating(M::constant_velocity, R::gyro); }},
       {"constant_acceleration_gyro", "constant acceleration from the last two (simulated) gyro readings", true, "",

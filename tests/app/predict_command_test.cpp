@@ -112,9 +112,9 @@ TEST_CASE("mtpsim predict refuses a bad trace, option or key with a message nami
   CHECK_FALSE(std::filesystem::exists(out));
 
   const auto trace = write_turn(dir.path());
-  const auto pred = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --predictors none,kalman -o " + quoted(out));
+  const auto pred = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --predictors none,kalmann -o " + quoted(out));
   CHECK(pred.exit_code == 2);
-  CHECK_THAT(pred.output, Contains("--predictors: unknown predictor 'kalman'"));
+  CHECK_THAT(pred.output, Contains("--predictors: unknown predictor 'kalmann'"));
 
   const auto hor = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --horizons 20,-5 -o " + quoted(out));
   CHECK(hor.exit_code == 2);

@@ -99,8 +99,8 @@ TEST_CASE("Every reported number is over the second half, and tuning sees only t
 TEST_CASE("An unknown predictor or a non-positive horizon is refused by name", "[app]") {
   Turn turn(60.0, Duration::ms(10), Duration::s(1));
   PredictOptions o;
-  o.predictors = {"kalman"};
-  CHECK_THROWS_WITH(mtp::sim::evaluate_predictors(turn.m, o), Catch::Matchers::Contains("unknown predictor 'kalman'"));
+  o.predictors = {"kalmann"};
+  CHECK_THROWS_WITH(mtp::sim::evaluate_predictors(turn.m, o), Catch::Matchers::Contains("unknown predictor 'kalmann'"));
   o.predictors = {"none"};
   o.horizons_ms = {0};
   CHECK_THROWS_WITH(mtp::sim::evaluate_predictors(turn.m, o), Catch::Matchers::Contains("horizon 0 ms"));

@@ -71,19 +71,8 @@ tracking::ValidationPolicy read_policy(const Table& m) {
 tracking::AxisMap read_axes(const Table& m) {
   const std::string s =
       m.get_string("axes", "x,y,z", "our x,y,z from the file's axes, e.g. \"x,z,-y\" for a z-up world");
-  std::vector<std::string> names;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = s.find(',', start);
-    std::string n = s.substr(start, c == std::string::npos ? std::string::npos : c - start);
-    n.erase(0, n.find_first_not_of(' '));
-    n.erase(n.find_last_not_of(' ') + 1);
-    names.push_back(n);
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
   try {
-    return tracking::AxisMap::parse(names);
+    return tracking::AxisMap::parse_list(s);
   } catch (const std::invalid_argument& e) {
     m.fail("axes", e.what());
   }

@@ -44,20 +44,8 @@ tracking::AxisMap read_imu_axes(const config::Table& t) {
   const std::string s = t.get_string("imu_axes", "x,y,z",
                                      "the head's axes from the IMU's, e.g. \"y,-x,z\" (a recording without "
                                      "the device's CONFIG; applied before [motion] axes)");
-  std::vector<std::string> names;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = s.find(',', start);
-    std::string n = s.substr(start, c == std::string::npos ? std::string::npos : c - start);
-    n.erase(0, n.find_first_not_of(' '));
-    n.erase(n.find_last_not_of(' ') + 1);
-    names.push_back(n);
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
   try {
-    if (names.size() != 3) throw std::invalid_argument("needs three axes, e.g. \"y,-x,z\"");
-    return tracking::AxisMap::parse(names);
+    return tracking::AxisMap::parse_list(s);
   } catch (const std::invalid_argument& e) {
     t.fail("imu_axes", e.what());
   }

@@ -432,3 +432,11 @@ TEST_CASE("Generic JSON with a number beyond a double is a located error, not a 
   CHECK_THAT(error_of(lines, f), Contains("number_overflow_lines.jsonl:2: invalid JSON line: ") &&
                                      Contains("number overflow parsing '1e400'"));
 }
+
+TEST_CASE("An axis list written as one string maps the same axes as its names one by one", "[tracking]") {
+  const AxisMap a = AxisMap::parse_list(" x , -z,y ");
+  CHECK(a.source == std::array<int, 3>{0, 2, 1});
+  CHECK(a.sign == std::array<int, 3>{1, -1, 1});
+  CHECK_THROWS_AS(AxisMap::parse_list("x,y"), std::invalid_argument);
+  CHECK_THROWS_AS(AxisMap::parse_list("x,x,y"), std::invalid_argument);
+}

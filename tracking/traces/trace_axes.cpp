@@ -4,6 +4,20 @@
 
 namespace mtp::tracking {
 
+AxisMap AxisMap::parse_list(std::string_view list) {
+  std::vector<std::string> names;
+  for (;;) {
+    const std::size_t c = list.find(',');
+    std::string_view n = list.substr(0, c);
+    while (!n.empty() && n.front() == ' ') n.remove_prefix(1);
+    while (!n.empty() && n.back() == ' ') n.remove_suffix(1);
+    names.emplace_back(n);
+    if (c == std::string_view::npos) break;
+    list.remove_prefix(c + 1);
+  }
+  return parse(names);
+}
+
 AxisMap AxisMap::parse(const std::vector<std::string>& names) {
   if (names.size() != 3)
     throw std::invalid_argument("an axis mapping names 3 axes (like [\"x\", \"-z\", \"y\"]), got " +

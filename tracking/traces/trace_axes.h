@@ -25,6 +25,8 @@ struct AxisMap {
   // From three names "x", "-y", "+z" (case-insensitive); throws std::invalid_argument with the reason
   // (unknown name, an axis used twice).
   static AxisMap parse(const std::vector<std::string>& names);
+  // The same from one comma-separated list, "x, -z, y" (spaces around the names ignored).
+  static AxisMap parse_list(std::string_view list);
   bool is_identity() const {
     return source == std::array<int, 3>{0, 1, 2} && sign == std::array<int, 3>{1, 1, 1};
   }

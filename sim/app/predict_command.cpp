@@ -61,7 +61,7 @@ void add_predict_command(CLI::App& app, int& exit_code) {
     std::vector<double> horizons{5, 10, 20, 30, 50, 75, 100};
     std::vector<std::string> predictors = sim::predictor_names();
     std::vector<std::string> keys;
-    double ppd = 15, display_hz = 90;
+    double ppd = 15, display_hz = 90, jitter_cutoff_hz = sim::PredictOptions{}.jitter_cutoff_hz;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -78,6 +78,9 @@ void add_predict_command(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);
   cmd->add_option("--ppd", opt->ppd, "Display pixels per degree, for errors in pixels");
   cmd->add_option("--display-hz", opt->display_hz, "Display refresh rate of the display timing");
+  cmd->add_option("--jitter-cutoff-hz", opt->jitter_cutoff_hz,
+                  "hf_jitter_deg counts the error's power above this frequency (display timing)")
+      ->capture_default_str();
   cmd->add_option("--set", opt->keys,
                   "A further [motion] key as KEY=VALUE, VALUE as TOML writes it: --set 'device=\"T20\"' "
                   "--set end_s=30 --set generic.header=false (repeatable)")
@@ -90,6 +93,7 @@ void add_predict_command(CLI::App& app, int& exit_code) {
       po.predictors = opt->predictors;
       po.ppd = opt->ppd;
       po.display_hz = opt->display_hz;
+      po.jitter_cutoff_hz = opt->jitter_cutoff_hz;
       for (const std::string& n : po.predictors) {
         try {
           sim::predictor_label(n);
@@ -108,6 +112,12 @@ void add_predict_command(CLI::App& app, int& exit_code) {
       if (!(po.ppd > 0) || !(po.display_hz > 0) || po.display_hz > 100'000) {
         std::cerr << "mtpsim: error: " << (!(po.ppd > 0) ? "--ppd: must be > 0" : "--display-hz: must be in (0, 100000]")
                   << "\n";
+        exit_code = 2;
+        return;
+      }
+      if (!(po.jitter_cutoff_hz >= 0 && po.jitter_cutoff_hz < po.display_hz / 2)) {
+        std::cerr << "mtpsim: error: --jitter-cutoff-hz: must be in [0, " << po.display_hz / 2
+                  << ") Hz (half the display rate)\n";
         exit_code = 2;
         return;
       }
@@ -154,6 +164,7 @@ void add_predict_command(CLI::App& app, int& exit_code) {
       s["split_s"] = (r.split - m.begin).seconds();
       s["ppd"] = po.ppd;
       s["display_hz"] = po.display_hz;
+      s["jitter_cutoff_hz"] = po.jitter_cutoff_hz;
       if (!m.gyro_source.empty()) s["gyro_source"] = m.gyro_source;
       s["definitions"] = {
           {"error", "angle of log(q_pred * q_true^-1), degrees; truth is the trace interpolated by PoseHistory"},
@@ -161,6 +172,10 @@ void add_predict_command(CLI::App& app, int& exit_code) {
           {"display", "at display frames t_f = t0 + k/display_hz (reports with time <= t_f observed), predict t_f + h"},
           {"jitter_deg", "RMS of |e_k - e_(k-1)| over consecutive instants (display frames; per_report: reports), e "
                          "the error rotation vector in degrees"},
+          {"hf_jitter_deg", "display timing: RMS of the error's part above jitter_cutoff_hz, degrees: Welch's method "
+                            "over the display frames (256-frame Hann segments overlapping by half, each mean "
+                            "removed; power above the cut-off summed over the error's three components); empty "
+                            "for per_report"},
           {"ns_per_prediction", "wall time of observing every report and predicting once after each, per "
                                 "prediction, fastest of 3 passes, same process as none"}};
       nlohmann::json preds = nlohmann::json::object();

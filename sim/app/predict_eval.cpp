@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/metrics/error_spectrum.h"
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/kalman_predictor.h"
 #include "tracking/smoothing_predictors.h"
@@ -167,7 +168,9 @@ double rms_of(const Errors& x) {
   return n ? std::sqrt(sum / static_cast<double>(n)) : std::numeric_limits<double>::infinity();
 }
 
-void fill_stats(const Errors& x, double ppd, PredictRow& row) {
+void fill_stats(const Errors& x, double ppd, PredictRow& row, double display_hz, double cutoff_hz) {
+  row.hf_jitter_deg = row.timing == "display" ? metrics::power_above(x.e, x.valid, display_hz, cutoff_hz).rms
+                                              : std::numeric_limits<double>::quiet_NaN();
   std::vector<double> a;
   double jitter_sum = 0;
   std::int64_t pairs = 0;
@@ -275,10 +278,13 @@ PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& 
   if (m.reports.size() < 4) throw std::invalid_argument(m.name + ": too few reports to rank predictors (at least 4)");
   if (!(o.display_hz > 0)) throw std::invalid_argument("--display-hz must be > 0");
   if (!(o.ppd > 0)) throw std::invalid_argument("--ppd must be > 0");
+  if (!(o.jitter_cutoff_hz >= 0 && o.jitter_cutoff_hz < o.display_hz / 2))
+    throw std::invalid_argument("--jitter-cutoff-hz must be in [0, display rate / 2)");
   for (const double h : o.horizons_ms)
     if (!(h > 0) || h > 10'000) throw std::invalid_argument("horizon " + fmt("%g", h) + " ms: must be in (0, 10000]");
   for (const std::string& n : o.predictors) kind(n);
   PredictResult r;
+  r.jitter_cutoff_hz = o.jitter_cutoff_hz;
   // The middle sample's time: the halves hold the same number of reports.
   r.split = m.reports[m.reports.size() / 2].sensor_time;
   r.split_text = o.hold_out
@@ -317,7 +323,7 @@ PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& 
         row.ns_per_prediction = ns;
         const Errors e = row.timing == "per_report" ? per_report(m, k, param, h, rep, r.split)
                                                     : display(m, k, param, h, o.display_hz, rep, r.split);
-        fill_stats(e, o.ppd, row);
+        fill_stats(e, o.ppd, row, o.display_hz, o.jitter_cutoff_hz);
         r.rows.push_back(row);
       }
     }
@@ -339,27 +345,33 @@ std::string predict_table(const PredictMotion& m, const PredictResult& r) {
     << " s\n  split: " << r.split_text << "\n";
   if (!m.gyro_source.empty()) s << "  gyro-fed predictors (*_gyro): " << m.gyro_source << "\n";
   char line[256];
-  std::snprintf(line, sizeof line, "  %-27s %6s %-10s %8s %8s %8s %8s %8s %9s %8s  %s\n", "predictor", "h ms", "timing",
-                "rms deg", "p95 deg", "p99 deg", "max deg", "rms px", "jitter", "ns/pred", "tuned");
+  std::snprintf(line, sizeof line, "  %-27s %6s %-10s %8s %8s %8s %8s %8s %9s %9s %8s  %s\n", "predictor", "h ms",
+                "timing", "rms deg", "p95 deg", "p99 deg", "max deg", "rms px", "jitter", "hf jitter", "ns/pred", "tuned");
   s << line;
   for (const PredictRow& row : r.rows) {
-    std::snprintf(line, sizeof line, "  %-27s %6g %-10s %8.3f %8.3f %8.3f %8.3f %8.2f %9.4f %8.1f  %s\n",
+    const std::string hf = std::isnan(row.hf_jitter_deg) ? "-" : fmt("%.4f", row.hf_jitter_deg);
+    std::snprintf(line, sizeof line, "  %-27s %6g %-10s %8.3f %8.3f %8.3f %8.3f %8.2f %9.4f %9s %8.1f  %s\n",
                   row.predictor.c_str(), row.horizon_ms, row.timing.c_str(), row.rms_deg, row.p95_deg, row.p99_deg,
-                  row.max_deg, row.rms_px, row.jitter_deg, row.ns_per_prediction, row.parameter.c_str());
+                  row.max_deg, row.rms_px, row.jitter_deg, hf.c_str(), row.ns_per_prediction, row.parameter.c_str());
     s << line;
   }
   s << "  jitter: RMS of |e_k - e_(k-1)| over consecutive display frames (per_report: consecutive reports), e the "
-       "error rotation vector in degrees\n";
+       "error rotation vector in degrees\n"
+       "  hf jitter: RMS of the error's part above "
+    << fmt("%g", r.jitter_cutoff_hz) << " Hz at display frames (Welch: " << metrics::kWelchSegment
+    << "-frame Hann segments, half overlapping, the three components' power added), degrees\n";
   return s.str();
 }
 
 std::string predict_csv(const PredictResult& r) {
   std::ostringstream s;
-  s << "predictor,horizon_ms,timing,rms_deg,p95_deg,p99_deg,max_deg,rms_px,jitter_deg,ns_per_prediction\n";
+  s << "predictor,horizon_ms,timing,rms_deg,p95_deg,p99_deg,max_deg,rms_px,jitter_deg,hf_jitter_deg,"
+       "ns_per_prediction\n";
   for (const PredictRow& row : r.rows)
     s << row.predictor << ',' << fmt("%g", row.horizon_ms) << ',' << row.timing << ',' << fmt("%.6g", row.rms_deg)
       << ',' << fmt("%.6g", row.p95_deg) << ',' << fmt("%.6g", row.p99_deg) << ',' << fmt("%.6g", row.max_deg)
       << ',' << fmt("%.6g", row.rms_px) << ',' << fmt("%.6g", row.jitter_deg) << ','
+      << (std::isnan(row.hf_jitter_deg) ? std::string() : fmt("%.6g", row.hf_jitter_deg)) << ','
       << fmt("%.4g", row.ns_per_prediction) << '\n';
   return s.str();
 }

@@ -66,6 +66,7 @@ struct PredictOptions {
   std::vector<std::string> predictors = predictor_names();
   double ppd = 15;  // pixels per degree
   double display_hz = 90;
+  double jitter_cutoff_hz = 5;  // hf_jitter_deg: the error's power above this, at display frames
   bool hold_out = true;  // false: tune and report over the whole motion (closed-form tests only)
 };
 
@@ -74,6 +75,9 @@ struct PredictRow {
   double horizon_ms = 0;
   std::string timing;  // "per_report" or "display"
   double rms_deg = 0, p95_deg = 0, p99_deg = 0, max_deg = 0, rms_px = 0, jitter_deg = 0;
+  // The RMS of the error's part above the jitter cut-off (Welch, sim/metrics/error_spectrum.h), degrees;
+  // display timing only (its frames are evenly spaced), NaN for per_report.
+  double hf_jitter_deg = 0;
   double ns_per_prediction = 0;
   std::int64_t predictions = 0;
   std::string parameter;  // the tuned value ("alpha=0.4"), or ""
@@ -83,9 +87,11 @@ struct PredictResult {
   std::vector<PredictRow> rows;  // by predictor, then horizon, then timing (per_report first)
   TimePoint split;               // tuning before (targets), reporting from (instants)
   std::string split_text;        // how the split was made, for the output
+  double jitter_cutoff_hz = 0;   // the options', for the output
 };
 
-// Throws std::invalid_argument for an unknown predictor, a horizon <= 0, a display rate <= 0, or a motion
+// Throws std::invalid_argument for an unknown predictor, a horizon <= 0, a display rate <= 0, a jitter cut-off
+// outside [0, display rate / 2), or a motion
 // with fewer than 4 reports.
 PredictResult evaluate_predictors(const PredictMotion& motion, const PredictOptions& options);
 
@@ -94,7 +100,7 @@ const PredictRow* find_row(const PredictResult& r, const std::string& predictor,
                            const std::string& timing);
 
 // The results as a table (fixed-width text), as CSV (the columns: predictor, horizon_ms, timing, rms_deg,
-// p95_deg, p99_deg, max_deg, rms_px, jitter_deg, ns_per_prediction), and the ranking lines: which
+// p95_deg, p99_deg, max_deg, rms_px, jitter_deg, hf_jitter_deg, ns_per_prediction), and the ranking lines: which
 // predictor ranks first by RMS at 20 and 50 ms in each timing and how it compares with constant velocity.
 std::string predict_table(const PredictMotion& motion, const PredictResult& r);
 std::string predict_csv(const PredictResult& r);

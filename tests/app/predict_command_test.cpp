@@ -63,12 +63,12 @@ TEST_CASE("mtpsim predict on a constant turn writes the table, the CSV and a sum
   const auto rows = read_csv(dir.path() / "out" / "predict.csv");
   REQUIRE(rows.size() == 1 + 2 * 2 * 2);
   const std::vector<std::string> header = {"predictor", "horizon_ms", "timing", "rms_deg", "p95_deg", "p99_deg",
-                                           "max_deg", "rms_px", "jitter_deg", "ns_per_prediction"};
+                                           "max_deg", "rms_px", "jitter_deg", "hf_jitter_deg", "ns_per_prediction"};
   CHECK(rows[0] == header);
   int checked = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto& c = rows[i];
-    REQUIRE(c.size() == 10);
+    REQUIRE(c.size() == 11);
     INFO(c[0] << " " << c[1] << " " << c[2]);
     const double h = std::stod(c[1]), rms = std::stod(c[3]);
     if (c[0] == "constant_velocity") CHECK(rms < 1e-4);
@@ -81,7 +81,8 @@ TEST_CASE("mtpsim predict on a constant turn writes the table, the CSV and a sum
       CHECK(rms > 90.0 * h / 1000);
       CHECK(std::stod(c[6]) <= 90.0 * (h + 16) / 1000 + 1e-4);
     }
-    CHECK(std::stod(c[9]) > 0);
+    CHECK(c[9].empty() == (c[2] == "per_report"));  // hf jitter: display frames only
+    CHECK(std::stod(c[10]) > 0);
     ++checked;
   }
   CHECK(checked == 8);
@@ -91,6 +92,8 @@ TEST_CASE("mtpsim predict on a constant turn writes the table, the CSV and a sum
   CHECK(s["command"] == "predict");
   CHECK(s["reports"] == 251);
   CHECK_THAT(s["definitions"]["jitter_deg"].get<std::string>(), Contains("consecutive"));
+  CHECK_THAT(s["definitions"]["hf_jitter_deg"].get<std::string>(), Contains("Welch"));
+  CHECK(s["jitter_cutoff_hz"].get<double>() == 5.0);
   // The plot is drawn where matplotlib is available; otherwise the command says so and still succeeds.
   if (!std::filesystem::exists(dir.path() / "out" / "predict_rms.png"))
     CHECK_THAT(r.output, Contains("no plot:"));
@@ -119,6 +122,10 @@ TEST_CASE("mtpsim predict refuses a bad trace, option or key with a message nami
   const auto hor = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --horizons 20,-5 -o " + quoted(out));
   CHECK(hor.exit_code == 2);
   CHECK_THAT(hor.output, Contains("--horizons: -5 ms"));
+
+  const auto cut = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --jitter-cutoff-hz 45 -o " + quoted(out));
+  CHECK(cut.exit_code == 2);
+  CHECK_THAT(cut.output, Contains("--jitter-cutoff-hz: must be in [0, 45)"));
 
   const auto key = run_mtpsim("predict " + quoted(trace) + " --format nasrabadi --set 'end_sec=3' -o " + quoted(out));
   CHECK(key.exit_code == 1);

@@ -54,6 +54,7 @@ TEST_CASE("Constant velocity predicts a constant turn with no error at every hor
     CHECK(row.predictions > 50);
     CHECK(row.max_deg < 1e-6);
     CHECK(row.jitter_deg < 1e-6);
+    if (row.timing == "display") CHECK(row.hf_jitter_deg < 1e-6);
   }
 }
 
@@ -79,6 +80,10 @@ TEST_CASE("Holding the newest report errs by speed times horizon, plus the repor
     CHECK(d->max_deg == Approx(b).epsilon(1e-9));
     // The error steps by speed × 10 ms from every frame to the next.
     CHECK(d->jitter_deg == Approx(speed * 0.010).epsilon(1e-9));
+    // Alternating between a and b from frame to frame is a ±(b − a)/2 square wave at 50 Hz, far above
+    // the 5 Hz cut-off: its RMS is speed × 5 ms. The mean lag (a + b)/2 is below it and does not count.
+    CHECK_THAT(d->hf_jitter_deg, Catch::Matchers::WithinRel(speed * 0.005, 0.01));
+    CHECK(std::isnan(pr->hf_jitter_deg));
   }
 }
 

@@ -1,10 +1,11 @@
 // Predictors against closed forms: constant velocity is exact on a constant turn about any axis,
 // constant acceleration on a uniformly accelerating turn about a fixed axis, `none` at horizon 0; and
 // the extremes (ω near zero, more than half a turn within a horizon, 6000 °/s, q and −q, duplicated
-// and dropped reports) give no NaN.
+// and dropped reports, a noisy gyro, a million reports) give no NaN and no drift of the quaternion norm.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
 
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/ideal_tracker.h"
@@ -252,4 +253,73 @@ TEST_CASE("On noisy reports the Kalman filter predicts far better than differenc
   INFO("RMS at 20 ms: Kalman " << rad_to_deg(rms_k) << " deg, constant velocity " << rad_to_deg(rms_cv) << " deg");
   CHECK(rms_k * 5 < rms_cv);
   CHECK(rms_k < 2 * sigma);  // no worse than the noise of a single report, twice over
+}
+
+TEST_CASE("With a noisy gyro, constant velocity errs by the noise times the horizon and the Kalman filter by less", "[tracking]") {
+  const ConstantTurn turn(100.0, glm::normalize(Vec3(0.2, 1, -0.1)));
+  mtp::RandomStream rng(5);
+  const double sigma_g = deg_to_rad(2.0);  // white gyro noise per reading, each axis
+  const Duration h = Duration::ms(20);
+  ExtrapolatingConfig ec;
+  ec.rate = RateSource::gyro;
+  ExtrapolatingPredictor cv(ec);
+  KalmanConfig kc;
+  kc.gyro_noise_rad_s = sigma_g;
+  kc.orientation_noise_rad = deg_to_rad(0.01);
+  kc.accel_noise_rad_s2 = 0.5;  // a steady turn
+  KalmanPredictor kalman(kc);
+  double sum_cv = 0, sum_k = 0;
+  int n = 0;
+  for (int i = 0; i < 4000; ++i) {
+    TrackerReport r = report_at(turn, TimePoint::from_seconds(i * 1e-3), true);
+    *r.gyro_rad_s += Vec3(rng.normal(), rng.normal(), rng.normal()) * sigma_g;
+    cv.observe(r);
+    kalman.observe(r);
+    if (i < 1000) continue;
+    const TimePoint target = r.sensor_time + h;
+    const Quat truth = turn.pose_at(target).pose.orientation;
+    const auto p_cv = cv.predict(target), p_k = kalman.predict(target);
+    REQUIRE(std::isfinite(p_cv->pose.orientation.w));
+    REQUIRE(std::isfinite(p_k->pose.orientation.w));
+    sum_cv += std::pow(angle_between(p_cv->pose.orientation, truth), 2);
+    sum_k += std::pow(angle_between(p_k->pose.orientation, truth), 2);
+    ++n;
+  }
+  const double rms_cv = std::sqrt(sum_cv / n), rms_k = std::sqrt(sum_k / n);
+  // Holding one noisy reading for h turns its error n·h: RMS σ_g·√3·h over three axes.
+  const double expect_cv = sigma_g * std::sqrt(3.0) * h.seconds();
+  INFO("RMS at 20 ms: constant velocity " << rad_to_deg(rms_cv) << " deg (closed form " << rad_to_deg(expect_cv)
+                                          << "), Kalman " << rad_to_deg(rms_k) << " deg");
+  CHECK_THAT(rms_cv, WithinRel(expect_cv, 0.05));
+  CHECK(rms_k * 1.5 < rms_cv);  // fusing orientation with the gyro averages the noise down
+}
+
+TEST_CASE("Over a million reports the predictors' quaternions stay unit and constant velocity stays exact", "[tracking]") {
+  // 1e6 reports at 1 kHz: 17 minutes of a 300 deg/s turn, 5000 turns, integrated report by report.
+  const ConstantTurn turn(300.0, glm::normalize(Vec3(0.3, 1, 0.1)));
+  const int which = GENERATE(0, 1, 2, 3, 4);
+  std::unique_ptr<Predictor> p;
+  ExtrapolatingConfig ec;
+  switch (which) {
+    case 0: p = std::make_unique<ExtrapolatingPredictor>(ec); break;
+    case 1: ec.model = ExtrapolationModel::constant_acceleration; ec.rate = RateSource::reports;
+            p = std::make_unique<ExtrapolatingPredictor>(ec); break;
+    case 2: p = std::make_unique<DoubleExponentialPredictor>(0.5); break;
+    case 3: p = std::make_unique<AlphaBetaGammaPredictor>(0.6); break;
+    default: p = std::make_unique<KalmanPredictor>(KalmanConfig{}); break;
+  }
+  INFO(p->describe());
+  constexpr int kReports = 1'000'000;
+  double worst_norm = 0;
+  for (int i = 0; i < kReports; ++i) {
+    p->observe(report_at(turn, TimePoint::from_ns(std::int64_t{i} * 1'000'000), which != 1));
+    if (i % 997 == 0) {
+      const auto pred = p->predict(TimePoint::from_ns(std::int64_t{i} * 1'000'000 + 30'000'000));
+      REQUIRE(pred.has_value());
+      worst_norm = std::max(worst_norm, std::abs(glm::length(pred->pose.orientation) - 1.0));
+    }
+  }
+  CHECK(worst_norm < 1e-12);
+  const TimePoint target = TimePoint::from_ns(std::int64_t{kReports - 1} * 1'000'000 + 50'000'000);
+  CHECK(angle_between(p->predict(target)->pose.orientation, turn.pose_at(target).pose.orientation) < 1e-6);
 }

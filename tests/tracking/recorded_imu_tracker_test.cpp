@@ -84,12 +84,19 @@ TEST_CASE("Samples before the start are not used and the filter starts there, al
                   std::invalid_argument);
 }
 
-TEST_CASE("Saturated recorded gyro samples are counted as they are fed", "[tracking]") {
+TEST_CASE("Saturated recorded gyro samples are counted as they are fed and flagged on their reports", "[tracking]") {
   auto imu = turning(90, 10);
   imu->samples[3].gyro_saturated = imu->samples[7].gyro_saturated = true;
   RecordedImuTracker tr(imu, FusionConfig{}, Quat(1, 0, 0, 0), TimePoint::origin());
-  tr.newest(TimePoint::from_ns(5'000'000));
+  Collect c;
+  tr.deliver(TimePoint::from_ns(5'000'000), c);
   CHECK(tr.gyro_saturated() == 1);
-  tr.newest(TimePoint::from_seconds(1));
+  tr.deliver(TimePoint::from_seconds(1), c);
   CHECK(tr.gyro_saturated() == 2);
+  // The flag travels with each report, so a predictor can refuse that sample's clipped rate.
+  REQUIRE(c.got.size() == imu->samples.size());
+  for (std::size_t i = 0; i < c.got.size(); ++i) {
+    INFO("report " << i);
+    CHECK(c.got[i].gyro_saturated == (i == 3 || i == 7));
+  }
 }

@@ -114,4 +114,17 @@ double yaw_error(const Quat& estimate, const Quat& truth) {
   return yaw;
 }
 
+TrackerReport fused_report(const OrientationFilter& f, const ImuSample& s, TimePoint arrival, std::uint64_t sequence) {
+  TrackerReport r;
+  r.sensor_time = s.sample_time;
+  r.arrival = arrival;
+  r.pose.orientation = f.orientation();
+  r.angular_velocity_rad_s = f.angular_velocity_world();
+  r.gyro_rad_s = s.gyro_rad_s;
+  r.accel_m_s2 = s.accel_m_s2;
+  r.gyro_saturated = s.gyro_saturated;
+  r.sequence = sequence;
+  return r;
+}
+
 }  // namespace mtp::tracking

@@ -25,6 +25,7 @@
 #include "sim/core/enum_names.h"
 #include "sim/core/pose.h"
 #include "tracking/imu/imu_sample.h"
+#include "tracking/tracker.h"
 
 namespace mtp::tracking {
 
@@ -73,6 +74,11 @@ class OrientationFilter {
   bool started_ = false;
   FusionStats stats_;
 };
+
+// The report a fusing tracker hands on after `f` took sample `s` (f.update(s) done): the sample's time, the
+// filter's orientation and world-frame rate, the raw gyro and accelerometer with the sample's saturation
+// flag, arriving at `arrival` (the caller keeps the FIFO order) as number `sequence`. No position.
+TrackerReport fused_report(const OrientationFilter& f, const ImuSample& s, TimePoint arrival, std::uint64_t sequence);
 
 // Tilt error: the angle between the estimated and true up directions in the head frame (rad).
 double tilt_error(const Quat& estimate, const Quat& truth);

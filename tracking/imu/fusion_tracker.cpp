@@ -37,15 +37,9 @@ void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
   while (pending_.arrival_time <= t) {
     const ImuSample s = pending_;
     filter_.update(s);
-    TrackerReport r;
-    r.sensor_time = s.sample_time;
-    r.arrival = std::max(s.arrival_time, newest_.arrival);  // FIFO: never before the previous one
-    r.pose = Pose{filter_.orientation(), truth_.pose_at(s.sample_time).pose.position};
-    r.angular_velocity_rad_s = filter_.angular_velocity_world();
-    r.gyro_rad_s = s.gyro_rad_s;
-    r.accel_m_s2 = s.accel_m_s2;
-    r.gyro_saturated = s.gyro_saturated;
-    r.sequence = reports_++;
+    // FIFO: never before the previous one.
+    TrackerReport r = fused_report(filter_, s, std::max(s.arrival_time, newest_.arrival), reports_++);
+    r.pose.position = truth_.pose_at(s.sample_time).pose.position;
     newest_ = r;
     const Quat qt = truth_.pose_at(s.sample_time).pose.orientation;
     max_tilt_ = std::max(max_tilt_, tilt_error(filter_.orientation(), qt));

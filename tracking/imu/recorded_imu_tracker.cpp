@@ -35,16 +35,8 @@ void RecordedImuTracker::step_to(TimePoint t, ReportObserver* to) {
     const ImuSample& s = samples[next_++];
     filter_.update(s);
     if (s.gyro_saturated) ++saturated_;
-    TrackerReport r;
-    r.sensor_time = s.sample_time;
-    r.arrival = arrival;
-    r.pose.orientation = filter_.orientation();
-    r.angular_velocity_rad_s = filter_.angular_velocity_world();
-    r.gyro_rad_s = s.gyro_rad_s;
-    r.accel_m_s2 = s.accel_m_s2;
-    r.sequence = reports_++;
-    newest_ = r;
-    if (to) to->observe(r);
+    newest_ = fused_report(filter_, s, arrival, reports_++);
+    if (to) to->observe(*newest_);
   }
 }
 

@@ -1,7 +1,8 @@
 // predict_bench: ranks the predictors (sim/app/predict_eval.h) on every public trace in
 // ../shared/traces/public (or $MTPSIM_SHARED_DIR/traces/public) and on the synthetic motions, printing
-// `mtpsim predict`'s table and ranking for each. Gyro-fed predictors get a gyro simulated by the IMU model
-// from each motion. Not a test: never part of ctest.
+// `mtpsim predict`'s table and ranking for each. Gyro-fed predictors get the recording's own gyro where it
+// has an IMU (libsurvive i lines, EuRoC imu0), otherwise a gyro simulated by the IMU model from the motion.
+// Not a test: never part of ctest.
 //   predict_bench [HORIZONS_MS,...]   (default 5,10,20,30,50,75,100)
 #include <algorithm>
 #include <cstdio>
@@ -30,25 +31,20 @@ fs::path public_dir() {
   return fs::path(MTPSIM_SOURCE_DIR).parent_path() / "shared" / "traces" / "public";
 }
 
-void rank(mtp::sim::PredictMotion& m, const mtp::tracking::MotionSource& truth, const mtp::sim::PredictOptions& o) {
-  m.gyro_source = mtp::sim::add_simulated_gyro(m.reports, truth, m.begin, m.end, {}, 1);
+void rank(const mtp::sim::PredictMotion& m, const mtp::sim::PredictOptions& o) {
   const mtp::sim::PredictResult r = mtp::sim::evaluate_predictors(m, o);
   std::cout << mtp::sim::predict_table(m, r) << "ranking by RMS:\n" << mtp::sim::predict_ranking(r) << "\n"
             << std::flush;
 }
 
+// Gyro-fed predictors get the recording's own gyro where it has an IMU (libsurvive, EuRoC), a simulated
+// one otherwise.
 void rank_trace(const fs::path& file, const std::string& format, const std::vector<std::string>& keys,
                 const mtp::sim::PredictOptions& o) {
-  const auto truth = mtp::sim::load_trace(file, format, keys, "predict_bench");
-  mtp::sim::PredictMotion m;
-  m.name = fs::relative(file, public_dir()).string() + " (" + format + ")";
-  m.truth = truth.get();
-  m.begin = truth->begin();
-  m.end = truth->end();
-  std::vector<TimePoint> times;
-  for (std::size_t i = 0; i < truth->size(); ++i) times.push_back(truth->time(i));
-  m.reports = mtp::sim::reports_at(*truth, times);
-  rank(m, *truth, o);
+  std::shared_ptr<const mtp::tracking::RecordedImu> imu;
+  const auto truth = mtp::sim::load_trace(file, format, keys, "predict_bench", nullptr, &imu);
+  rank(mtp::sim::trace_motion(*truth, fs::relative(file, public_dir()).string() + " (" + format + ")", imu.get(), true),
+       o);
 }
 
 void rank_synthetic(const mtp::tracking::MotionSource& truth, const mtp::sim::PredictOptions& o) {
@@ -61,7 +57,8 @@ void rank_synthetic(const mtp::tracking::MotionSource& truth, const mtp::sim::Pr
   m.reports = mtp::sim::reports_at(truth, times);
   m.begin = times.front();
   m.end = times.back();
-  rank(m, truth, o);
+  m.gyro_source = mtp::sim::add_simulated_gyro(m.reports, truth, m.begin, m.end, {}, 1);
+  rank(m, o);
 }
 
 }  // namespace

@@ -127,19 +127,12 @@ void add_predict_command(CLI::App& app, int& exit_code) {
                                             : std::filesystem::path(opt->out_dir);
       sim::ResultsDir out(dir, {trace_path});
       nlohmann::json motion_report;
-      const auto truth = sim::load_trace(trace_path, opt->format, opt->keys, "mtpsim predict", &motion_report);
-
-      sim::PredictMotion m;
-      m.name = trace_path.filename().string() + " (" + opt->format + ")";
-      m.truth = truth.get();
-      m.begin = truth->begin();
-      m.end = truth->end();
-      std::vector<TimePoint> times;
-      for (std::size_t i = 0; i < truth->size(); ++i) times.push_back(truth->time(i));
-      m.reports = sim::reports_at(*truth, times);
+      std::shared_ptr<const tracking::RecordedImu> imu;
+      const auto truth = sim::load_trace(trace_path, opt->format, opt->keys, "mtpsim predict", &motion_report, &imu);
       bool any_gyro = false;
       for (const std::string& n : po.predictors) any_gyro = any_gyro || sim::predictor_uses_gyro(n);
-      if (any_gyro) m.gyro_source = sim::add_simulated_gyro(m.reports, *truth, m.begin, m.end, {}, 1);
+      const sim::PredictMotion m =
+          sim::trace_motion(*truth, trace_path.filename().string() + " (" + opt->format + ")", imu.get(), any_gyro);
 
       const sim::PredictResult r = sim::evaluate_predictors(m, po);
       const std::string ranking = sim::predict_ranking(r);

@@ -274,6 +274,38 @@ std::string add_simulated_gyro(std::vector<TrackerReport>& reports, const tracki
          " deg/s, seed " + std::to_string(seed) + ")";
 }
 
+std::string add_recorded_gyro(std::vector<TrackerReport>& reports, const tracking::RecordedImu& imu, Duration max_age) {
+  const auto& s = imu.samples;
+  std::size_t j = 0, filled = 0, saturated = 0;
+  for (TrackerReport& r : reports) {
+    while (j < s.size() && s[j].sample_time <= r.sensor_time) ++j;
+    if (j == 0 || r.sensor_time - s[j - 1].sample_time > max_age) continue;
+    r.gyro_rad_s = s[j - 1].gyro_rad_s;
+    r.gyro_saturated = s[j - 1].gyro_saturated;
+    ++filled;
+    saturated += r.gyro_saturated;
+  }
+  return "recorded gyro: " + imu.source + " (" + std::to_string(s.size()) + " samples; " + std::to_string(filled) +
+         " of " + std::to_string(reports.size()) + " reports have one at most " + fmt("%g", max_age.millis()) +
+         " ms old, " + std::to_string(saturated) + " of them saturated)";
+}
+
+PredictMotion trace_motion(const tracking::PoseHistory& truth, std::string name, const tracking::RecordedImu* imu,
+                           bool with_gyro) {
+  PredictMotion m;
+  m.name = std::move(name);
+  m.truth = &truth;
+  m.begin = truth.begin();
+  m.end = truth.end();
+  std::vector<TimePoint> times;
+  times.reserve(truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) times.push_back(truth.time(i));
+  m.reports = reports_at(truth, times);
+  if (with_gyro)
+    m.gyro_source = imu ? add_recorded_gyro(m.reports, *imu) : add_simulated_gyro(m.reports, truth, m.begin, m.end, {}, 1);
+  return m;
+}
+
 PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& o) {
   if (m.reports.size() < 4) throw std::invalid_argument(m.name + ": too few reports to rank predictors (at least 4)");
   if (!(o.display_hz > 0)) throw std::invalid_argument("--display-hz must be > 0");

@@ -20,8 +20,10 @@
 // adaptive speed) are chosen per horizon by grid search minimising the per-report RMS over predictions
 // whose target lies in the first half; every reported number, tuned or not, is over evaluation instants
 // at or after the split (predictors still observe the first half: that is state, not scoring).
-// Gyro-fed predictors take the gyro from the report, which add_simulated_gyro fills from an ImuModel run
-// on the motion (its newest sample at or before each report): a simulated gyro, labelled so.
+// Gyro-fed predictors take the gyro from the report: a recording's own gyro where it has an IMU
+// (add_recorded_gyro: libsurvive i lines, EuRoC imu0, saturated samples flagged), otherwise one that
+// add_simulated_gyro fills from an ImuModel run on the motion (its newest sample at or before each
+// report): a simulated gyro, labelled so.
 // Ignores: position error, transport latency (reports arrive at their sensor time), frame drops.
 #pragma once
 
@@ -32,9 +34,11 @@
 
 #include "sim/core/time.h"
 #include "tracking/imu/imu_model.h"
+#include "tracking/imu/recorded_imu.h"
 #include "tracking/motion_source.h"
 #include "tracking/predictor.h"
 #include "tracking/tracker.h"
+#include "tracking/traces/pose_history.h"
 
 namespace mtp::sim {
 
@@ -60,6 +64,11 @@ std::vector<tracking::TrackerReport> reports_at(const tracking::MotionSource& tr
 std::string add_simulated_gyro(std::vector<tracking::TrackerReport>& reports, const tracking::MotionSource& truth,
                                TimePoint begin, TimePoint end, const tracking::ImuModelConfig& imu,
                                std::uint64_t seed);
+// Fills every report's gyro (and its saturation flag) from a recording's own IMU samples, in the head frame
+// (the newest at or before the report's sensor time, if it is at most `max_age` older; none otherwise) and
+// returns the description for gyro_source ("recorded gyro: ...", with how many reports got one).
+std::string add_recorded_gyro(std::vector<tracking::TrackerReport>& reports, const tracking::RecordedImu& imu,
+                              Duration max_age = Duration::ms(20));
 
 struct PredictOptions {
   std::vector<double> horizons_ms{5, 10, 20, 30, 50, 75, 100};
@@ -89,6 +98,11 @@ struct PredictResult {
   std::string split_text;        // how the split was made, for the output
   double jitter_cutoff_hz = 0;   // the options', for the output
 };
+
+// A recording as PredictMotion: its own samples as reports at their times; where `with_gyro`, the
+// recording's own gyro (`imu`, when not null) or else one simulated from the recording (seed 1).
+PredictMotion trace_motion(const tracking::PoseHistory& truth, std::string name,
+                           const tracking::RecordedImu* imu, bool with_gyro);
 
 // Throws std::invalid_argument for an unknown predictor, a horizon <= 0, a display rate <= 0, a jitter cut-off
 // outside [0, display rate / 2), or a motion

@@ -506,7 +506,8 @@ MotionSetup read_motion(const Table& root, std::uint64_t seed, TimePoint end) {
 
 std::unique_ptr<tracking::PoseHistory> load_trace(const std::filesystem::path& path, const std::string& format,
                                                   const std::vector<std::string>& keys,
-                                                  const std::string& what, nlohmann::json* report) {
+                                                  const std::string& what, nlohmann::json* report,
+                                                  std::shared_ptr<const tracking::RecordedImu>* imu) {
   // A TOML basic string: backslashes and quotes escaped, control characters as \uXXXX.
   auto quote = [](const std::string& s) {
     std::string q = "\"";
@@ -533,7 +534,23 @@ std::unique_ptr<tracking::PoseHistory> load_trace(const std::filesystem::path& p
   const auto doc = config::Document::parse(text, what);
   MotionSetup setup = read_motion(doc->root(), 0, TimePoint::origin());
   doc->check_all_used();
+  if (imu) {
+    *imu = nullptr;
+    setup.want_imu = format == "libsurvive" ||
+                     (format == "euroc" && std::filesystem::exists((std::filesystem::is_directory(path)
+                                                                        ? path
+                                                                        : path.parent_path().parent_path()) /
+                                                                       "imu0" / "data.csv"));
+  }
   load_motion(setup);
+  if (imu && setup.imu && !setup.imu->samples.empty()) {
+    auto mapped = std::make_shared<tracking::RecordedImu>(*setup.imu);
+    for (auto& x : mapped->samples) {
+      x.gyro_rad_s = setup.axes.apply_axial(x.gyro_rad_s);
+      x.accel_m_s2 = setup.axes.apply(x.accel_m_s2);
+    }
+    *imu = std::move(mapped);
+  }
   if (!dynamic_cast<tracking::PoseHistory*>(setup.truth.get()))
     throw config::ConfigError(what + ": not a recorded trace");
   std::unique_ptr<tracking::PoseHistory> history(static_cast<tracking::PoseHistory*>(setup.truth.release()));

@@ -39,10 +39,14 @@ void load_motion(MotionSetup& setup);
 // repairs), outside an experiment: `format` and `path` as those keys, `keys` further [motion] keys as
 // TOML lines (`device = "T20"`, `end_s = 30`). The trace's first sample is put at t = 0. Problems throw
 // ConfigError naming `what` (the caller's name for the options) and the key, or the trace's
-// "file:line: ...". `report`, when given, receives what motion.* in summary.json would hold.
+// "file:line: ...". `report`, when given, receives what motion.* in summary.json would hold. `imu`, when
+// given, receives the recording's own IMU samples where it has them (libsurvive i lines; EuRoC imu0 where
+// that file exists beside the ground truth), on the poses' time base and turned into the same head axes
+// as the poses ([motion] axes; the IMU's own axes taken as the head's), or null.
 std::unique_ptr<tracking::PoseHistory> load_trace(const std::filesystem::path& path, const std::string& format,
                                                   const std::vector<std::string>& keys,
-                                                  const std::string& what, nlohmann::json* report = nullptr);
+                                                  const std::string& what, nlohmann::json* report = nullptr,
+                                                  std::shared_ptr<const tracking::RecordedImu>* imu = nullptr);
 
 // The validation report as JSON (counts of each check and repair, notes), for summary.json.
 nlohmann::json to_json(const tracking::ValidationReport& r);

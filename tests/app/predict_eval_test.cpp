@@ -1,9 +1,11 @@
 // Tests of sim/app/predict_eval: closed-form errors on a constant turn, the hold-out split, and the
-// size of the errors on the public Nasrabadi sample against an independent reference computation.
+// size of the errors on the public Nasrabadi sample against an independent reference computation, and
+// the recorded gyro of the public Index recording feeding the gyro predictors.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -124,14 +126,7 @@ TEST_CASE("On the public Nasrabadi sample the 50 ms errors of none and constant 
     const auto path = mtp::test::shared_file(std::string("traces/public/nasrabadi2019/Traces/") + f);
     if (!path) return;
     const auto truth = mtp::sim::load_trace(*path, "nasrabadi", {}, "test");
-    PredictMotion m;
-    m.name = f;
-    m.truth = truth.get();
-    m.begin = truth->begin();
-    m.end = truth->end();
-    std::vector<TimePoint> times;
-    for (std::size_t i = 0; i < truth->size(); ++i) times.push_back(truth->time(i));
-    m.reports = mtp::sim::reports_at(*truth, times);
+    const PredictMotion m = mtp::sim::trace_motion(*truth, f, nullptr, false);
     PredictOptions o;
     o.predictors = {"none", "constant_velocity"};
     o.horizons_ms = {50};
@@ -155,4 +150,49 @@ TEST_CASE("On the public Nasrabadi sample the 50 ms errors of none and constant 
   CHECK(none_rms <= 3.2);
   CHECK(cv_rms >= 0.3);
   CHECK(cv_rms <= 0.65);
+}
+
+TEST_CASE("A recording's own gyro reaches each report from the newest sample at most max_age older", "[app]") {
+  mtp::tracking::RecordedImu imu;
+  imu.source = "test IMU";
+  for (int i = 0; i < 5; ++i) {
+    mtp::tracking::ImuSample x;
+    x.sample_time = x.arrival_time = TimePoint::from_ns(i * 10'000'000);  // every 10 ms
+    x.gyro_rad_s = mtp::Vec3(i, 0, 0);
+    x.gyro_saturated = i == 2;
+    imu.samples.push_back(x);
+  }
+  std::vector<mtp::tracking::TrackerReport> reports(4);
+  const std::int64_t at_ms[] = {5, 20, 29, 75};  // the last is 35 ms after the newest sample
+  for (int i = 0; i < 4; ++i) reports[i].sensor_time = TimePoint::from_ns(at_ms[i] * 1'000'000);
+  const std::string source = mtp::sim::add_recorded_gyro(reports, imu, Duration::ms(20));
+  CHECK_THAT(source, Catch::Matchers::Contains("recorded gyro: test IMU"));
+  CHECK_THAT(source, Catch::Matchers::Contains("3 of 4 reports"));
+  CHECK(reports[0].gyro_rad_s->x == 0);
+  CHECK(reports[1].gyro_rad_s->x == 2);
+  CHECK(reports[1].gyro_saturated);
+  CHECK(reports[2].gyro_rad_s->x == 2);
+  CHECK_FALSE(reports[3].gyro_rad_s.has_value());
+}
+
+TEST_CASE("On the public Index yank the recorded gyro beats holding the pose and flags its clipped samples", "[app]") {
+  const auto path = mtp::test::shared_file("traces/public/libsurvive-extras-data/tests/index-yank-up-down.rec.gz");
+  if (!path) return;
+  std::shared_ptr<const mtp::tracking::RecordedImu> imu;
+  const auto truth = mtp::sim::load_trace(*path, "libsurvive", {"on_time_repeat = \"drop\""}, "test", nullptr, &imu);
+  REQUIRE(imu);
+  CHECK(imu->samples.size() > 1000);
+  const PredictMotion m = mtp::sim::trace_motion(*truth, "index yank", imu.get(), true);
+  CHECK_THAT(m.gyro_source, Catch::Matchers::StartsWith("recorded gyro: libsurvive IMU of T20"));
+  std::size_t saturated = 0;
+  for (const auto& r : m.reports) saturated += r.gyro_saturated;
+  CHECK(saturated > 0);  // the yank clips the Index's gyro (the public README says so)
+  PredictOptions o;
+  o.predictors = {"none", "constant_velocity_gyro"};
+  o.horizons_ms = {20};
+  const PredictResult r = mtp::sim::evaluate_predictors(m, o);
+  const auto* none = mtp::sim::find_row(r, "none", 20, "per_report");
+  const auto* gyro = mtp::sim::find_row(r, "constant_velocity_gyro", 20, "per_report");
+  INFO("20 ms per report: none " << none->rms_deg << " deg, constant velocity from the recorded gyro " << gyro->rms_deg);
+  CHECK(gyro->rms_deg < 0.8 * none->rms_deg);
 }

@@ -30,6 +30,9 @@ class MotionSource {
  public:
   virtual ~MotionSource() = default;
   virtual PoseSample pose_at(TimePoint t) const = 0;
+  // The position alone (pose_at(t).pose.position): a source that only rotates answers without
+  // evaluating its orientation (the IMU model differentiates positions twice per sample).
+  virtual Vec3 position_at(TimePoint t) const { return pose_at(t).pose.position; }
   // The span over which the source has data (synthetic sources: all of time).
   virtual TimePoint begin() const { return TimePoint::min(); }
   virtual TimePoint end() const { return TimePoint::max(); }

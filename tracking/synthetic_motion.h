@@ -38,6 +38,7 @@ class ConstantTurn final : public MotionSource {
  public:
   ConstantTurn(double speed_deg_s, Vec3 axis = {0, 1, 0}, TimePoint t0 = TimePoint::origin());
   PoseSample pose_at(TimePoint t) const override;
+  Vec3 position_at(TimePoint) const override { return {0, 0, 0}; }  // rotation only
   std::string describe() const override;
 
  private:
@@ -52,6 +53,7 @@ class Sinusoid final : public MotionSource {
   Sinusoid(double amplitude_deg, double frequency_hz, double phase_deg = 0.0, Vec3 axis = {0, 1, 0},
            TimePoint t0 = TimePoint::origin());
   PoseSample pose_at(TimePoint t) const override;
+  Vec3 position_at(TimePoint) const override { return {0, 0, 0}; }  // rotation only
   std::string describe() const override;
   double peak_speed_deg_s() const;
 
@@ -78,6 +80,7 @@ class MinJerkTurns final : public MotionSource {
  public:
   explicit MinJerkTurns(const MinJerkConfig& c);
   PoseSample pose_at(TimePoint t) const override;
+  Vec3 position_at(TimePoint) const override { return {0, 0, 0}; }  // rotation only
   std::string describe() const override;
   Duration slot() const { return Duration::ns(slot_ns_); }
   // The angle (deg) the head turns towards during turn k, and the turn's start and duration.
@@ -102,6 +105,7 @@ class SineSumMotion final : public MotionSource {
   SineSumMotion(std::vector<SineComponent> yaw, std::vector<SineComponent> pitch,
                 std::vector<SineComponent> roll, std::string what, TimePoint t0 = TimePoint::origin());
   PoseSample pose_at(TimePoint t) const override;
+  Vec3 position_at(TimePoint) const override { return {0, 0, 0}; }  // rotation only
   std::string describe() const override { return what_; }
   // Per axis (0 yaw, 1 pitch, 2 roll): the angle and its rate at t, rad and rad/s.
   double angle(int axis, TimePoint t) const;

@@ -27,12 +27,13 @@ Projection::Projection(const Fov& fov, int width, int height) : fov_(fov), width
   tr_ = std::tan(fov.angle_right);
   tu_ = std::tan(fov.angle_up);
   td_ = std::tan(fov.angle_down);
+  x_per_tan_ = width_ / (tr_ - tl_);
+  y_per_tan_ = height_ / (tu_ - td_);
 }
 
 std::optional<glm::dvec2> Projection::to_pixel(const glm::dvec3& p) const {
   if (!(p.z < 0)) return std::nullopt;
-  const double tx = p.x / -p.z, ty = p.y / -p.z;
-  return glm::dvec2((tx - tl_) / (tr_ - tl_) * width_, (ty - td_) / (tu_ - td_) * height_);
+  return pixel_of_tangents(p.x / -p.z, p.y / -p.z);
 }
 
 glm::dvec3 Projection::direction(const glm::dvec2& pixel) const {

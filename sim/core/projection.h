@@ -43,6 +43,10 @@ class Projection {
   // The pixel coordinates (y up) where the view-space point p projects; nullopt unless p.z < 0
   // (in front of the eye). Points outside the image map outside [0, width) × [0, height).
   std::optional<glm::dvec2> to_pixel(const glm::dvec3& p) const;
+  // The pixel coordinates of the view tangents (tx, ty) = (x / -z, y / -z): to_pixel past the divide.
+  glm::dvec2 pixel_of_tangents(double tx, double ty) const {
+    return glm::dvec2((tx - tl_) * x_per_tan_, (ty - td_) * y_per_tan_);
+  }
   // The unit view-space direction through pixel coordinates (x, y) (y up): to_pixel's inverse.
   glm::dvec3 direction(const glm::dvec2& pixel) const;
   // The GL-style clip matrix (column-major GLM, acting on column vectors) for near/far distances
@@ -59,6 +63,7 @@ class Projection {
   Fov fov_;
   int width_ = 0, height_ = 0;
   double tl_ = 0, tr_ = 0, tu_ = 0, td_ = 0;  // tangents of the four angles (signed)
+  double x_per_tan_ = 0, y_per_tan_ = 0;       // pixels per tangent unit: width / (tr − tl), height / (tu − td)
 };
 
 }  // namespace mtp

@@ -24,22 +24,25 @@ double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t ey
 double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel,
                             const Vec3& dir_view) const {
   const EyeGeometry& e = eyes_[eye];
-  Vec3 seen_view;                                       // the point in the true eye's view space
+  Vec3 seen_view;  // the point in the true eye's view space
   if (std::isinf(depth_)) {
-    seen_view = glm::conjugate(truth.orientation) * (shown.orientation * dir_view);
+    // One rotation by the relative orientation truth⁻¹·shown (the eyes' offsets do not matter at infinity).
+    seen_view = (glm::conjugate(truth.orientation) * shown.orientation) * dir_view;
   } else {
     const Vec3 eye_shown = shown.position + shown.orientation * e.offset;
     const Vec3 eye_true = truth.position + truth.orientation * e.offset;
     const Vec3 point = eye_shown + shown.orientation * (dir_view * (depth_ / -dir_view.z));
     seen_view = glm::conjugate(truth.orientation) * (point - eye_true);
   }
-  const Vec3 seen_dir = glm::normalize(seen_view);
-  if (-seen_dir.z > kMinAxisCosine)
-    if (const auto px = e.projection.to_pixel(seen_view)) {
-      const double d = glm::length(*px - pixel);
-      if (std::isfinite(d)) return d;
-    }
-  const double c = glm::dot(seen_dir, dir_view);
+  // Within 89° of the view axis: −z / |p| > cos 89°, compared squared (no square root on the common path).
+  const double len2 = glm::dot(seen_view, seen_view);
+  if (seen_view.z < 0 && seen_view.z * seen_view.z > kMinAxisCosine * kMinAxisCosine * len2) {
+    const double inv = -1.0 / seen_view.z;
+    const glm::dvec2 d = e.projection.pixel_of_tangents(seen_view.x * inv, seen_view.y * inv) - pixel;
+    const double dist = std::sqrt(d.x * d.x + d.y * d.y);
+    if (std::isfinite(dist)) return dist;
+  }
+  const double c = len2 > 0 ? glm::dot(seen_view, dir_view) / std::sqrt(len2) : 1.0;  // a point at the eye: none
   return rad_to_deg(std::acos(std::clamp(c, -1.0, 1.0))) * ppd_;
 }
 

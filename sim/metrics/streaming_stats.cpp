@@ -13,6 +13,7 @@ StreamingStats::StreamingStats(double relative_error, double zero_below)
     throw std::invalid_argument("StreamingStats: relative error must be in (0, 0.5)");
   gamma_ = (1 + alpha_) / (1 - alpha_);
   log_gamma_ = std::log(gamma_);
+  inv_log_gamma_ = 1.0 / log_gamma_;
 }
 
 void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
@@ -43,7 +44,7 @@ void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
 }
 
 std::int64_t StreamingStats::index_of(double m) const {
-  return static_cast<std::int64_t>(std::ceil(std::log(m) / log_gamma_));
+  return static_cast<std::int64_t>(std::ceil(std::log(m) * inv_log_gamma_));
 }
 
 double StreamingStats::value_of(std::int64_t i) const {

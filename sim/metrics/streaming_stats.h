@@ -61,6 +61,7 @@ class StreamingStats {
   double order_statistic(std::uint64_t rank) const;  // 0-based rank, estimated
 
   double alpha_, gamma_, log_gamma_, zero_below_;
+  double inv_log_gamma_;  // 1 / log γ: an index is a logarithm and a multiply
   std::uint64_t n_ = 0, zeros_ = 0;
   double sum_ = 0, sum_c_ = 0;    // Neumaier
   double w_mean_ = 0, w_m2_ = 0;  // Welford

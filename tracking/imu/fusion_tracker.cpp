@@ -39,9 +39,10 @@ void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
     filter_.update(s);
     // FIFO: never before the previous one.
     TrackerReport r = fused_report(filter_, s, std::max(s.arrival_time, newest_.arrival), reports_++);
-    r.pose.position = truth_.pose_at(s.sample_time).pose.position;
+    const Pose truth = truth_.pose_at(s.sample_time).pose;
+    r.pose.position = truth.position;
     newest_ = r;
-    const Quat qt = truth_.pose_at(s.sample_time).pose.orientation;
+    const Quat& qt = truth.orientation;
     max_tilt_ = std::max(max_tilt_, tilt_error(filter_.orientation(), qt));
     final_yaw_ = yaw_error(filter_.orientation(), qt);
     max_yaw_ = std::max(max_yaw_, std::abs(final_yaw_));

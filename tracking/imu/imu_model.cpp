@@ -40,10 +40,10 @@ ImuModel::ImuModel(const MotionSource& truth, const ImuModelConfig& cfg, std::ui
   prev_q_ = truth_.pose_at(clock_.tick(0)).pose.orientation;
 }
 
-Vec3 ImuModel::specific_force_body(TimePoint t, const Quat& q) const {
+Vec3 ImuModel::specific_force_body(TimePoint t, const Pose& now) const {
   const Duration h = Duration::ms(1);
-  const Vec3 p0 = truth_.pose_at(t - h).pose.position, p1 = truth_.pose_at(t).pose.position,
-             p2 = truth_.pose_at(t + h).pose.position;
+  const Vec3 p0 = truth_.position_at(t - h), p1 = now.position, p2 = truth_.position_at(t + h);
+  const Quat& q = now.orientation;
   const double hs = h.seconds();
   const Vec3 a_world = (p2 - 2.0 * p1 + p0) / (hs * hs);
   const Vec3 f_world = a_world - Vec3(0, -kStandardGravity, 0);
@@ -89,11 +89,14 @@ ImuSample ImuModel::sample(bool& dropped) {
     Vec3 rate = delta / dt;
     prev_q_ = q;
     // Bias random walk over the interval, then white noise.
-    gyro_bias_ += normal3(gyro_walk_, deg_to_rad(cfg_.gyro_bias_walk_deg_s_rt_s) * std::sqrt(dt));
-    accel_bias_ += normal3(accel_walk_, cfg_.accel_bias_walk_m_s2_rt_s * std::sqrt(dt));
+    // (A walk of zero density adds exact zeros: its stream, used by nothing else, is not drawn.)
+    if (cfg_.gyro_bias_walk_deg_s_rt_s != 0)
+      gyro_bias_ += normal3(gyro_walk_, deg_to_rad(cfg_.gyro_bias_walk_deg_s_rt_s) * std::sqrt(dt));
+    if (cfg_.accel_bias_walk_m_s2_rt_s != 0)
+      accel_bias_ += normal3(accel_walk_, cfg_.accel_bias_walk_m_s2_rt_s * std::sqrt(dt));
     const double rt_rate = std::sqrt(1.0 / dt);
     rate += gyro_bias_ + normal3(gyro_noise_, deg_to_rad(cfg_.gyro_noise_deg_s_rt_hz) * rt_rate);
-    Vec3 f = specific_force_body(t, q) + accel_bias_ +
+    Vec3 f = specific_force_body(t, truth_now.pose) + accel_bias_ +
              normal3(accel_noise_, cfg_.accel_noise_m_s2_rt_hz * rt_rate);
 
     ImuSample s;

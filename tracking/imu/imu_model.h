@@ -66,7 +66,7 @@ class ImuModel {
 
  private:
   ImuSample sample(bool& dropped);  // sample n_, then n_ += 1
-  Vec3 specific_force_body(TimePoint t, const Quat& q) const;
+  Vec3 specific_force_body(TimePoint t, const Pose& now) const;  // now: the truth at t
   double quantize(double v, double full_scale, bool& saturated) const;
 
   const MotionSource& truth_;

@@ -7,59 +7,11 @@ namespace mtp::display {
 
 PresentationStats presentation_stats(const std::vector<ScreenRefresh>& refreshes,
                                      const std::vector<std::int64_t>& presented) {
-  PresentationStats s;
-  s.refreshes = static_cast<std::int64_t>(refreshes.size());
-  s.frames_presented = static_cast<std::int64_t>(presented.size());
-  std::vector<int> shown(presented.size(), 0);
-  auto index_of = [&](std::int64_t id) -> std::ptrdiff_t {
-    auto it = std::lower_bound(presented.begin(), presented.end(), id);
-    return it != presented.end() && *it == id ? it - presented.begin() : -1;
-  };
-  std::int64_t previous_last = -1;
-  for (const ScreenRefresh& r : refreshes) {
-    bool any = false, all_previous = previous_last >= 0;
-    std::int64_t last_counted = -2;
-    for (const ScreenBand& b : r.bands) {
-      if (b.frame_id >= 0) any = true;
-      if (b.frame_id != previous_last) all_previous = false;
-      if (b.frame_id < 0 || b.frame_id == last_counted) continue;
-      last_counted = b.frame_id;
-      if (const auto i = index_of(b.frame_id); i >= 0) ++shown[static_cast<std::size_t>(i)];
-    }
-    if (any) ++s.refreshes_with_frame;
-    if (all_previous) ++s.repeated_refreshes;
-    if (!r.tear_lines.empty()) ++s.torn_refreshes;
-    s.tear_lines += static_cast<std::int64_t>(r.tear_lines.size());
-    if (!r.bands.empty()) previous_last = r.bands.back().frame_id;
-  }
-  std::size_t last_shown = 0;
-  for (std::size_t i = 0; i < shown.size(); ++i)
-    if (shown[i] > 0) last_shown = i + 1;
-  double sum = 0, sum2 = 0;
-  std::int64_t judged = 0;  // shown frames whose time on screen is complete (all but the last shown)
-  int previous = -1;
-  for (std::size_t i = 0; i < shown.size(); ++i) {
-    const int n = shown[i];
-    if (n == 0) {
-      ++(i < last_shown ? s.frames_dropped : s.frames_pending);
-      continue;
-    }
-    ++s.frames_shown;
-    if (i + 1 == last_shown) continue;  // still on screen when the run ended: its count is cut off
-    ++judged;
-    sum += n;
-    sum2 += static_cast<double>(n) * n;
-    s.display_periods_max = std::max(s.display_periods_max, n);
-    if (previous >= 0 && n != previous) ++s.cadence_changes;
-    previous = n;
-  }
-  if (judged > 0) {
-    const double k = static_cast<double>(judged);
-    s.display_periods_mean = sum / k;
-    s.display_periods_stddev =
-        std::sqrt(std::max(0.0, sum2 / k - s.display_periods_mean * s.display_periods_mean));
-  }
-  return s;
+  // One way to count: the streamed counter, every frame presented before the refreshes that show it.
+  PresentationCounter c;
+  for (const std::int64_t id : presented) c.add_presented(id);
+  for (const ScreenRefresh& r : refreshes) c.add_refresh(r);
+  return c.finish();
 }
 
 PresentationStats presentation_stats(const Presenter& p) {

@@ -68,7 +68,8 @@ class PresentationCounter {
   std::int64_t judged_ = 0;
 };
 
-// `presented`: the ids of every frame presented, increasing. Refreshes in order.
+// `presented`: the ids of every frame presented, increasing. Refreshes in order. (A PresentationCounter
+// fed the whole sequence.)
 PresentationStats presentation_stats(const std::vector<ScreenRefresh>& refreshes,
                                      const std::vector<std::int64_t>& presented);
 // The same, from a presenter's own records.

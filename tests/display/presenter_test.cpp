@@ -158,6 +158,42 @@ TEST_CASE("Judder leaves out the last shown frame, whose time on screen the end 
   CHECK(s.display_periods_stddev == 0.0);
 }
 
+TEST_CASE("Streamed as they happen, frames and refreshes count what the whole sequence counts", "[display]") {
+  // Frames shown for 1, 2 or 3 periods by a fixed pattern, one never shown (dropped), the last pending;
+  // each frame is presented just before the first refresh that shows it, as a live run feeds the counter.
+  const int pattern[] = {1, 2, 0, 3, 1, 1, 2, 0, 2, 1};
+  std::vector<ScreenRefresh> refreshes;
+  std::vector<std::int64_t> presented;
+  PresentationCounter live;
+  std::int64_t n = 0;
+  for (std::int64_t id = 0; id < 10; ++id) {
+    presented.push_back(id);
+    live.add_presented(id);
+    for (int k = 0; k < pattern[id]; ++k, ++n) {
+      refreshes.push_back({n, {{0, 100, id}}, {}, k == 0});
+      live.add_refresh(refreshes.back());
+    }
+  }
+  presented.push_back(10);
+  live.add_presented(10);
+  const PresentationStats whole = presentation_stats(refreshes, presented), streamed = live.finish();
+  CHECK(streamed.frames_shown == 8);
+  CHECK(streamed.frames_dropped == 2);
+  CHECK(streamed.frames_pending == 1);
+  CHECK(streamed.repeated_refreshes == n - 8);
+  // Judged: every shown frame but the last (1): 1, 2, 3, 1, 1, 2, 2; cadence changes between them: 4.
+  CHECK(streamed.cadence_changes == 4);
+  CHECK_THAT(streamed.display_periods_mean, WithinAbs(12.0 / 7.0, 1e-12));
+  CHECK(streamed.display_periods_max == 3);
+  CHECK(whole.frames_shown == streamed.frames_shown);
+  CHECK(whole.frames_dropped == streamed.frames_dropped);
+  CHECK(whole.frames_pending == streamed.frames_pending);
+  CHECK(whole.repeated_refreshes == streamed.repeated_refreshes);
+  CHECK(whole.cadence_changes == streamed.cadence_changes);
+  CHECK(whole.display_periods_mean == streamed.display_periods_mean);
+  CHECK(whole.display_periods_stddev == streamed.display_periods_stddev);
+}
+
 TEST_CASE("Acquire blocks under double buffering until a vblank releases the image on screen", "[display]") {
   const Panel panel(panel_100hz());
   Presenter p(panel, {PresentMode::fifo, 2});

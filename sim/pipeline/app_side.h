@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "display/panel.h"
+#include "display/presenter.h"
 #include "display/presentation_stats.h"
 #include "display/frame_pacer.h"
 #include "sim/core/event_queue.h"
@@ -88,6 +89,32 @@ struct App {
   // Starts a frame now: the pose for its display time, and its render time from the render cost.
   const FrameRecord& start_frame();
 };
+
+// Hands every refresh the presenter has finished (vblank before config.end; `all`: every one left) to
+// the emitter, in order. Each band showing a presented id gets its shown record from `fill(id, band)`:
+// what the arrangement knows of that id (an application frame, or a compositor warp of one).
+template <class Fill>
+void emit_finished_refreshes(display::Presenter& pres, const display::Panel& panel, const LoopConfig& config,
+                             Emitter& out, bool all, Fill&& fill) {
+  for (display::ScreenRefresh& r : pres.take_final_refreshes(all)) {
+    const TimePoint vblank = panel.vblank_start(r.refresh);
+    if (vblank >= config.end) continue;
+    RefreshRecord rr;
+    rr.refresh = r.refresh;
+    rr.vblank = vblank;
+    rr.tear_lines = std::move(r.tear_lines);
+    rr.bands.reserve(r.bands.size());
+    for (const display::ScreenBand& b : r.bands) {
+      ShownBand s;
+      s.line_begin = b.line_begin;
+      s.line_end = b.line_end;
+      s.frame_id = b.frame_id;
+      if (b.frame_id >= 0) fill(b.frame_id, s);
+      rr.bands.push_back(std::move(s));
+    }
+    out.emit(std::move(rr));
+  }
+}
 
 // Runs q to config.end, in a hundred steps of simulated time when progress is wanted (the events and
 // their order are the same either way).

@@ -76,36 +76,23 @@ struct Composited {
       drain(false);
     });
   }
+  // Hands every finished refresh to the emitter: each band shows a warp (of an application frame); the
+  // warps before the oldest one the newest refresh shows can no longer be shown and are let go.
   void drain(bool all) {
-    for (display::ScreenRefresh& r : pres.take_final_refreshes(all)) {
-      const TimePoint vblank = panel.vblank_start(r.refresh);
-      if (vblank >= cfg.end) continue;
-      RefreshRecord rr;
-      rr.refresh = r.refresh;
-      rr.vblank = vblank;
-      rr.tear_lines = std::move(r.tear_lines);
-      std::int64_t oldest_warp = -1;
-      for (const display::ScreenBand& b : r.bands) {
-        ShownBand s;
-        s.line_begin = b.line_begin;
-        s.line_end = b.line_end;
-        if (b.frame_id >= 0) {
-          const WarpRecord& w = warps[static_cast<std::size_t>(b.frame_id - warps_base)];
-          if (oldest_warp < 0) oldest_warp = b.frame_id;
-          s.frame_id = w.app_frame;
-          s.shown = w.pose;
-          s.pose = w.pose.first;
-          s.pose_time = w.pose.use.read;
-          if (const FrameRecord& f = out.frame(w.app_frame); f.target_refresh >= 0) s.predicted_display = f.predicted_display;
-          s.warped = stages.warp.kind() != WarpKind::none;
-        }
-        rr.bands.push_back(std::move(s));
-      }
-      out.emit(std::move(rr));
-      while (oldest_warp >= 0 && warps_base < oldest_warp && !warps.empty()) {
-        warps.pop_front();
-        ++warps_base;
-      }
+    std::int64_t oldest_warp = -1;
+    emit_finished_refreshes(pres, panel, cfg, out, all, [this, &oldest_warp](std::int64_t id, ShownBand& s) {
+      const WarpRecord& w = warps[static_cast<std::size_t>(id - warps_base)];
+      if (oldest_warp < 0 || id < oldest_warp) oldest_warp = id;
+      s.frame_id = w.app_frame;
+      s.shown = w.pose;
+      s.pose = w.pose.first;
+      s.pose_time = w.pose.use.read;
+      if (const FrameRecord& f = out.frame(w.app_frame); f.target_refresh >= 0) s.predicted_display = f.predicted_display;
+      s.warped = stages.warp.kind() != WarpKind::none;
+    });
+    while (oldest_warp >= 0 && warps_base < oldest_warp && !warps.empty()) {
+      warps.pop_front();
+      ++warps_base;
     }
   }
 };

@@ -45,33 +45,16 @@ struct Direct {
       next_frame();
     });
   }
-  // Hands every refresh the presenter has finished (vblank before the end) to the emitter.
+  // Hands every finished refresh to the emitter: each band shows an application frame as rendered.
   void drain(bool all) {
-    for (display::ScreenRefresh& r : pres.take_final_refreshes(all)) {
-      const TimePoint vblank = panel.vblank_start(r.refresh);
-      if (vblank >= cfg.end) continue;
-      RefreshRecord rr;
-      rr.refresh = r.refresh;
-      rr.vblank = vblank;
-      rr.tear_lines = std::move(r.tear_lines);
-      rr.bands.reserve(r.bands.size());
-      for (const display::ScreenBand& b : r.bands) {
-        ShownBand s;
-        s.line_begin = b.line_begin;
-        s.line_end = b.line_end;
-        s.frame_id = b.frame_id;
-        if (b.frame_id >= 0) {
-          const FrameRecord& f = out.frame(b.frame_id);
-          s.shown.first = s.shown.last = f.render_pose;
-          s.shown.use = f.use;
-          s.pose = f.render_pose;
-          s.pose_time = f.pose_sample;
-          if (f.target_refresh >= 0) s.predicted_display = f.predicted_display;
-        }
-        rr.bands.push_back(std::move(s));
-      }
-      out.emit(std::move(rr));
-    }
+    emit_finished_refreshes(pres, panel, cfg, out, all, [this](std::int64_t id, ShownBand& s) {
+      const FrameRecord& f = out.frame(id);
+      s.shown.first = s.shown.last = f.render_pose;
+      s.shown.use = f.use;
+      s.pose = f.render_pose;
+      s.pose_time = f.pose_sample;
+      if (f.target_refresh >= 0) s.predicted_display = f.predicted_display;
+    });
   }
 };
 

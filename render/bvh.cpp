@@ -27,12 +27,15 @@ struct Box {
   }
 };
 
-// Slab test; returns the entry distance or +inf when the box is missed.
-float hit_box(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& o, const glm::vec3& inv_d,
-              float t_min, float t_max) {
-  const glm::vec3 t0 = (lo - o) * inv_d, t1 = (hi - o) * inv_d;
-  const glm::vec3 tn = glm::min(t0, t1), tf = glm::max(t0, t1);
-  const float enter = std::max({tn.x, tn.y, tn.z, t_min}), leave = std::min({tf.x, tf.y, tf.z, t_max});
+// Slab test; returns the entry distance or +inf when the box is missed. Inlined: it runs twice per
+// inner node visited.
+[[gnu::always_inline]] inline float hit_box(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& o,
+                                            const glm::vec3& inv_d, float t_min, float t_max) {
+  const float x0 = (lo.x - o.x) * inv_d.x, x1 = (hi.x - o.x) * inv_d.x;
+  const float y0 = (lo.y - o.y) * inv_d.y, y1 = (hi.y - o.y) * inv_d.y;
+  const float z0 = (lo.z - o.z) * inv_d.z, z1 = (hi.z - o.z) * inv_d.z;
+  const float enter = std::max(std::max(std::min(x0, x1), std::min(y0, y1)), std::max(std::min(z0, z1), t_min));
+  const float leave = std::min(std::min(std::max(x0, x1), std::max(y0, y1)), std::min(std::max(z0, z1), t_max));
   return enter <= leave ? enter : INFINITY;
 }
 
@@ -70,6 +73,12 @@ Bvh::Bvh(std::vector<glm::vec3> corners) : corners_(std::move(corners)) {
   nodes_.reserve(2 * static_cast<std::size_t>(n) + 1);
   nodes_.push_back({});
   if (n > 0) build(0, 0, n, 1, centroids);
+  // The corners into leaf order, so that a leaf's triangles sit side by side in memory.
+  std::vector<glm::vec3> by_leaf;
+  by_leaf.reserve(corners_.size());
+  for (const std::uint32_t t : order_)
+    for (std::uint32_t k = 0; k < 3; ++k) by_leaf.push_back(corners_[3 * t + k]);
+  corners_ = std::move(by_leaf);
 }
 
 void Bvh::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, int depth,
@@ -153,17 +162,26 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   for (int k = 0; k < 3; ++k)
     if (std::abs(d[k]) < 1e-20f) d[k] = std::copysign(1e-20f, d[k]);
   const glm::vec3 inv_d = 1.0f / d;
-  std::array<std::uint32_t, kMaxDepth + 2> stack;
+  // Each entry keeps its box's entry distance: a subtree whose box starts beyond the closest hit so far
+  // is skipped when popped.
+  struct Entry {
+    std::uint32_t node;
+    float t_enter;
+  };
+  std::array<Entry, kMaxDepth + 2> stack;
   int sp = 0;
-  if (hit_box(nodes_[0].lo, nodes_[0].hi, r.origin, inv_d, r.t_min, r.t_max) == INFINITY) return best;
-  stack[static_cast<std::size_t>(sp++)] = 0;
+  const float t_root = hit_box(nodes_[0].lo, nodes_[0].hi, r.origin, inv_d, r.t_min, r.t_max);
+  if (t_root == INFINITY) return best;
+  stack[static_cast<std::size_t>(sp++)] = {0, t_root};
   while (sp > 0) {
-    const Node& n = nodes_[stack[static_cast<std::size_t>(--sp)]];
+    const Entry e = stack[static_cast<std::size_t>(--sp)];
+    if (e.t_enter > r.t_max) continue;
+    const Node& n = nodes_[e.node];
     if (n.count > 0) {
       for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
-        const std::uint32_t t = order_[i];
-        if (auto h = intersect_triangle(r, corners_[3 * t], corners_[3 * t + 1], corners_[3 * t + 2])) {
-          h->triangle = t;
+        const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
+        if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
+          h->triangle = order_[i];
           r.t_max = h->t;
           best = h;
         }
@@ -177,8 +195,8 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
     const bool left_near = tl <= tr;
     const float t_near = left_near ? tl : tr, t_far = left_near ? tr : tl;
     const std::uint32_t near = left_near ? n.first : n.first + 1, far = left_near ? n.first + 1 : n.first;
-    if (t_far != INFINITY) stack[static_cast<std::size_t>(sp++)] = far;
-    if (t_near != INFINITY) stack[static_cast<std::size_t>(sp++)] = near;
+    if (t_far != INFINITY) stack[static_cast<std::size_t>(sp++)] = {far, t_far};
+    if (t_near != INFINITY) stack[static_cast<std::size_t>(sp++)] = {near, t_near};
   }
   return best;
 }

@@ -58,8 +58,8 @@ class Bvh {
   };
   void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, int depth,
              const std::vector<glm::vec3>& centroids);
-  std::vector<glm::vec3> corners_;    // by original triangle index
-  std::vector<std::uint32_t> order_;  // leaf ranges index this
+  std::vector<glm::vec3> corners_;    // during the build by original index, then in leaf order (order_'s)
+  std::vector<std::uint32_t> order_;  // leaf ranges index this; order_[i] is the original triangle index
   std::vector<Node> nodes_;
   int depth_ = 0;
 };

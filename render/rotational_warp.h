@@ -1,0 +1,63 @@
+// rotational_warp.h: rotational timewarp, the homography that re-projects a rendered image for a newer
+// orientation of the eye, its pass over an RGBA8 image, and the guard band it needs.
+//
+// Models: the book's post-rendering image warp for a change of orientation (LaValle §7.4, Figure 7.19:
+// yaw shifts the image horizontally, pitch vertically, roll rotates it about the principal point). A
+// display pixel p (pixel coordinates of sim/core/projection.h: y up, centres at +0.5) sees the direction
+// K⁻¹p; turned into the rendered eye's frame and projected, it lands at s = H·p with H = K·R·K⁻¹, R the
+// rotation taking display-eye directions to rendered-eye directions. K is the asymmetric projection's
+// intrinsic matrix acting on (x, y, −z) of an OpenXR view direction (a frame with +z forward and y up,
+// so that the spec's K = [[f, 0, W/2], [0, f, H/2], [0, 0, 1]] is the symmetric case). The warp is exact
+// for rotation about the eye's centre of projection, at any depth. Ignores translation: a head turning
+// about the neck also moves the eyes, and any x, y, z move leaves its parallax (a point at depth d keeps
+// a displacement of f·dx/d) and z's expansion uncorrected; that is the positional warp's job (issue 11
+// part 2). The pass samples bilinearly (render/bilinear.h) at H·p of every output pixel, outside the
+// image black or the edge repeated, with the homography stepped along a row (s += H's first column
+// per pixel) and one reciprocal per pixel; a sample behind the rendered eye (s.z ≤ 0) reads the border.
+#pragma once
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
+
+#include "render/bilinear.h"
+#include "render/image.h"
+#include "sim/core/pose.h"
+#include "sim/core/projection.h"
+
+namespace mtp::render {
+
+// K: pixel ∝ K·(x, y, −z) for a view-space direction (x, y, z) of the projection (z < 0 in front).
+glm::dmat3 intrinsic_matrix(const Projection& projection);
+
+// H = K·R·K⁻¹ for a rotation R in K's frame (+z forward): maps display pixels to rendered pixels.
+glm::dmat3 rotation_homography(const glm::dmat3& K, const glm::dmat3& R);
+
+// The timewarp homography of one eye: the image was rendered with the eye at orientation `rendered`
+// and is shown with it at `displayed` (world_from_eye quaternions, sim/core/pose.h; for a head pose,
+// the head's orientation, the eyes being fixed in the head). H maps display pixels to rendered pixels.
+glm::dmat3 timewarp_homography(const Projection& projection, const Quat& rendered, const Quat& displayed);
+
+// H·(p, 1) dehomogenised: where display pixel coordinates p sample the rendered image.
+glm::dvec2 apply_homography(const glm::dmat3& H, const glm::dvec2& p);
+
+// dst(p) = src(H·p) for every pixel of dst, bilinear, with the border policy outside src. src and dst
+// may differ in size (a guard-banded render warped to the display's size: fold the band's offset into
+// H, see guard_band_offset). dst must not be src.
+void rotational_warp(const ColorImage& src, const glm::dmat3& H, ColorImage& dst, Border border);
+
+// The margin, in pixels per side, that a render needs beyond the display so that any rotation of up to
+// `max_rotation_deg` about any axis finds rendered pixels for the whole display: the display's border
+// mapped through the homographies of rotations of that angle about 26 axes (the faces, edges and corners
+// of a cube), the farthest reach outside per side, rounded up. For an expected head speed ω (°/s) over
+// a warp horizon t (s), pass ω·t. The sides are left, right, bottom, top of the image.
+struct GuardBand {
+  int left = 0, right = 0, bottom = 0, top = 0;
+  int max_side() const;
+};
+GuardBand guard_band(const Projection& display, double max_rotation_deg);
+
+// The homography mapping display pixels to pixels of display.with_guard_band(margin), given the
+// display-to-display homography H: translate by the margin.
+glm::dmat3 guard_band_offset(const glm::dmat3& H, int margin);
+
+}  // namespace mtp::render

@@ -85,7 +85,11 @@ double inverse_closed_form(const RadialPolynomial& f, double r_d) {
 
 NewtonInverse inverse_newton(const RadialPolynomial& f, double r_d, double tolerance, int max_iterations) {
   NewtonInverse out;
-  double r = std::max(0.0, 2.0 * r_d - f(r_d));
+  // The curve with its axes swapped, r_d − (f(r_d) − r_d), kept within the bracket that monotonic
+  // growth gives: between r_d and r_d/scale(r_d²) (pincushion: f(r) ≥ r; barrel the other way round).
+  const double other = r_d / f.scale(r_d * r_d);
+  const double lo = std::max(0.0, std::min(r_d, other)), hi = std::max(r_d, other);
+  double r = std::clamp(2.0 * r_d - f(r_d), lo, hi);
   for (int i = 0; i < max_iterations; ++i) {
     const double slope = f.derivative(r);
     if (!(slope > 0.0)) break;  // a fold: no Newton step

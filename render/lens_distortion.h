@@ -55,7 +55,8 @@ void require_monotonic(const RadialPolynomial& f, double r_max, const char* what
 double inverse_closed_form(const RadialPolynomial& f, double r_d);
 
 // Newton's method on f(r) − r_d = 0 from r = 2·r_d − f(r_d) (the curve with its axes swapped, to first
-// order), kept ≥ 0; stops when a step is below `tolerance` or after `max_iterations`.
+// order) clamped between r_d and r_d/scale(r_d²), kept ≥ 0; stops when a step is below `tolerance` or after
+// `max_iterations`.
 struct NewtonInverse {
   double r_u = 0;
   int iterations = 0;

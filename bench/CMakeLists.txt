@@ -18,6 +18,9 @@ foreach(src ${bench_sources})
       message(STATUS "render_bench: OSMesa not found; llvmpipe is not measured")
     endif()
   endif()
+  if(name STREQUAL "warp_bench")
+    target_link_libraries(${name} PRIVATE mtpsim::render)  # the compositor passes of issue 11
+  endif()
   if(name STREQUAL "predict_bench")
     target_compile_definitions(${name} PRIVATE MTPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # finds ../shared
   endif()

@@ -1,0 +1,198 @@
+// warp_bench: the compositor passes of scene-spec.md §7 (copy, rotational timewarp, distortion with
+// chromatic aberration, and the two fused) over the rasterizer's 100k-triangle frame at 1080×1200 and
+// 2160×2160, on one thread, beside the floor set by this machine's memory bandwidth measured in the same
+// run: each pass reads a frame's worth of texels and writes a frame, the bytes of a plain copy, so its
+// floor is the copy's time (bytes read + written over the copy's bandwidth). Per pass: the median ms of
+// several runs (at least kMinRuns and kMinSeconds), the ratio to the floor, and cycles per pixel from
+// rdtsc (TSC cycles: the constant-rate reference clock, not the core's actual cycles under turbo), against
+// the targets of issue 11 (timewarp ≤ 3×, distortion ≤ 5×, fused ≤ 6× the floor). At 1080×1200 the
+// passes' check values are compared with llvmpipe's (scene-spec.md §9). Then the three inverses of the
+// lens model (render/lens_distortion.h): their error in pixels across the lens and their cost.
+// llvmpipe's compositor passes are not run here; the issue's figures for them are printed as quoted.
+// Usage: warp_bench [min_seconds]   (default 0.5 per pass)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <x86intrin.h>
+
+#include "render/distortion_pass.h"
+#include "render/lens_distortion.h"
+#include "render/rasterizer.h"
+#include "render/rotational_warp.h"
+#include "render/scene.h"
+
+using namespace mtp;
+using namespace mtp::render;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kWarmupRuns = 2;
+constexpr std::size_t kMinRuns = 9;
+constexpr double kDefaultMinSeconds = 0.5;
+constexpr int kSphereStacks = 158;                                  // the 100k-triangle sphere
+constexpr double kCoverageTolerance = 0.002, kMeanTolerance = 1.0;  // scene-spec.md §9
+// Issue 11's targets, as multiples of the bandwidth floor.
+constexpr double kTargetTimewarp = 3.0, kTargetDistortion = 5.0, kTargetFused = 6.0;
+// Issue 11's llvmpipe figures at 1080×1200, one thread (quoted, not measured here).
+constexpr double kQuotedLlvmpipeTimewarpMs = 14.2, kQuotedLlvmpipeDistortionMs = 20.6;
+
+struct Timing {
+  double median_ms = 0, min_ms = 0, max_ms = 0;
+  double median_tsc = 0;  // rdtsc ticks per run
+  std::size_t runs = 0;
+};
+
+Timing time_runs(const std::function<void()>& run, double min_seconds) {
+  for (int i = 0; i < kWarmupRuns; ++i) run();
+  std::vector<double> ms, tsc;
+  const auto start = Clock::now();
+  while (ms.size() < kMinRuns || std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
+    const auto t0 = Clock::now();
+    const unsigned long long c0 = __rdtsc();
+    run();
+    const unsigned long long c1 = __rdtsc();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    tsc.push_back(double(c1 - c0));
+  }
+  std::sort(ms.begin(), ms.end());
+  std::sort(tsc.begin(), tsc.end());
+  return {ms[ms.size() / 2], ms.front(), ms.back(), tsc[tsc.size() / 2], ms.size()};
+}
+
+// scene-spec.md §7's H = K·Ry(2°)·Rx(1°)·K⁻¹ from poses (tests/render checks it against the numbers).
+glm::dmat3 spec_homography(int width, int height) {
+  const Projection projection(Fov::symmetric_vertical(deg_to_rad(90.0), double(width) / height), width,
+                              height);
+  return timewarp_homography(projection, Quat(1.0, 0.0, 0.0, 0.0),
+                             quat_from_yaw_pitch_roll(deg_to_rad(-2.0), deg_to_rad(-1.0), 0.0));
+}
+
+struct PassCheck {
+  const char* name;
+  CheckValues v;
+};
+// scene-spec.md §9: llvmpipe's passes over the 100k frame at 1080x1200.
+constexpr PassCheck kPassChecks[] = {{"copy", {0.6980, 107.08, 72.34, 52.64}},
+                                     {"timewarp", {0.7460, 105.52, 70.91, 50.74}},
+                                     {"distortion+CA", {0.8551, 87.82, 57.84, 40.05}},
+                                     {"fused", {0.8550, 87.87, 57.86, 40.06}}};
+
+std::string check_against_spec(const char* pass, const ColorImage& out, const Rgba8 clear) {
+  const CheckValues v = check_values(out, clear);
+  for (const PassCheck& c : kPassChecks)
+    if (std::strcmp(c.name, pass) == 0) {
+      const bool ok = std::abs(v.coverage - c.v.coverage) <= kCoverageTolerance &&
+                      std::abs(v.mean_r - c.v.mean_r) <= kMeanTolerance &&
+                      std::abs(v.mean_g - c.v.mean_g) <= kMeanTolerance &&
+                      std::abs(v.mean_b - c.v.mean_b) <= kMeanTolerance;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%.4f (%.2f, %.2f, %.2f) vs llvmpipe %.4f (%.2f, %.2f, %.2f): %s",
+                    v.coverage, v.mean_r, v.mean_g, v.mean_b, c.v.coverage, c.v.mean_r, c.v.mean_g,
+                    c.v.mean_b, ok ? "pass" : "FAIL");
+      return buf;
+    }
+  return "";
+}
+
+void bench_resolution(int width, int height, double min_seconds) {
+  const Scene scene = benchmark_scene(kSphereStacks, false);
+  const ColorImage src = render_frame(scene, benchmark_camera(width, height), width, height);
+  ColorImage dst(width, height);
+  const glm::dmat3 H = spec_homography(width, height);
+  const LensDistortion lens = spec_lens(width, height);
+  const double pixels = double(width) * height, frame_bytes = pixels * sizeof(Rgba8);
+
+  struct Pass {
+    const char* name;
+    double target;  // × floor; 0: none (the floor itself)
+    std::function<void()> run;
+  };
+  const Pass passes[] = {
+      {"copy", 0.0,
+       [&] { std::memcpy(dst.pixels.data(), src.pixels.data(), static_cast<std::size_t>(frame_bytes)); }},
+      {"timewarp", kTargetTimewarp, [&] { rotational_warp(src, H, dst, Border::black); }},
+      {"distortion+CA", kTargetDistortion, [&] { distortion_pass(src, lens, dst, Border::black); }},
+      {"fused", kTargetFused, [&] { fused_timewarp_distortion_pass(src, H, lens, dst, Border::black); }},
+  };
+  std::printf("\n%dx%d (%.2f MB a frame; source: the rasterizer's 100k-triangle frame)\n", width, height,
+              frame_bytes / 1e6);
+  std::printf("%-14s %9s %17s %5s %9s %8s %9s %8s  %s\n", "pass", "median_ms", "min-max", "runs", "GB/s(r+w)",
+              "x_floor", "tsc/px", "target", width == 1080 && height == 1200 ? "check values (§9)" : "");
+  double floor_ms = 0, tsc_per_ms = 0;
+  for (const Pass& p : passes) {
+    const Timing t = time_runs(p.run, min_seconds);
+    if (floor_ms == 0) floor_ms = t.median_ms;
+    tsc_per_ms = t.median_tsc / t.median_ms;
+    const double ratio = t.median_ms / floor_ms;
+    char target[32] = "floor";
+    if (p.target > 0)
+      std::snprintf(target, sizeof target, "%s<=%.0fx", ratio <= p.target ? "met " : "MISS ", p.target);
+    char range[40];
+    std::snprintf(range, sizeof range, "%.3f-%.3f", t.min_ms, t.max_ms);
+    std::printf(
+        "%-14s %9.3f %17s %5zu %9.2f %8.2f %9.2f %8s  %s\n", p.name, t.median_ms, range, t.runs,
+        2 * frame_bytes / (t.median_ms * 1e6), ratio, t.median_tsc / pixels, target,
+        width == 1080 && height == 1200 ? check_against_spec(p.name, dst, scene.clear_color).c_str() : "");
+  }
+  std::printf("(TSC %.2f GHz, from rdtsc over steady_clock)\n", tsc_per_ms / 1e6);
+}
+
+void bench_inverses() {
+  // Error across the lens: r_u over [0, 1] (the image corners), in pixels at 1080x1200 (R0 = 807.2).
+  constexpr int kRadii = 100001;
+  const RadialPolynomial& f = kSpecChannels[2];  // the strongest channel, c1 = 0.24, c2 = 0.28
+  const double r0 = spec_lens(1080, 1200).r0;
+  std::vector<double> r_d(kRadii);
+  for (int i = 0; i < kRadii; ++i) r_d[static_cast<std::size_t>(i)] = f(double(i) / (kRadii - 1));
+  std::printf(
+      "\ninverse of the lens model (blue channel, c1 = %.2f, c2 = %.2f), over r in [0, 1] at 1080x1200:\n",
+      f.c1, f.c2);
+  std::printf("%-24s %14s %10s\n", "method", "max_error_px", "ns/eval");
+  const auto report = [&](const char* name, const std::function<double(double)>& inverse) {
+    double worst = 0, sink = 0;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < kRadii; ++i) {
+      const double r = inverse(r_d[static_cast<std::size_t>(i)]);
+      sink += r;
+      worst = std::max(worst, std::abs(r - double(i) / (kRadii - 1)));
+    }
+    const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / kRadii;
+    std::printf("%-24s %14.3g %10.1f%s\n", name, worst * r0, ns, sink < 0 ? " " : "");
+  };
+  report("closed form (eq. 7.17)", [&](double x) { return inverse_closed_form(f, x); });
+  report("Newton (tol 1e-13)", [&](double x) { return inverse_newton(f, x).r_u; });
+  for (const int size : {64, 256, 1024, 4096}) {
+    const InverseTable table(f, 1.0, size);
+    report(("table, " + std::to_string(size) + " entries").c_str(), [&](double x) { return table(x); });
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double min_seconds = argc > 1 ? std::atof(argv[1]) : kDefaultMinSeconds;
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3)
+    std::printf("load average: %.2f %.2f %.2f (1, 5, 15 min)\n", load[0], load[1], load[2]);
+  std::printf(
+      "compositor passes (scene-spec.md §7), one thread; floor = the copy's time (same bytes read + "
+      "written)\n");
+  bench_resolution(1080, 1200, min_seconds);
+  bench_resolution(2160, 2160, min_seconds);
+  std::printf("\nllvmpipe compositor passes: not measured\n");
+  std::printf(
+      "llvmpipe, quoted from issue 11 (not measured here), 1080x1200, one thread: timewarp %.1f ms, "
+      "distortion %.1f ms\n",
+      kQuotedLlvmpipeTimewarpMs, kQuotedLlvmpipeDistortionMs);
+  bench_inverses();
+  return 0;
+}

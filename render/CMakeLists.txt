@@ -13,3 +13,6 @@ mtpsim_warnings(mtpsim_render)
 # its AVX2/AVX-512 targets have FMA, which GCC would otherwise contract a·b + c into (C++ defaults to
 # -ffp-contract=fast; the baseline x86-64 scalar code has no FMA to contract into).
 set_source_files_properties(raster_simd.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The compositor passes' SIMD kernels repeat the scalar kernels' float operations in order, for the same
+# image bit for bit (render/warp_kernels.h), for the same reason.
+set_source_files_properties(warp_simd.cpp warp_kernels.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

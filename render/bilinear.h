@@ -21,6 +21,9 @@
 namespace mtp::render {
 
 enum class Border { black, edge };
+// The compositor passes' path: Highway lanes (render/warp_simd.cpp) or the scalar kernel, the same image
+// bit for bit (render/warp_kernels.h).
+enum class Kernel { simd, scalar };
 
 inline constexpr std::uint32_t kBorderBlack = 0xff000000u;  // (0, 0, 0, 255), R in the low byte
 inline constexpr int kWeightBits = 8;                       // fixed-point fraction of a texel
@@ -49,24 +52,25 @@ inline std::uint64_t lerp_lanes(std::uint64_t a, std::uint64_t b, std::uint32_t 
   return ((a * (kWeightOne - w) + b * w + kRound) >> kWeightBits) & kMask;
 }
 
-inline std::uint32_t border_texel(const ColorImage& image, int x, int y, Border border) {
+inline std::uint32_t border_texel(const Rgba8* pixels, int width, int height, int x, int y, Border border) {
   if (border == Border::edge) {
-    x = x < 0 ? 0 : (x >= image.width ? image.width - 1 : x);
-    y = y < 0 ? 0 : (y >= image.height ? image.height - 1 : y);
-  } else if (x < 0 || y < 0 || x >= image.width || y >= image.height) {
+    x = x < 0 ? 0 : (x >= width ? width - 1 : x);
+    y = y < 0 ? 0 : (y >= height ? height - 1 : y);
+  } else if (x < 0 || y < 0 || x >= width || y >= height) {
     return kBorderBlack;
   }
-  return texel_bits(&image.pixels[static_cast<std::size_t>(y) * image.width + x]);
+  return texel_bits(pixels + static_cast<std::ptrdiff_t>(y) * width + x);
 }
 
 }  // namespace detail
 
 // The passes' kernel: the bilinear sample at pixel coordinates (x, y) as RGBA8 bits (R in the low byte).
 // Images up to 8192 pixels a side (the fixed-point coordinate must fit an int).
-inline std::uint32_t fetch_bilinear(const ColorImage& image, float x, float y, Border border) {
+inline std::uint32_t fetch_bilinear(const Rgba8* pixels, int width, int height, float x, float y,
+                                    Border border) {
   // Texel space, clamped to [-2, size + 1] (a NaN fails both comparisons and lands at -2: the border).
   float u = x - 0.5f, v = y - 0.5f;
-  const float umax = static_cast<float>(image.width) + 1.0f, vmax = static_cast<float>(image.height) + 1.0f;
+  const float umax = static_cast<float>(width) + 1.0f, vmax = static_cast<float>(height) + 1.0f;
   u = u > -2.0f ? (u < umax ? u : umax) : -2.0f;
   v = v > -2.0f ? (v < vmax ? v : vmax) : -2.0f;
   const int ui = static_cast<int>((u + 2.0f) * static_cast<float>(kWeightOne));  // >= 0: truncation = floor
@@ -75,22 +79,26 @@ inline std::uint32_t fetch_bilinear(const ColorImage& image, float x, float y, B
   const auto wx = static_cast<std::uint32_t>(ui & (kWeightOne - 1));
   const auto wy = static_cast<std::uint32_t>(vi & (kWeightOne - 1));
   std::uint32_t t00, t10, t01, t11;
-  if (static_cast<unsigned>(x0) < static_cast<unsigned>(image.width - 1) &&
-      static_cast<unsigned>(y0) < static_cast<unsigned>(image.height - 1)) {
-    const Rgba8* p = image.pixels.data() + static_cast<std::ptrdiff_t>(y0) * image.width + x0;
+  if (static_cast<unsigned>(x0) < static_cast<unsigned>(width - 1) &&
+      static_cast<unsigned>(y0) < static_cast<unsigned>(height - 1)) {
+    const Rgba8* p = pixels + static_cast<std::ptrdiff_t>(y0) * width + x0;
     t00 = detail::texel_bits(p);
     t10 = detail::texel_bits(p + 1);
-    t01 = detail::texel_bits(p + image.width);
-    t11 = detail::texel_bits(p + image.width + 1);
+    t01 = detail::texel_bits(p + width);
+    t11 = detail::texel_bits(p + width + 1);
   } else {
-    t00 = detail::border_texel(image, x0, y0, border);
-    t10 = detail::border_texel(image, x0 + 1, y0, border);
-    t01 = detail::border_texel(image, x0, y0 + 1, border);
-    t11 = detail::border_texel(image, x0 + 1, y0 + 1, border);
+    t00 = detail::border_texel(pixels, width, height, x0, y0, border);
+    t10 = detail::border_texel(pixels, width, height, x0 + 1, y0, border);
+    t01 = detail::border_texel(pixels, width, height, x0, y0 + 1, border);
+    t11 = detail::border_texel(pixels, width, height, x0 + 1, y0 + 1, border);
   }
   const std::uint64_t bottom = detail::lerp_lanes(detail::spread(t00), detail::spread(t10), wx);
   const std::uint64_t top = detail::lerp_lanes(detail::spread(t01), detail::spread(t11), wx);
   return detail::pack(detail::lerp_lanes(bottom, top, wy));
+}
+
+inline std::uint32_t fetch_bilinear(const ColorImage& image, float x, float y, Border border) {
+  return fetch_bilinear(image.pixels.data(), image.width, image.height, x, y, border);
 }
 
 // Channel k (0 = R, 1 = G, 2 = B, 3 = A) of RGBA8 bits.

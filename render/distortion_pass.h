@@ -23,11 +23,12 @@ namespace mtp::render {
 
 // dst(p)_k = channel k of src(lens.rendered_from_screen(p, k)) for k = R, G, B; alpha 255. dst must not
 // be src.
-void distortion_pass(const ColorImage& src, const LensDistortion& lens, ColorImage& dst, Border border);
+void distortion_pass(const ColorImage& src, const LensDistortion& lens, ColorImage& dst, Border border,
+                     Kernel kernel = Kernel::simd);
 
 // dst(p)_k = channel k of src(H·(lens.rendered_from_screen(p, k), 1)); the lens acts in display pixels
 // and H maps them to rendered pixels (rotational_warp.h). dst must not be src.
 void fused_timewarp_distortion_pass(const ColorImage& src, const glm::dmat3& H, const LensDistortion& lens,
-                                    ColorImage& dst, Border border);
+                                    ColorImage& dst, Border border, Kernel kernel = Kernel::simd);
 
 }  // namespace mtp::render

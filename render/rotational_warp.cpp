@@ -12,6 +12,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/matrix.hpp>
 
+#include "render/warp_kernels.h"
+
 namespace mtp::render {
 
 namespace {
@@ -19,8 +21,6 @@ namespace {
 // Diagonal (1, 1, −1): OpenXR view directions (−z forward) to K's frame (+z forward) and back.
 const glm::dmat3 kFlipZ(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0);
 
-// Below this, s.z is taken as behind the rendered eye (its horizon) and the sample reads the border.
-constexpr float kMinHomogeneousZ = 1e-12f;
 constexpr int kGuardSamplesPerSide = 64;  // display border points per side for the guard band
 
 }  // namespace
@@ -55,25 +55,22 @@ glm::dvec2 apply_homography(const glm::dmat3& H, const glm::dvec2& p) {
   return glm::dvec2(s) / s.z;
 }
 
-void rotational_warp(const ColorImage& src, const glm::dmat3& H, ColorImage& dst, Border border) {
+void rotational_warp(const ColorImage& src, const glm::dmat3& H, ColorImage& dst, Border border,
+                     Kernel kernel) {
   if (&src == &dst) throw std::invalid_argument("rotational_warp: dst must not be src");
   if (src.width < 1 || src.height < 1) throw std::invalid_argument("rotational_warp: empty source image");
-  const float h00 = static_cast<float>(H[0][0]), h10 = static_cast<float>(H[0][1]),
-              h20 = static_cast<float>(H[0][2]);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const detail::KernelSource source{src.pixels.data(), src.width, src.height, border == Border::black};
   for (int y = 0; y < dst.height; ++y) {
-    // The row's start in double (so rows do not drift), then s = start + x·(H's first column) in float.
+    // The row's start in double (rows do not drift), then s = start + x·(H's first column) in float.
     const glm::dvec3 start = H * glm::dvec3(0.5, y + 0.5, 1.0);
-    const float sx0 = static_cast<float>(start.x), sy0 = static_cast<float>(start.y),
-                sz0 = static_cast<float>(start.z);
-    auto* out = reinterpret_cast<unsigned char*>(dst.pixels.data() + static_cast<std::size_t>(y) * dst.width);
-    float fx = 0.0f;
-    for (int x = 0; x < dst.width; ++x, fx += 1.0f) {
-      const float sx = sx0 + fx * h00, sy = sy0 + fx * h10, sz = sz0 + fx * h20;
-      const float w = sz > kMinHomogeneousZ ? 1.0f / sz : nan;
-      const std::uint32_t texel = fetch_bilinear(src, sx * w, sy * w, border);
-      std::memcpy(out + 4 * static_cast<std::size_t>(x), &texel, sizeof texel);
-    }
+    const detail::WarpRow row{static_cast<float>(start.x), static_cast<float>(start.y),
+                              static_cast<float>(start.z), static_cast<float>(H[0][0]),
+                              static_cast<float>(H[0][1]), static_cast<float>(H[0][2])};
+    auto* out = reinterpret_cast<std::uint32_t*>(dst.pixels.data() + static_cast<std::size_t>(y) * dst.width);
+    if (kernel == Kernel::simd)
+      detail::warp_row_simd(source, row, out, dst.width);
+    else
+      detail::warp_row_scalar(source, row, out, dst.width);
   }
 }
 

@@ -43,7 +43,8 @@ glm::dvec2 apply_homography(const glm::dmat3& H, const glm::dvec2& p);
 // dst(p) = src(H·p) for every pixel of dst, bilinear, with the border policy outside src. src and dst
 // may differ in size (a guard-banded render warped to the display's size: fold the band's offset into
 // H, see guard_band_offset). dst must not be src.
-void rotational_warp(const ColorImage& src, const glm::dmat3& H, ColorImage& dst, Border border);
+void rotational_warp(const ColorImage& src, const glm::dmat3& H, ColorImage& dst, Border border,
+                     Kernel kernel = Kernel::simd);
 
 // The margin, in pixels per side, that a render needs beyond the display so that any rotation of up to
 // `max_rotation_deg` about any axis finds rendered pixels for the whole display: the display's border

@@ -27,6 +27,7 @@
 #include "render/rasterizer.h"
 #include "render/rotational_warp.h"
 #include "render/scene.h"
+#include "render/warp_kernels.h"
 
 using namespace mtp;
 using namespace mtp::render;
@@ -88,8 +89,11 @@ constexpr PassCheck kPassChecks[] = {{"copy", {0.6980, 107.08, 72.34, 52.64}},
 
 std::string check_against_spec(const char* pass, const ColorImage& out, const Rgba8 clear) {
   const CheckValues v = check_values(out, clear);
+  std::string base = pass;  // "fused scalar" checks as "fused"
+  const std::string suffix = " scalar";
+  if (base.ends_with(suffix)) base.resize(base.size() - suffix.size());
   for (const PassCheck& c : kPassChecks)
-    if (std::strcmp(c.name, pass) == 0) {
+    if (base == c.name) {
       const bool ok = std::abs(v.coverage - c.v.coverage) <= kCoverageTolerance &&
                       std::abs(v.mean_r - c.v.mean_r) <= kMeanTolerance &&
                       std::abs(v.mean_g - c.v.mean_g) <= kMeanTolerance &&
@@ -113,19 +117,23 @@ void bench_resolution(int width, int height, double min_seconds) {
 
   struct Pass {
     const char* name;
-    double target;  // × floor; 0: none (the floor itself)
+    double target;  // × floor; 0: none (the floor itself, the scalar kernels)
     std::function<void()> run;
   };
   const Pass passes[] = {
       {"copy", 0.0,
        [&] { std::memcpy(dst.pixels.data(), src.pixels.data(), static_cast<std::size_t>(frame_bytes)); }},
       {"timewarp", kTargetTimewarp, [&] { rotational_warp(src, H, dst, Border::black); }},
+      {"timewarp scalar", 0.0, [&] { rotational_warp(src, H, dst, Border::black, Kernel::scalar); }},
       {"distortion+CA", kTargetDistortion, [&] { distortion_pass(src, lens, dst, Border::black); }},
+      {"distortion+CA scalar", 0.0, [&] { distortion_pass(src, lens, dst, Border::black, Kernel::scalar); }},
       {"fused", kTargetFused, [&] { fused_timewarp_distortion_pass(src, H, lens, dst, Border::black); }},
+      {"fused scalar", 0.0,
+       [&] { fused_timewarp_distortion_pass(src, H, lens, dst, Border::black, Kernel::scalar); }},
   };
   std::printf("\n%dx%d (%.2f MB a frame; source: the rasterizer's 100k-triangle frame)\n", width, height,
               frame_bytes / 1e6);
-  std::printf("%-14s %9s %17s %5s %9s %8s %9s %8s  %s\n", "pass", "median_ms", "min-max", "runs", "GB/s(r+w)",
+  std::printf("%-20s %9s %17s %5s %9s %8s %9s %8s  %s\n", "pass", "median_ms", "min-max", "runs", "GB/s(r+w)",
               "x_floor", "tsc/px", "target", width == 1080 && height == 1200 ? "check values (§9)" : "");
   double floor_ms = 0, tsc_per_ms = 0;
   for (const Pass& p : passes) {
@@ -133,7 +141,8 @@ void bench_resolution(int width, int height, double min_seconds) {
     if (floor_ms == 0) floor_ms = t.median_ms;
     tsc_per_ms = t.median_tsc / t.median_ms;
     const double ratio = t.median_ms / floor_ms;
-    char target[32] = "floor";
+    char target[32] = "-";
+    if (floor_ms == t.median_ms) std::snprintf(target, sizeof target, "floor");
     if (p.target > 0)
       std::snprintf(target, sizeof target, "%s<=%.0fx", ratio <= p.target ? "met " : "MISS ", p.target);
     char range[40];
@@ -186,6 +195,8 @@ int main(int argc, char** argv) {
   std::printf(
       "compositor passes (scene-spec.md §7), one thread; floor = the copy's time (same bytes read + "
       "written)\n");
+  std::printf("SIMD kernels: Highway target %s; \"scalar\": the scalar kernels (the same image bit for bit)\n",
+              detail::simd_target_name());
   bench_resolution(1080, 1200, min_seconds);
   bench_resolution(2160, 2160, min_seconds);
   std::printf("\nllvmpipe compositor passes: not measured\n");

@@ -50,5 +50,7 @@ void fused_row_scalar(const KernelSource& src, const FusedRow& row, std::uint32_
 void warp_row_simd(const KernelSource& src, const WarpRow& row, std::uint32_t* out, int n);
 void distortion_row_simd(const KernelSource& src, const LensRow& row, std::uint32_t* out, int n);
 void fused_row_simd(const KernelSource& src, const FusedRow& row, std::uint32_t* out, int n);
+// The Highway target the SIMD kernels run on here ("AVX2", "AVX3", ...).
+const char* simd_target_name();
 
 }  // namespace mtp::render::detail

@@ -169,7 +169,13 @@ void FusedRowSimd(const KernelSource& src, const FusedRow& row, std::uint32_t* o
   });
 }
 
-#else
+#endif
+
+const char* TargetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
+
+#if !(HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2)
 
 void WarpRowSimd(const KernelSource& src, const WarpRow& row, std::uint32_t* out, int n) {
   warp_row_scalar(src, row, out, n);
@@ -193,6 +199,7 @@ namespace mtp::render::detail {
 HWY_EXPORT(WarpRowSimd);
 HWY_EXPORT(DistortionRowSimd);
 HWY_EXPORT(FusedRowSimd);
+HWY_EXPORT(TargetName);
 
 void warp_row_simd(const KernelSource& src, const WarpRow& row, std::uint32_t* out, int n) {
   HWY_DYNAMIC_DISPATCH(WarpRowSimd)(src, row, out, n);
@@ -202,6 +209,10 @@ void distortion_row_simd(const KernelSource& src, const LensRow& row, std::uint3
 }
 void fused_row_simd(const KernelSource& src, const FusedRow& row, std::uint32_t* out, int n) {
   HWY_DYNAMIC_DISPATCH(FusedRowSimd)(src, row, out, n);
+}
+
+const char* simd_target_name() {
+  return HWY_DYNAMIC_DISPATCH(TargetName)();
 }
 
 }  // namespace mtp::render::detail

@@ -355,3 +355,30 @@ TEST_CASE("At a 170 degree field of view and a large turn the warp reads no NaN 
   CHECK(wrong == 0);
   CHECK(black > 0);
 }
+
+TEST_CASE("The rotational warp leaves the parallax of a sideways or vertical move uncorrected", "[render]") {
+  // Moving the eye by (dx, dy) with no rotation: H is the identity, and every scene point at depth d keeps
+  // its displacement f·dx/d horizontally (f·dy/d vertically), opposite to the move, nearer points more.
+  const glm::dvec3 move =
+      GENERATE(glm::dvec3(0.02, 0.0, 0.0), glm::dvec3(0.0, -0.01, 0.0), glm::dvec3(0.005, 0.03, 0.0));
+  const int W = 600, Hh = 600;
+  const double f = 300;
+  const Projection projection = symmetric_projection(W, Hh);
+  const glm::dvec3 eye(0.0, 0.0, 1.5);
+  const Camera ca = camera_at(kIdentity, projection, eye), cb = camera_at(kIdentity, projection, eye + move);
+  const glm::dmat3 H = timewarp_homography(projection, kIdentity, kIdentity);
+  const Scene& scene = test::spec_scene(50, false);
+  double nearest = 0;
+  for (const Vertex& v : scene.objects[0].mesh.vertices) {
+    const glm::dvec3 world(scene.objects[0].model * glm::dvec4(glm::dvec3(v.position), 1.0));
+    const auto pa = project(ca, world), pb = project(cb, world);
+    REQUIRE(pa);
+    REQUIRE(pb);
+    const double d = eye.z - world.z;  // depth in front of eye A (both look along -Z)
+    const glm::dvec2 residual = apply_homography(H, *pb) - *pa;
+    CHECK_THAT(residual.x, WithinAbs(-f * move.x / d, 1e-9));
+    CHECK_THAT(residual.y, WithinAbs(-f * move.y / d, 1e-9));
+    nearest = std::max(nearest, glm::length(residual));
+  }
+  CHECK(nearest > 1.0);  // pixels: not negligible for a move of a centimetre or two
+}

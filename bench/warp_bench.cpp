@@ -2,7 +2,9 @@
 // chromatic aberration, and the two fused) over the rasterizer's 100k-triangle frame at 1080×1200 and
 // 2160×2160, on one thread, beside the floor set by this machine's memory bandwidth measured in the same
 // run: each pass reads a frame's worth of texels and writes a frame, the bytes of a plain copy, so its
-// floor is the copy's time (bytes read + written over the copy's bandwidth). Per pass: the median ms of
+// floor is the copy's time (bytes read + written over the copy's bandwidth). Two floors: the copy of the
+// same images (src to dst, in the caches when a frame fits them: x_floor, against which the targets are
+// judged) and a copy from DRAM (distinct buffers each run, 512 MB in all: x_dram). Per pass: the median ms of
 // several runs (at least kMinRuns and kMinSeconds), the ratio to the floor, and cycles per pixel from
 // rdtsc (TSC cycles: the constant-rate reference clock, not the core's actual cycles under turbo), against
 // the targets of issue 11 (timewarp ≤ 3×, distortion ≤ 5×, fused ≤ 6× the floor). At 1080×1200 the
@@ -38,6 +40,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kWarmupRuns = 2;
 constexpr std::size_t kMinRuns = 9;
+constexpr double kDramBytes = 512e6;  // the DRAM copy's buffers together: far beyond any cache
 constexpr double kDefaultMinSeconds = 0.5;
 constexpr int kSphereStacks = 158;                                  // the 100k-triangle sphere
 constexpr double kCoverageTolerance = 0.002, kMeanTolerance = 1.0;  // scene-spec.md §9
@@ -115,14 +118,25 @@ void bench_resolution(int width, int height, double min_seconds) {
   const LensDistortion lens = spec_lens(width, height);
   const double pixels = double(width) * height, frame_bytes = pixels * sizeof(Rgba8);
 
+  // The DRAM copy: each run copies the next of kDramPairs distinct source/destination pairs (together
+  // over kDramBytes), so that no run finds its images in the caches.
+  const std::size_t pairs = static_cast<std::size_t>(std::ceil(kDramBytes / (2 * frame_bytes)));
+  std::vector<std::vector<Rgba8>> dram_src(pairs, src.pixels), dram_dst(pairs, src.pixels);
+  std::size_t next_pair = 0;
+
   struct Pass {
     const char* name;
-    double target;  // × floor; 0: none (the floor itself, the scalar kernels)
+    double target;  // × floor; 0: none (the floors, the scalar kernels)
     std::function<void()> run;
   };
+  const auto frame_size = static_cast<std::size_t>(frame_bytes);
   const Pass passes[] = {
-      {"copy", 0.0,
-       [&] { std::memcpy(dst.pixels.data(), src.pixels.data(), static_cast<std::size_t>(frame_bytes)); }},
+      {"copy", 0.0, [&] { std::memcpy(dst.pixels.data(), src.pixels.data(), frame_size); }},
+      {"copy (DRAM)", 0.0,
+       [&] {
+         std::memcpy(dram_dst[next_pair].data(), dram_src[next_pair].data(), frame_size);
+         next_pair = (next_pair + 1) % pairs;
+       }},
       {"timewarp", kTargetTimewarp, [&] { rotational_warp(src, H, dst, Border::black); }},
       {"timewarp scalar", 0.0, [&] { rotational_warp(src, H, dst, Border::black, Kernel::scalar); }},
       {"distortion+CA", kTargetDistortion, [&] { distortion_pass(src, lens, dst, Border::black); }},
@@ -131,26 +145,31 @@ void bench_resolution(int width, int height, double min_seconds) {
       {"fused scalar", 0.0,
        [&] { fused_timewarp_distortion_pass(src, H, lens, dst, Border::black, Kernel::scalar); }},
   };
+  const bool spec_size = width == 1080 && height == 1200;
   std::printf("\n%dx%d (%.2f MB a frame; source: the rasterizer's 100k-triangle frame)\n", width, height,
               frame_bytes / 1e6);
-  std::printf("%-20s %9s %17s %5s %9s %8s %9s %8s  %s\n", "pass", "median_ms", "min-max", "runs", "GB/s(r+w)",
-              "x_floor", "tsc/px", "target", width == 1080 && height == 1200 ? "check values (§9)" : "");
-  double floor_ms = 0, tsc_per_ms = 0;
+  std::printf("%-20s %9s %17s %5s %9s %7s %7s %8s %10s  %s\n", "pass", "median_ms", "min-max", "runs",
+              "GB/s(r+w)", "x_floor", "x_dram", "tsc/px", "target", spec_size ? "check values (§9)" : "");
+  double floor_ms = 0, dram_ms = 0, tsc_per_ms = 0;
   for (const Pass& p : passes) {
     const Timing t = time_runs(p.run, min_seconds);
-    if (floor_ms == 0) floor_ms = t.median_ms;
+    const bool is_floor = floor_ms == 0, is_dram = !is_floor && dram_ms == 0;
+    if (is_floor) floor_ms = t.median_ms;
+    if (is_dram) dram_ms = t.median_ms;
     tsc_per_ms = t.median_tsc / t.median_ms;
     const double ratio = t.median_ms / floor_ms;
     char target[32] = "-";
-    if (floor_ms == t.median_ms) std::snprintf(target, sizeof target, "floor");
+    if (is_floor) std::snprintf(target, sizeof target, "floor");
     if (p.target > 0)
       std::snprintf(target, sizeof target, "%s<=%.0fx", ratio <= p.target ? "met " : "MISS ", p.target);
     char range[40];
     std::snprintf(range, sizeof range, "%.3f-%.3f", t.min_ms, t.max_ms);
-    std::printf(
-        "%-14s %9.3f %17s %5zu %9.2f %8.2f %9.2f %8s  %s\n", p.name, t.median_ms, range, t.runs,
-        2 * frame_bytes / (t.median_ms * 1e6), ratio, t.median_tsc / pixels, target,
-        width == 1080 && height == 1200 ? check_against_spec(p.name, dst, scene.clear_color).c_str() : "");
+    const std::string check = spec_size && !is_dram ? check_against_spec(p.name, dst, scene.clear_color) : "";
+    char dram[16] = "-";
+    if (dram_ms > 0) std::snprintf(dram, sizeof dram, "%.2f", t.median_ms / dram_ms);
+    std::printf("%-20s %9.3f %17s %5zu %9.2f %7.2f %7s %8.2f %10s  %s\n", p.name, t.median_ms, range, t.runs,
+                2 * frame_bytes / (t.median_ms * 1e6), ratio, dram, t.median_tsc / pixels, target,
+                check.c_str());
   }
   std::printf("(TSC %.2f GHz, from rdtsc over steady_clock)\n", tsc_per_ms / 1e6);
 }
@@ -195,8 +214,9 @@ int main(int argc, char** argv) {
   std::printf(
       "compositor passes (scene-spec.md §7), one thread; floor = the copy's time (same bytes read + "
       "written)\n");
-  std::printf("SIMD kernels: Highway target %s; \"scalar\": the scalar kernels (the same image bit for bit)\n",
-              detail::simd_target_name());
+  std::printf(
+      "SIMD kernels: Highway target %s; \"scalar\": the scalar kernels (the same image bit for bit)\n",
+      detail::simd_target_name());
   bench_resolution(1080, 1200, min_seconds);
   bench_resolution(2160, 2160, min_seconds);
   std::printf("\nllvmpipe compositor passes: not measured\n");

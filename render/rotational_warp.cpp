@@ -119,6 +119,10 @@ GuardBand guard_band(const Projection& display, double max_rotation_deg) {
   return {side_pixels(left), side_pixels(right), side_pixels(bottom), side_pixels(top)};
 }
 
+GuardBand guard_band_for_motion(const Projection& display, double angular_speed_deg_per_s, double horizon_s) {
+  return guard_band(display, std::abs(angular_speed_deg_per_s) * std::abs(horizon_s));
+}
+
 glm::dmat3 guard_band_offset(const glm::dmat3& H, int margin) {
   glm::dmat3 T(1.0);
   T[2][0] = margin;

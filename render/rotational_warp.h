@@ -12,8 +12,11 @@
 // about the neck also moves the eyes, and any x, y, z move leaves its parallax (a point at depth d keeps
 // a displacement of f·dx/d) and z's expansion uncorrected; that is the positional warp's job (issue 11
 // part 2). The pass samples bilinearly (render/bilinear.h) at H·p of every output pixel, outside the
-// image black or the edge repeated, with the homography stepped along a row (s += H's first column
-// per pixel) and one reciprocal per pixel; a sample behind the rendered eye (s.z ≤ 0) reads the border.
+// image black or the edge repeated, with the homography evaluated incrementally along a row (the row's
+// start plus x times H's first column) and one reciprocal per pixel; a sample behind the rendered eye
+// (s.z ≤ 0) reads the border. The guard band: how many pixels per side a render needs beyond the display
+// for a rotation expected within the warp's horizon (rendered with Projection::with_guard_band, whose
+// frustum then gives the grown field of view).
 #pragma once
 
 #include <glm/mat3x3.hpp>
@@ -56,6 +59,8 @@ struct GuardBand {
   int max_side() const;
 };
 GuardBand guard_band(const Projection& display, double max_rotation_deg);
+// The same for a head turning at up to `angular_speed_deg_per_s` over a warp horizon of `horizon_s`.
+GuardBand guard_band_for_motion(const Projection& display, double angular_speed_deg_per_s, double horizon_s);
 
 // The homography mapping display pixels to pixels of display.with_guard_band(margin), given the
 // display-to-display homography H: translate by the margin.

@@ -307,6 +307,11 @@ TEST_CASE("A guard band sized for a rotation holds every pixel the warp reads fo
   CHECK(band.right >= yaw_reach - 1e-9);
   CHECK(double(band.max_side()) <= 1.5 * yaw_reach + 1.0);
   if (max_deg == 0.0) CHECK(band.max_side() == 0);
+  // A head at 200 °/s over a horizon of max_deg/200 s turns by max_deg.
+  CHECK(guard_band_for_motion(display, 200.0, max_deg / 200.0).max_side() == band.max_side());
+  // The grown render's frustum: its edges lie margin pixels further out at the display's pixel density.
+  const Projection grown = display.with_guard_band(band.max_side());
+  CHECK_THAT(std::tan(grown.fov().angle_right), WithinRel((135.0 + band.max_side()) / 150.0, 1e-12));
   // A white guard-banded render warped by random rotations of up to the angle: no border pixel shows.
   const int margin = band.max_side();
   const Projection rendered = display.with_guard_band(margin);

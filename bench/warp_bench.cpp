@@ -25,7 +25,7 @@
 #include <x86intrin.h>
 
 #include "render/distortion_pass.h"
-#include "render/lens_distortion.h"
+#include "sim/core/lens_distortion.h"
 #include "render/rasterizer.h"
 #include "render/rotational_warp.h"
 #include "render/scene.h"

@@ -17,7 +17,7 @@
 
 #include "render/bilinear.h"
 #include "render/image.h"
-#include "render/lens_distortion.h"
+#include "sim/core/lens_distortion.h"
 
 namespace mtp::render {
 

@@ -1,8 +1,12 @@
 #include "sim/config/experiment_config.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 #include "sim/config/config.h"
+#include "sim/core/lens_distortion.h"
 #include "sim/config/display_config.h"
 #include "sim/config/motion_config.h"
 #include "sim/config/tracker_config.h"
@@ -75,9 +79,43 @@ void read_metric(const config::Table& m, ExperimentSpec& s) {
                                          "depth of the scene points measured; none: infinitely far (a finite "
                                          "depth makes eye translation count)")
                            .value_or(std::numeric_limits<double>::infinity());
+  const std::vector<double> lens_c = m.get_doubles(
+      "lens_coefficients", {}, 0, Range{-10, 10, true, true},
+      "the radial lens model r_d = r_u + c1 r_u^3 + c2 r_u^5 + c3 r_u^7 between panel and rendered image, "
+      "[c1], [c1, c2] or [c1, c2, c3], r = 1 at the eye image's corners (sim/core/lens_distortion.h); "
+      "errors are then in panel pixels. [] = no lens");
+  if (lens_c.size() > 3) m.fail("lens_coefficients", "give at most three coefficients (c1, c2, c3)");
+  const std::vector<double> lens_offset =
+      m.get_doubles("lens_centre_offset_px", {0, 0}, 2, Range::any(),
+                    "the left eye's lens centre from its image centre, pixels (x right, y up); the right "
+                    "eye's mirrors x");
+  if (lens_c.empty() && m.has("lens_centre_offset_px"))
+    m.fail("lens_centre_offset_px", "applies only with lens_coefficients");
   const Fov right{-fov.angle_right, -fov.angle_left, fov.angle_up, fov.angle_down};
-  std::vector<metrics::EyeGeometry> eyes{{Projection(fov, width, height), Vec3(-ipd / 2, up, -forward)},
-                                         {Projection(right, width, height), Vec3(ipd / 2, up, -forward)}};
+  std::vector<metrics::EyeGeometry> eyes{{Projection(fov, width, height), Vec3(-ipd / 2, up, -forward), {}},
+                                         {Projection(right, width, height), Vec3(ipd / 2, up, -forward), {}}};
+  if (!lens_c.empty()) {
+    RadialPolynomial f;
+    f.c1 = lens_c[0];
+    f.c2 = lens_c.size() > 1 ? lens_c[1] : 0.0;
+    f.c3 = lens_c.size() > 2 ? lens_c[2] : 0.0;
+    for (int e = 0; e < 2; ++e) {
+      LensDistortion lens;
+      lens.centre = glm::dvec2(0.5 * width + (e == 0 ? 1 : -1) * lens_offset[0], 0.5 * height + lens_offset[1]);
+      lens.r0 = 0.5 * std::sqrt(double(width) * width + double(height) * height);
+      lens.channels = {f, f, f};
+      // The farthest image corner from the (offset) centre: the model must be invertible out to it.
+      for (const double cx : {0.0, double(width)})
+        for (const double cy : {0.0, double(height)})
+          lens.r_max = std::max(lens.r_max, glm::length(glm::dvec2(cx, cy) - lens.centre) / lens.r0);
+      try {
+        require_monotonic(f, lens.r_max, "lens_coefficients");
+      } catch (const LensFoldError& err) {
+        m.fail("lens_coefficients", err.what());
+      }
+      eyes[static_cast<std::size_t>(e)].lens = lens;
+    }
+  }
   out.model = std::make_shared<const metrics::ErrorModel>(std::move(eyes), depth);
   out.pixels_per_degree = out.model->centre_pixels_per_degree();
   out.both_eyes = ipd > 0 || !(fov == right);

@@ -13,12 +13,23 @@ const double kMinAxisCosine = std::cos(deg_to_rad(89.0));
 
 ErrorModel::ErrorModel(std::vector<EyeGeometry> eyes, double depth_m) : eyes_(std::move(eyes)), depth_(depth_m) {
   if (eyes_.empty()) throw std::invalid_argument("error model: no eye");
+  for (const EyeGeometry& e : eyes_)
+    if (e.lens) e.lens->validate();
   if (!(depth_m > 0)) throw std::invalid_argument("error model: depth must be > 0");
   ppd_ = eyes_.front().projection.centre_pixels_per_degree_x();
 }
 
+namespace {
+constexpr int kGeometryChannel = 1;  // green
+}  // namespace
+
+Vec3 ErrorModel::view_direction(std::size_t eye, const glm::dvec2& pixel) const {
+  const EyeGeometry& e = eyes_[eye];
+  return e.projection.direction(e.lens ? e.lens->rendered_from_screen(pixel, kGeometryChannel) : pixel);
+}
+
 double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel) const {
-  return error_px(shown, truth, eye, pixel, eyes_[eye].projection.direction(pixel));
+  return error_px(shown, truth, eye, pixel, view_direction(eye, pixel));
 }
 
 double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel,
@@ -38,7 +49,8 @@ double ErrorModel::error_px(const Pose& shown, const Pose& truth, std::size_t ey
   const double len2 = glm::dot(seen_view, seen_view);
   if (seen_view.z < 0 && seen_view.z * seen_view.z > kMinAxisCosine * kMinAxisCosine * len2) {
     const double inv = -1.0 / seen_view.z;
-    const glm::dvec2 d = e.projection.pixel_of_tangents(seen_view.x * inv, seen_view.y * inv) - pixel;
+    const glm::dvec2 rendered = e.projection.pixel_of_tangents(seen_view.x * inv, seen_view.y * inv);
+    const glm::dvec2 d = (e.lens ? e.lens->screen_from_rendered(rendered, kGeometryChannel) : rendered) - pixel;
     const double dist = std::sqrt(d.x * d.x + d.y * d.y);
     if (std::isfinite(dist)) return dist;
   }

@@ -12,15 +12,20 @@
 // true eye's view axis (behind it, or where its tangent explodes) is reported as its angle from the
 // pixel's direction times the centre pixels per degree, so no error is infinite or NaN.
 // `angle_px` keeps the small-angle value, the angle between the two orientations times the centre pixels
-// per degree (the model notes' d·ω·ℓ for a constant turn), for comparison. Ignores: lens distortion
-// (a later issue adds it to the same projection), eye rotation in the head, vergence.
+// per degree (the model notes' d·ω·ℓ for a constant turn), for comparison. With a lens (sim/core/
+// lens_distortion.h) the pixels are the panel's: the measured pixel shows the rendered pixel the
+// correction samples, and the true point is carried back through the lens's inverse, so the error is in
+// panel pixels (larger where the lens magnifies the rendered image less). Ignores: eye rotation in the
+// head, vergence, chromatic aberration (one polynomial, the green channel's, for geometry).
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
 
+#include "sim/core/lens_distortion.h"
 #include "sim/core/pose.h"
 #include "sim/core/projection.h"
 
@@ -29,6 +34,11 @@ namespace mtp::metrics {
 struct EyeGeometry {
   Projection projection;
   Vec3 offset{0, 0, 0};  // the eye's centre in the head frame (m; +X right, +Y up, -Z forward)
+  // The lens between panel and eye, where modelled: a panel pixel s shows the rendered pixel
+  // lens.rendered_from_screen(s) (the correction pass), so a rendered point u is seen at panel pixel
+  // lens.screen_from_rendered(u) (Newton). Its green channel is the geometry (chromatic aberration is
+  // the colour channels' spread about it, not a pose error).
+  std::optional<LensDistortion> lens;
 };
 
 class ErrorModel {
@@ -37,11 +47,14 @@ class ErrorModel {
   ErrorModel(std::vector<EyeGeometry> eyes, double depth_m = std::numeric_limits<double>::infinity());
   const std::vector<EyeGeometry>& eyes() const { return eyes_; }
   double depth_m() const { return depth_; }
-  // The error in pixels at pixel coordinates `pixel` (y up, sim/core/projection.h) of eye `eye`, shown for
-  // pose `shown` and seen at pose `truth`.
+  // The view direction (eye space) that panel pixel `pixel` of eye `eye` shows: through the lens
+  // correction to the rendered pixel, then the projection.
+  Vec3 view_direction(std::size_t eye, const glm::dvec2& pixel) const;
+  // The error in panel pixels at pixel coordinates `pixel` (y up, sim/core/projection.h) of eye `eye`,
+  // shown for pose `shown` and seen at pose `truth` (through the eye's lens where it has one).
   double error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel) const;
-  // The same with the pixel's view direction (the eye's projection.direction(pixel)) given, for points
-  // measured over and over.
+  // The same with the pixel's view direction (view_direction(eye, pixel)) given, for points measured
+  // over and over.
   double error_px(const Pose& shown, const Pose& truth, std::size_t eye, const glm::dvec2& pixel,
                   const Vec3& dir_view) const;
   // The small-angle value: angle between the orientations (deg) times the centre pixels per degree of

@@ -55,7 +55,7 @@ LinePoints points_of(const display::Panel& panel, const MetricSpec& m, int line)
       } else {
         px = {along * proj.width(), proj.height() - physical - 0.5};  // row 0 is the top, y counts up
       }
-      lp.points.push_back({e, px, proj.direction(px)});
+      lp.points.push_back({e, px, model.view_direction(e, px)});
     }
   }
   return lp;

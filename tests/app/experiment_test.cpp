@@ -248,3 +248,39 @@ TEST_CASE("Constant-velocity prediction to the display time leaves only the acce
   CHECK_THAT(cv.horizon_ms.mean, WithinAbs(cv.latency_ms.mean, 0.05));
   CHECK(none.horizon_ms.max == 0);
 }
+
+TEST_CASE("With a lens the error is measured in panel pixels, unchanged at the lens centre and smaller off it", "[app]") {
+  test::ScratchDir dir("mtp_lens");
+  const std::string base = turn_experiment(100.0, "rolling", 8.0);
+  const ExperimentResult plain = run_experiment(load_experiment(write_file(dir.path() / "plain.toml", base)));
+  const ExperimentResult lens = run_experiment(load_experiment(
+      write_file(dir.path() / "lens.toml", base + "lens_coefficients = [0.2, 0.1]\n")));
+  REQUIRE(plain.frames.size() == lens.frames.size());
+  // The reference point is the middle line's centre, half a pixel from the lens centre, where the shown
+  // and true points are e_plain rendered pixels apart: through the lens the panel sees the true point at
+  // R0·f⁻¹(e_plain / R0) from the centre (R0 = half the 1080 × 1200 diagonal).
+  const double r0 = 0.5 * std::hypot(1080.0, 1200.0);
+  const RadialPolynomial f{0.2, 0.1, 0};
+  for (std::size_t i = 0; i < plain.frames.size(); i += 97)
+    CHECK_THAT(lens.frames[i].error_px, WithinRel(r0 * inverse_newton(f, plain.frames[i].error_px / r0).r_u, 1e-3));
+  // The top line's centre sits at r = 599.5 / R0 straight above the lens centre and shows the rendered
+  // point at f(r): a yaw shifts it sideways, across the radius, where the lens scales lengths by
+  // f(r)/r, so the panel sees r/f(r) of the (same, f·tan θ) rendered shift.
+  REQUIRE(plain.lines.size() == lens.lines.size());
+  const double r = 599.5 / r0;
+  const double ratio = lens.lines.front().error_px.mean / plain.lines.front().error_px.mean;
+  CHECK_THAT(ratio, WithinRel(r / f(r), 0.01));
+}
+
+TEST_CASE("A lens model that folds inside the eye image is a config error naming the radius", "[app]") {
+  test::ScratchDir dir("mtp_lens_fold");
+  const auto file = write_file(dir.path() / "fold.toml", turn_experiment(100.0, "rolling", 8.0) +
+                                                             "lens_coefficients = [-0.6]\n");
+  try {
+    load_experiment(file);
+    FAIL("a folding lens was accepted");
+  } catch (const config::ConfigError& e) {
+    CHECK_THAT(e.what(), Contains("metrics.lens_coefficients"));
+    CHECK_THAT(e.what(), Contains("folds at r_u = 0.745"));
+  }
+}

@@ -1,6 +1,6 @@
 // The projected MTP error against closed forms: yaw and pitch shift the view centre by f·tan θ, roll
 // vanishes at the principal point and grows as 2·r·sin(θ/2) away from it, a translation at finite depth
-// shifts by f·dx/depth, and an error beyond 90° falls back to the angle.
+// shifts by f·dx/depth, an error beyond 90° falls back to the angle, and through a lens the error is in panel pixels.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -16,7 +16,7 @@ namespace {
 // 1000 × 1000 pixels over ±45°: f = 500 pixels per unit tangent, principal point (500, 500).
 ErrorModel square(double depth = std::numeric_limits<double>::infinity(), Vec3 offset = Vec3(0, 0, 0)) {
   const double a = deg_to_rad(45.0);
-  return ErrorModel({{Projection(Fov{-a, a, a, -a}, 1000, 1000), offset}}, depth);
+  return ErrorModel({{Projection(Fov{-a, a, a, -a}, 1000, 1000), offset, {}}}, depth);
 }
 Pose turned(const Vec3& axis, double deg) {
   Pose p;
@@ -78,5 +78,50 @@ TEST_CASE("An error beyond 90 degrees is the angle times the centre pixels per d
     const double e = m.error_px(Pose{}, turned({0, 1, 0}, deg), 0, {500, 500});
     REQUIRE(std::isfinite(e));
     CHECK_THAT(e, WithinRel(deg * 500.0 * kPi / 180.0, 1e-9));
+  }
+}
+
+TEST_CASE("Through a lens the error is in panel pixels: the rendered shift divided by the lens's slope", "[metrics]") {
+  // A pincushion-corrected lens (the correction samples the rendered image at f(r) = r + c1 r^3 + c2 r^5,
+  // r = 1 at the corners: R0 = 500·√2). A panel pixel at radius r shows rendered radius f(r), so a
+  // small rendered shift δu is seen δu / f'(r) panel pixels away.
+  const double c1 = GENERATE(0.1, 0.25), c2 = 0.05;
+  const double a = deg_to_rad(45.0);
+  LensDistortion lens;
+  lens.centre = {500, 500};
+  lens.r0 = 500 * std::sqrt(2.0);
+  lens.channels = {RadialPolynomial{c1, c2, 0}, RadialPolynomial{c1, c2, 0}, RadialPolynomial{c1, c2, 0}};
+  const ErrorModel plain = square();
+  const ErrorModel m({{Projection(Fov{-a, a, a, -a}, 1000, 1000), Vec3(0), lens}});
+  const double theta = deg_to_rad(0.001);  // small: first order holds to ~1e-5
+  const Pose yaw = turned({0, 1, 0}, rad_to_deg(theta));
+  // At the lens centre the slope is 1: the same as without the lens.
+  CHECK_THAT(m.error_px(Pose{}, yaw, 0, {500, 500}), WithinRel(plain.error_px(Pose{}, yaw, 0, {500, 500}), 1e-6));
+  for (const double r : {0.2, 0.5, 0.8}) {
+    const glm::dvec2 s(500 + r * lens.r0, 500);
+    const RadialPolynomial f{c1, c2, 0};
+    const double u = f(r) * lens.r0;      // the rendered pixel's distance from the principal point
+    const double tan_a = u / 500.0;       // its view tangent (f = 500 pixels per unit)
+    const double du = 500.0 * theta * (1 + tan_a * tan_a);  // f·d(tan a) for a yaw of θ
+    INFO("c1 " << c1 << ", r " << r);
+    CHECK_THAT(m.error_px(Pose{}, yaw, 0, s), WithinRel(du / f.derivative(r), 1e-4));
+    // The view direction the panel pixel shows is the rendered pixel's.
+    const Vec3 d = m.view_direction(0, s);
+    CHECK_THAT(d.x / -d.z, WithinRel(tan_a, 1e-12));
+  }
+}
+
+TEST_CASE("A lens that folds inside the eye image is refused naming the radius", "[metrics]") {
+  const double a = deg_to_rad(45.0);
+  LensDistortion lens;
+  lens.centre = {500, 500};
+  lens.r0 = 500 * std::sqrt(2.0);
+  // 1 + 3 c1 r^2 = 0 at r = 1/√(3·0.6) = 0.745: inside the corners.
+  lens.channels = {RadialPolynomial{-0.6, 0, 0}, RadialPolynomial{-0.6, 0, 0}, RadialPolynomial{-0.6, 0, 0}};
+  try {
+    ErrorModel m({{Projection(Fov{-a, a, a, -a}, 1000, 1000), Vec3(0), lens}});
+    FAIL("a folding lens was accepted");
+  } catch (const LensFoldError& e) {
+    CHECK_THAT(e.radius, WithinRel(1 / std::sqrt(1.8), 1e-9));
   }
 }

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <string>
 
-#include "render/lens_distortion.h"
+#include "sim/core/lens_distortion.h"
 
-using namespace mtp::render;
+using namespace mtp;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -47,7 +47,7 @@ std::string six_digits(double v) {
 
 }  // namespace
 
-TEST_CASE("The spec's lens normalises r to 1 at the image corners with R0 the half-diagonal", "[render]") {
+TEST_CASE("The spec's lens normalises r to 1 at the image corners with R0 the half-diagonal", "[core]") {
   const LensDistortion lens = spec_lens(1080, 1200);
   CHECK_THAT(lens.r0, WithinAbs(kR0_1080, 1e-4));
   CHECK_THAT(spec_lens(2160, 2160).r0, WithinAbs(1527.3506, 1e-4));
@@ -64,7 +64,7 @@ TEST_CASE("The spec's lens normalises r to 1 at the image corners with R0 the ha
   CHECK(shifted.rendered_from_screen({508.5, 600.0}, 2) == glm::dvec2(508.5, 600.0));
 }
 
-TEST_CASE("The closed-form inverse of eq. 7.17 reproduces the model notes' checked value", "[render]") {
+TEST_CASE("The closed-form inverse of eq. 7.17 reproduces the model notes' checked value", "[core]") {
   const RadialPolynomial f{0.2, 0.2, 0.0};
   CHECK_THAT(f(0.5), WithinAbs(0.53125, 1e-15));
   CHECK_THAT(inverse_closed_form(f, 0.53125), WithinAbs(0.50005, 5e-6));
@@ -72,7 +72,7 @@ TEST_CASE("The closed-form inverse of eq. 7.17 reproduces the model notes' check
 }
 
 TEST_CASE("The closed-form inverse is accurate for small coefficients and its error grows with them",
-          "[render]") {
+          "[core]") {
   // Its error is of second order in the coefficients or higher: a tenth of them gives a hundredth or less.
   const RadialPolynomial small{0.02, 0.02, 0.0}, spec{0.2, 0.2, 0.0};
   const auto closed = [](const RadialPolynomial& f) {
@@ -86,7 +86,7 @@ TEST_CASE("The closed-form inverse is accurate for small coefficients and its er
   CHECK(e_spec > 100 * e_small);
 }
 
-TEST_CASE("Newton's inverse round-trips the forward model to a billionth of a pixel", "[render]") {
+TEST_CASE("Newton's inverse round-trips the forward model to a billionth of a pixel", "[core]") {
   const int k = GENERATE(0, 1, 2);
   const RadialPolynomial& f = kSpecChannels[static_cast<std::size_t>(k)];
   int most_iterations = 0;
@@ -112,7 +112,7 @@ TEST_CASE("Newton's inverse round-trips the forward model to a billionth of a pi
   }
 }
 
-TEST_CASE("The inverse table's error falls quadratically with its size", "[render]") {
+TEST_CASE("The inverse table's error falls quadratically with its size", "[core]") {
   const int size = GENERATE(16, 32, 64, 128, 256);
   const RadialPolynomial& f = kSpecChannels[2];  // the strongest channel
   const auto error = [&](int n) {
@@ -130,7 +130,7 @@ TEST_CASE("The inverse table's error falls quadratically with its size", "[rende
 }
 
 TEST_CASE("A model that folds inside the field of view is rejected naming the radius where it folds",
-          "[render]") {
+          "[core]") {
   const auto [c1, c2] =
       GENERATE(std::pair{-0.5, 0.05}, std::pair{-0.4, 0.0}, std::pair{0.3, -0.5}, std::pair{-1.0, 0.3});
   const double want = closed_form_fold(c1, c2);
@@ -156,7 +156,7 @@ TEST_CASE("A model that folds inside the field of view is rejected naming the ra
   CHECK_THROWS_AS(InverseTable(f, 1.0, 64), LensFoldError);
 }
 
-TEST_CASE("Monotonic models pass fold detection, including a seventh-order term", "[render]") {
+TEST_CASE("Monotonic models pass fold detection, including a seventh-order term", "[core]") {
   for (const RadialPolynomial& f : kSpecChannels) CHECK_FALSE(fold_radius(f, 1.0));
   CHECK_FALSE(fold_radius(RadialPolynomial{-0.1, 0.0, 0.0}, 1.0));  // barrel, folds only at r = 1.83
   // c3 alone: 1 + 7c3·r⁶ = 0 at r = (−1/(7c3))^(1/6).

@@ -24,7 +24,7 @@
 
 #include <glm/vec2.hpp>
 
-namespace mtp::render {
+namespace mtp {
 
 struct RadialPolynomial {
   double c1 = 0, c2 = 0, c3 = 0;
@@ -104,4 +104,4 @@ inline constexpr std::array<RadialPolynomial, 3> kSpecChannels{
 // per-eye shift of the lens centre for an IPD), R0 = ½·sqrt(W² + H²), r_max = 1; validated.
 LensDistortion spec_lens(int width, int height, glm::dvec2 centre_offset = {0.0, 0.0});
 
-}  // namespace mtp::render
+}  // namespace mtp

@@ -1,4 +1,4 @@
-#include "render/lens_distortion.h"
+#include "sim/core/lens_distortion.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <glm/geometric.hpp>
 
-namespace mtp::render {
+namespace mtp {
 
 namespace {
 
@@ -153,4 +153,4 @@ LensDistortion spec_lens(int width, int height, glm::dvec2 centre_offset) {
   return lens;
 }
 
-}  // namespace mtp::render
+}  // namespace mtp

@@ -75,8 +75,8 @@ class Measurer final : public RefreshSink {
         lines_.push_back(points_of(
             panel, spec.metric, static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{want}))));
     }
-    line_err_.assign(lines_.size(), metric_stats());
-    line_lat_.assign(lines_.size(), metric_stats());
+    line_err_.assign(lines_.size(), pixel_stats());
+    line_lat_.assign(lines_.size(), ms_stats());
   }
 
   void refresh(const RefreshRecord& rr) override {
@@ -174,12 +174,17 @@ class Measurer final : public RefreshSink {
   LinePoints ref_;
   std::vector<LinePoints> lines_;
   std::vector<StreamingStats> line_err_, line_lat_;
-  // Errors in pixels and times in ms, resolved to a millionth (smaller magnitudes count as zero), so
-  // that rare near-zero values do not spread the histograms over ever more decades in long runs.
-  static StreamingStats metric_stats() { return StreamingStats(StreamingStats::kDefaultRelativeError, 1e-6); }
-  StreamingStats all_err_ = metric_stats(), all_angle_ = metric_stats(), all_lat_ = metric_stats(),
-                 tracking_ = metric_stats(), staleness_ = metric_stats(), app_ = metric_stats(),
-                 wait_ = metric_stats(), display_ = metric_stats(), horizon_ = metric_stats();
+  // Errors resolved to a thousandth of a pixel and times to a nanosecond (1e-6 ms, the clock's own
+  // resolution); smaller magnitudes count as zero, so that rare near-zero values (a drifting fused yaw
+  // carries the error through zero now and then) do not spread the histograms over ever more decades
+  // in long runs. summary.json states the resolution.
+  static StreamingStats pixel_stats() {
+    return StreamingStats(StreamingStats::kDefaultRelativeError, kPixelResolution);
+  }
+  static StreamingStats ms_stats() { return StreamingStats(StreamingStats::kDefaultRelativeError, kMsResolution); }
+  StreamingStats all_err_ = pixel_stats(), all_angle_ = pixel_stats(), all_lat_ = ms_stats(),
+                 tracking_ = ms_stats(), staleness_ = ms_stats(), app_ = ms_stats(), wait_ = ms_stats(),
+                 display_ = ms_stats(), horizon_ = ms_stats();
 };
 
 // Keeps what it is given.
@@ -278,6 +283,10 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
                            {"app", to_json(r.app_ms)},           {"wait", to_json(r.wait_ms)},
                            {"display", to_json(r.display_ms)}};
   j["prediction_horizon_ms"] = to_json(r.horizon_ms);
+  j["quantiles"] = {{"method", "log-bucketed histogram (DDSketch), type-7 interpolation"},
+                    {"relative_error", StreamingStats::kDefaultRelativeError},
+                    {"zero_below_px", kPixelResolution},
+                    {"zero_below_ms", kMsResolution}};
   nlohmann::json rows = nlohmann::json::array();
   for (const LineStats& l : r.lines)
     rows.push_back({{"line", l.line},

@@ -43,6 +43,9 @@ namespace mtp::sim {
 // ("stages"), the projected pixel error beside the small-angle one, latency from the sensor sample with
 // its tracking and staleness spans.
 inline constexpr int kSummarySchemaVersion = 2;
+// The streamed statistics' absolute resolution: errors below a thousandth of a pixel and times below a
+// nanosecond count as zero (their quantiles are within that of the exact ones; see streaming_stats.h).
+inline constexpr double kPixelResolution = 1e-3, kMsResolution = 1e-6;
 
 // Builds the stateful stages of one run (each run steps its own).
 struct StageFactory {

@@ -321,7 +321,8 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
         c->get_enum("warp", def.stages.warp, kWarpKindNames,
                     "the late warp (sim/pipeline/warp.h): none; orientation: one orientation for the "
                     "refresh, predicted for its middle line's photon time; scanout_blend: the first "
-                    "and last line's orientations, slerped per line");
+                    "and last line's orientations, slerped per line; positional: the whole pose (a "
+                    "depth-based warp) for the middle line's photon time");
   }
   if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
 

@@ -55,6 +55,17 @@ class ScanoutBlendWarp final : public Warp {
   WarpKind kind() const override { return WarpKind::scanout_blend; }
 };
 
+class PositionalWarp final : public Warp {
+ public:
+  ShownPose warp(const ShownPose&, const PoseQuery& query, const display::Panel& panel,
+                 std::int64_t n) const override {
+    ShownPose p = query(panel.photon_time(n, panel.lines() / 2));
+    p.per_line = false;
+    return p;
+  }
+  WarpKind kind() const override { return WarpKind::positional; }
+};
+
 }  // namespace
 
 std::unique_ptr<Warp> make_warp(WarpKind kind) {
@@ -65,6 +76,8 @@ std::unique_ptr<Warp> make_warp(WarpKind kind) {
       return std::make_unique<OrientationWarp>();
     case WarpKind::scanout_blend:
       return std::make_unique<ScanoutBlendWarp>();
+    case WarpKind::positional:
+      return std::make_unique<PositionalWarp>();
   }
   return nullptr;
 }

@@ -7,9 +7,14 @@
 //                 line; the position stays the frame's (model notes §7.4, orientation-only timewarp);
 //   scanout_blend the orientation predicted for the photon times of the first and the last line of the
 //                 scanout, blended per line (slerp by the line's position in scanout order), as shipped
-//                 runtimes correct a rolling scanout cheaply.
-// The result is a ShownPose: a pose at the first and the last line, per line between them. Image
-// warps (re-projecting pixels, positional warps with depth) are a later stage behind the same seam.
+//                 runtimes correct a rolling scanout cheaply;
+//   positional    the whole pose (orientation and position) predicted for the middle line's photon time:
+//                 a depth-based image warp (render/positional_warp.h) re-projects every pixel through its
+//                 depth, so the metric's points (at [metrics] depth_m) are shown where the newer pose puts
+//                 them; its disocclusion holes are the image warp's to count (bench/), not a pose error.
+// The result is a ShownPose: a pose at the first and the last line, per line between them. The image
+// passes that realise these warps on pixels (render/rotational_warp.h, render/positional_warp.h) are
+// measured against re-rendering in bench/; a run that needs no pixels takes their poses only.
 // Ignores: the warp's image cost (warp_time in [compositor] stands for it), lens distortion.
 #pragma once
 
@@ -45,10 +50,11 @@ struct ShownPose {
   Pose at(int line, int lines) const;
 };
 
-enum class WarpKind { none, orientation, scanout_blend };
-inline constexpr EnumNames<WarpKind, 3> kWarpKindNames{{{WarpKind::none, "none"},
+enum class WarpKind { none, orientation, scanout_blend, positional };
+inline constexpr EnumNames<WarpKind, 4> kWarpKindNames{{{WarpKind::none, "none"},
                                                         {WarpKind::orientation, "orientation"},
-                                                        {WarpKind::scanout_blend, "scanout_blend"}}};
+                                                        {WarpKind::scanout_blend, "scanout_blend"},
+                                                        {WarpKind::positional, "positional"}}};
 const char* to_string(WarpKind k);
 std::optional<WarpKind> parse_warp_kind(const std::string& s);
 

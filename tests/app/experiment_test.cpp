@@ -284,3 +284,26 @@ TEST_CASE("A lens model that folds inside the eye image is a config error naming
     CHECK_THAT(e.what(), Contains("folds at r_u = 0.745"));
   }
 }
+
+TEST_CASE("Tweening shows every refresh at the warp's latency whatever the render time", "[app]") {
+  // experiments/tweening.toml renders at about 10 FPS and warps at 100 Hz; at 8 ms a frame the same
+  // pipeline renders every refresh. The warp's pose read, not the frame's, sets the latency.
+  test::ScratchDir dir("mtp_tween");
+  const std::string text = read_file(test::source_dir() / "experiments" / "tweening.toml");
+  REQUIRE(text.find("render_time_ms = 95.0") != std::string::npos);
+  std::string fast = text;
+  fast.replace(fast.find("render_time_ms = 95.0"), 21, "render_time_ms = 8.0");
+  const ExperimentResult slow_r = run_experiment(load_experiment(write_file(dir.path() / "slow.toml", text)));
+  const ExperimentResult fast_r = run_experiment(load_experiment(write_file(dir.path() / "fast.toml", fast)));
+  CHECK(slow_r.presentation.stats.repeated_refreshes > 8 * fast_r.presentation.stats.repeated_refreshes + 100);
+  CHECK_THAT(slow_r.latency_ms.mean, WithinAbs(fast_r.latency_ms.mean, 1e-6));
+  CHECK_THAT(slow_r.error_px.mean, WithinRel(fast_r.error_px.mean, 1e-6));
+  // The closed form of the comment: margin + scanout to the middle + switching + half the window.
+  CHECK_THAT(slow_r.latency_ms.mean, WithinAbs(2.0 + 0.5 * 11.0 + 0.1 + 1.0, 0.01));
+  // Without the warp the frames' age shows.
+  std::string none = text;
+  none.replace(none.find("warp = \"orientation\""), 20, "warp = \"none\"");
+  const ExperimentResult none_r = run_experiment(load_experiment(write_file(dir.path() / "none.toml", none)));
+  CHECK(none_r.latency_ms.mean > 100.0);
+  CHECK(none_r.error_px.mean > 10 * slow_r.error_px.mean);
+}

@@ -1,5 +1,6 @@
 // The pipeline's stages: the application never sees ground truth after the time it asks, the streamed
-// presentation counts equal the batch ones, and the render cost stage draws what it states.
+// presentation counts equal the batch ones, the render cost stage draws what it states, and the warps
+// show the poses they state.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -44,6 +45,18 @@ class CutTruth final : public tracking::MotionSource {
  private:
   const tracking::MotionSource& real_;
   TimePoint cut_;
+};
+
+// A head sliding sideways at 0.5 m/s while turning at 30 deg/s.
+class Sliding final : public tracking::MotionSource {
+ public:
+  tracking::PoseSample pose_at(TimePoint t) const override {
+    tracking::PoseSample s;
+    s.pose.orientation = quat_from_axis_angle({0, 1, 0}, deg_to_rad(30.0) * t.seconds());
+    s.pose.position = {0.5 * t.seconds(), 0, 0};
+    return s;
+  }
+  std::string describe() const override { return "sliding"; }
 };
 
 LoopResult run_with(const tracking::MotionSource& truth, const LoopConfig& cfg, WarpKind warp_kind) {
@@ -176,4 +189,26 @@ TEST_CASE("An empirical render cost replays its file in order or draws from it",
   CHECK_THROWS_WITH(read_frame_times(dir.path() / "bad.csv", ""), Contains("bad.csv:2:") && Contains("outside"));
   CHECK_THROWS_WITH(read_frame_times(file, "cpu_ms"), Contains("no column 'cpu_ms'"));
   CHECK_THROWS_WITH(read_frame_times(file, ""), Contains("[render_cost] column"));
+}
+
+TEST_CASE("The positional warp shows the newer position as well, the orientation warp keeps the frame's", "[pipeline]") {
+  const Sliding slide;
+  LoopConfig cfg;
+  cfg.end = TimePoint::from_seconds(1.0);
+  cfg.compositor.enabled = true;
+  const WarpKind kind = GENERATE(WarpKind::orientation, WarpKind::positional);
+  const LoopResult r = run_with(slide, cfg, kind);
+  std::size_t checked = 0;
+  for (const RefreshRecord& rr : r.refreshes)
+    for (const ShownBand& b : rr.bands) {
+      if (b.frame_id < 0 || !b.shown.use.tracked) continue;
+      // The ideal tracker's report is the truth at its sample time; `none` holds it.
+      const Pose at_read = slide.pose_at(b.shown.use.sensor).pose;
+      REQUIRE(b.shown.first.orientation == at_read.orientation);
+      const Pose rendered = slide.pose_at(r.frames[static_cast<std::size_t>(b.frame_id)].use.sensor).pose;
+      const Vec3 expect = kind == WarpKind::positional ? at_read.position : rendered.position;
+      REQUIRE(b.shown.first.position == expect);
+      ++checked;
+    }
+  CHECK(checked > 50);
 }

@@ -24,6 +24,7 @@
 
 #include <x86intrin.h>
 
+#include "render/distortion_mesh.h"
 #include "render/distortion_pass.h"
 #include "sim/core/lens_distortion.h"
 #include "render/rasterizer.h"
@@ -204,6 +205,33 @@ void bench_inverses() {
   }
 }
 
+// The distortion mesh against the per-pixel pass at 1080x1200: the cell size trades the polynomial's
+// per-pixel cost for interpolation error (rendered pixels, against the exact mapping). The mesh pass is
+// scalar (interpolation and three fetches a pixel): compare it with the scalar per-pixel pass; on a CPU
+// the polynomial is cheap beside the gathers, so the SIMD per-pixel pass is the faster of all.
+void bench_mesh(double min_seconds) {
+  const int w = 1080, h = 1200;
+  ColorImage src(w, h), dst(w, h);
+  for (std::size_t i = 0; i < src.pixels.size(); ++i)
+    src.pixels[i] = Rgba8(static_cast<std::uint8_t>(i * 7), static_cast<std::uint8_t>(i * 13),
+                          static_cast<std::uint8_t>(i * 29), 255);
+  const LensDistortion lens = spec_lens(w, h);
+  std::printf("\ndistortion mesh against the per-pixel pass (distortion+CA, 1080x1200, one thread):\n");
+  std::printf("%-26s %10s %10s %14s %14s\n", "pass", "median_ms", "vertices", "max_error_px", "mean_error_px");
+  const Timing exact = time_runs([&] { distortion_pass(src, lens, dst, Border::black); }, min_seconds);
+  std::printf("%-26s %10.3f %10s %14s %14s\n", "per pixel (SIMD)", exact.median_ms, "-", "0", "0");
+  const Timing scalar =
+      time_runs([&] { distortion_pass(src, lens, dst, Border::black, Kernel::scalar); }, min_seconds);
+  std::printf("%-26s %10.3f %10s %14s %14s\n", "per pixel (scalar)", scalar.median_ms, "-", "0", "0");
+  for (const int cell : {4, 8, 16, 32, 64}) {
+    const DistortionMesh mesh(w, h, cell, lens);
+    const MeshError e = max_error(mesh, lens);
+    const Timing t = time_runs([&] { mesh_distortion_pass(src, mesh, dst, Border::black); }, min_seconds);
+    std::printf("%-26s %10.3f %10d %14.3g %14.3g\n", ("mesh, " + std::to_string(cell) + " px cells").c_str(),
+                t.median_ms, mesh.vertex_count(), e.max_px, e.mean_px);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,5 +253,6 @@ int main(int argc, char** argv) {
       "distortion %.1f ms\n",
       kQuotedLlvmpipeTimewarpMs, kQuotedLlvmpipeDistortionMs);
   bench_inverses();
+  bench_mesh(min_seconds);
   return 0;
 }

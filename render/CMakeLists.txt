@@ -1,12 +1,12 @@
 # mtpsim::render: a software rasterizer and a ray caster that checks it (issue 10). Depends on sim's
 # core only (never on tracking/ or display/); OpenImageIO and tinyobjloader stay inside its .cpp files.
 # Google Highway (pkg-config libhwy, Debian's libhwy-dev) compiles raster_simd.cpp once per x86 target
-# and picks the CPU's best at run time.
+# and picks the CPU's best at run time. Eigen fits the lens model (lens_fit.cpp).
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
 file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mtpsim_render STATIC ${render_sources})
 add_library(mtpsim::render ALIAS mtpsim_render)
-target_link_libraries(mtpsim_render PUBLIC mtpsim::core PRIVATE PkgConfig::OIIO PkgConfig::HWY
+target_link_libraries(mtpsim_render PUBLIC mtpsim::core PRIVATE PkgConfig::OIIO PkgConfig::HWY Eigen3::Eigen
                       tinyobjloader::tinyobjloader Threads::Threads)
 mtpsim_warnings(mtpsim_render)
 # The SIMD path repeats the scalar path's float operations in order, for the same image bit for bit:

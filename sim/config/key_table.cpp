@@ -43,6 +43,7 @@ constexpr std::string_view kVariants[] = {
     "[tracker]\nkind = \"hid\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"madgwick\"\n",
+    "[compositor]\nwarp = \"nearest_viewpoint\"\n",
 };
 
 // The base's tables, minus those a variant writes itself (TOML forbids defining a table twice).

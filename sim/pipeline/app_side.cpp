@@ -100,13 +100,15 @@ const FrameRecord& App::start_frame() {
   } else {
     // Without a pacer: the photon time of the middle line of the first refresh after the frame should
     // be done (its mean render time from now).
-    const std::int64_t n = panel.refresh_at_or_after(q.now() + stages.render_cost.mean());
+    const std::int64_t n =
+        panel.refresh_at_or_after(q.now() + stages.render_cost.mean() * std::int64_t{cfg.views_per_frame});
     f.target_display = panel.photon_time(n, panel.lines() / 2);
   }
   const ShownPose p = reader.read(q.now(), f.target_display);
   f.render_pose = p.first;
   f.use = p.use;
-  const Duration render = std::max(kMinRenderTime, stages.render_cost.frame_time(out.frames()));
+  const Duration render =
+      std::max(kMinRenderTime, stages.render_cost.frame_time(out.frames()) * std::int64_t{cfg.views_per_frame});
   f.render_done = f.start + render;
   f.use.done = f.render_done;
   return out.add_frame(f);

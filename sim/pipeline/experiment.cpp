@@ -206,7 +206,7 @@ ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& ou
   const std::unique_ptr<tracking::Tracker> tracker = spec.stages.tracker(truth);
   const std::unique_ptr<tracking::Predictor> predictor = spec.stages.predictor();
   const std::unique_ptr<RenderCost> cost = spec.stages.render_cost(spec.seed);
-  const std::unique_ptr<Warp> warp = make_warp(spec.stages.warp);
+  const std::unique_ptr<Warp> warp = make_warp(spec.stages.warp, spec.stages.viewpoints);
   LoopConfig loop_config = spec.loop;
   if (spec.progress) loop_config.progress = [&spec](double done) { spec.progress("simulating", done); };
   ExperimentResult r;

@@ -53,6 +53,7 @@ struct StageFactory {
   std::function<std::unique_ptr<tracking::Predictor>()> predictor;
   std::function<std::unique_ptr<RenderCost>(std::uint64_t seed)> render_cost;
   WarpKind warp = WarpKind::orientation;  // compositor only
+  Viewpoints viewpoints;                  // warp = nearest_viewpoint
   // A live tracker ([tracker] kind = "hid") records what it receives: told the file (in the results
   // folder, named live_capture) before a run. Empty for every other tracker.
   std::function<void(const std::filesystem::path& file)> record_live;

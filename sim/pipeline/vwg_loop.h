@@ -55,6 +55,7 @@ struct LoopConfig {
   // The render cost stage's mean, for run_vwg_loop (a fixed cost) and the pacer's first estimate.
   Duration render_time = Duration::ms(8);
   int image_count = 2;                     // swapchain images (2: double buffering), 2..16
+  int views_per_frame = 1;                 // images rendered per frame (nearest_viewpoint): × render time
   TimePoint end = TimePoint::origin() + Duration::s(10);  // no frame starts at or after this time
   display::PresentMode present_mode = display::PresentMode::fifo;
   display::CompositorConfig compositor;  // enabled: the compositor arrangement

@@ -11,7 +11,12 @@
 //   positional    the whole pose (orientation and position) predicted for the middle line's photon time:
 //                 a depth-based image warp (render/positional_warp.h) re-projects every pixel through its
 //                 depth, so the metric's points (at [metrics] depth_m) are shown where the newer pose puts
-//                 them; its disocclusion holes are the image warp's to count (bench/), not a pose error.
+//                 them; its disocclusion holes are the image warp's to count (bench/), not a pose error;
+//   nearest_viewpoint  no re-projection: the application rendered `viewpoints` images per frame, for its
+//                 predicted orientation and for that turned by ±viewpoint_spread about the head's yaw and
+//                 pitch axes (3: yaw; 5: yaw and pitch; 9: and the diagonals), at `viewpoints` times the
+//                 render cost, and the compositor presents the one nearest the orientation predicted for
+//                 the middle line's photon time (the book's "render several viewpoints").
 // The result is a ShownPose: a pose at the first and the last line, per line between them. The image
 // passes that realise these warps on pixels (render/rotational_warp.h, render/positional_warp.h) are
 // measured against re-rendering in bench/; a run that needs no pixels takes their poses only.
@@ -22,6 +27,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "display/panel.h"
 #include "sim/core/enum_names.h"
@@ -50,11 +56,12 @@ struct ShownPose {
   Pose at(int line, int lines) const;
 };
 
-enum class WarpKind { none, orientation, scanout_blend, positional };
-inline constexpr EnumNames<WarpKind, 4> kWarpKindNames{{{WarpKind::none, "none"},
+enum class WarpKind { none, orientation, scanout_blend, positional, nearest_viewpoint };
+inline constexpr EnumNames<WarpKind, 5> kWarpKindNames{{{WarpKind::none, "none"},
                                                         {WarpKind::orientation, "orientation"},
                                                         {WarpKind::scanout_blend, "scanout_blend"},
-                                                        {WarpKind::positional, "positional"}}};
+                                                        {WarpKind::positional, "positional"},
+                                                        {WarpKind::nearest_viewpoint, "nearest_viewpoint"}}};
 const char* to_string(WarpKind k);
 std::optional<WarpKind> parse_warp_kind(const std::string& s);
 
@@ -70,6 +77,15 @@ class Warp {
   virtual WarpKind kind() const = 0;
 };
 
-std::unique_ptr<Warp> make_warp(WarpKind kind);
+// The viewpoints a frame is rendered for (nearest_viewpoint): how many (1, 3, 5 or 9) and how far apart.
+struct Viewpoints {
+  int count = 1;
+  double spread_deg = 1.0;
+};
+// The head-frame turns of each viewpoint from the predicted orientation: identity first, then yaw ±,
+// pitch ±, then the four diagonals. Throws std::invalid_argument for a count other than 1, 3, 5, 9.
+std::vector<Quat> viewpoint_turns(const Viewpoints& v);
+
+std::unique_ptr<Warp> make_warp(WarpKind kind, const Viewpoints& viewpoints = {});
 
 }  // namespace mtp::sim

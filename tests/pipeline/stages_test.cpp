@@ -59,12 +59,13 @@ class Sliding final : public tracking::MotionSource {
   std::string describe() const override { return "sliding"; }
 };
 
-LoopResult run_with(const tracking::MotionSource& truth, const LoopConfig& cfg, WarpKind warp_kind) {
+LoopResult run_with(const tracking::MotionSource& truth, const LoopConfig& cfg, WarpKind warp_kind,
+                    const Viewpoints& viewpoints = {}) {
   const display::Panel panel(panel_90hz());
   tracking::IdealTracker tracker(truth, {});
   tracking::HoldPredictor none;
   FixedRenderCost cost(cfg.render_time);
-  const auto warp = make_warp(warp_kind);
+  const auto warp = make_warp(warp_kind, viewpoints);
   return run_vwg_loop(panel, cfg, Stages{tracker, none, cost, *warp});
 }
 
@@ -211,4 +212,49 @@ TEST_CASE("The positional warp shows the newer position as well, the orientation
       ++checked;
     }
   CHECK(checked > 50);
+}
+
+TEST_CASE("Several viewpoints: the one nearest the newer pose is shown, at their render cost", "[pipeline]") {
+  // A 100 deg/s yaw turn: by the photons the head has turned on by about speed x frame age; of three
+  // viewpoints spread by about that, the turned one is nearest and the error shrinks.
+  const tracking::ConstantTurn turn(100.0);
+  LoopConfig cfg;
+  cfg.end = TimePoint::from_seconds(1.0);
+  cfg.compositor.enabled = true;
+  cfg.render_time = Duration::ms(4);
+  const LoopResult held = run_with(turn, cfg, WarpKind::none);
+  Viewpoints v;
+  v.count = 3;
+  v.spread_deg = 2.0;
+  cfg.views_per_frame = v.count;
+  const LoopResult picked = run_with(turn, cfg, WarpKind::nearest_viewpoint, v);
+  for (const FrameRecord& f : picked.frames) REQUIRE(f.render_done - f.start == Duration::ms(12));
+  const std::vector<Quat> turns = viewpoint_turns(v);
+  REQUIRE(turns.size() == 3);
+  double err_held = 0, err_picked = 0;
+  std::size_t n_held = 0, n_picked = 0, turned = 0;
+  const auto error_of = [&](const LoopResult& r, double& sum, std::size_t& n, bool check) {
+    for (const RefreshRecord& rr : r.refreshes)
+      for (const ShownBand& b : rr.bands) {
+        if (b.frame_id < 0 || !b.shown.use.tracked) continue;
+        const Quat rendered = r.frames[static_cast<std::size_t>(b.frame_id)].render_pose.orientation;
+        if (check) {
+          // The shown orientation is one of the rendered viewpoints.
+          double nearest = 1e9;
+          for (const Quat& t : turns) nearest = std::min(nearest, angle_between(b.shown.first.orientation, rendered * t));
+          REQUIRE(nearest < 1e-12);
+          turned += angle_between(b.shown.first.orientation, rendered) > 1e-9;
+        }
+        const TimePoint photon = TimePoint::origin() + Duration::from_seconds(rr.vblank.seconds() + 0.005);
+        sum += angle_between(b.shown.first.orientation, turn.pose_at(photon).pose.orientation);
+        ++n;
+      }
+  };
+  error_of(held, err_held, n_held, false);
+  error_of(picked, err_picked, n_picked, true);
+  INFO("mean error: held " << rad_to_deg(err_held / n_held) << " deg, nearest of 3 " << rad_to_deg(err_picked / n_picked)
+                           << " deg; " << turned << " bands showed a turned viewpoint");
+  CHECK(turned > 10);
+  CHECK(err_picked / n_picked < 0.8 * (err_held / n_held));
+  CHECK_THROWS_AS(viewpoint_turns({4, 1.0}), std::invalid_argument);
 }

@@ -29,6 +29,7 @@
 
 #include <unistd.h>
 
+#include "frame_timing.h"
 #include "render/rasterizer.h"
 #include "render/ray_caster.h"
 #include "render/scene.h"
@@ -41,42 +42,13 @@ using namespace mtp::render;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using mtp::bench::print_load;
+using mtp::bench::time_frames;
+using mtp::bench::Timing;
 
-constexpr int kWarmupFrames = 3;
-constexpr std::size_t kMinFrames = 7;
 constexpr double kTargetRatio = 0.5;  // ours / llvmpipe, at the same thread count
 constexpr double kCoverageTolerance = 0.002, kMeanTolerance = 1.0;  // scene-spec.md §9
 constexpr int kThreadCounts[] = {1, 2};
-
-struct Timing {
-  double median_ms = 0, min_ms = 0, max_ms = 0;
-  std::size_t frames = 0;
-  double cpu_median_ms = 0;  // CPU time of all the process's threads per frame: the work, whatever the load
-};
-
-// CPU time of the whole process (every thread), ms.
-double process_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
-Timing time_frames(const std::function<void()>& frame, double min_seconds) {
-  for (int i = 0; i < kWarmupFrames; ++i) frame();
-  std::vector<double> ms, cpu;
-  const auto start = Clock::now();
-  while (ms.size() < kMinFrames ||
-         std::chrono::duration<double>(Clock::now() - start).count() < min_seconds) {
-    const auto t0 = Clock::now();
-    const double c0 = process_cpu_ms();
-    frame();
-    cpu.push_back(process_cpu_ms() - c0);
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(ms.begin(), ms.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {ms[ms.size() / 2], ms.front(), ms.back(), ms.size(), cpu[cpu.size() / 2]};
-}
 
 struct Config {
   int stacks;  // 50, 158, 500: 10k, 100k, 1M triangles
@@ -200,12 +172,6 @@ std::optional<Measured> llvmpipe_times([[maybe_unused]] int threads, [[maybe_unu
 #else
   return std::nullopt;
 #endif
-}
-
-void print_load(const char* when) {
-  double load[3] = {};
-  if (getloadavg(load, 3) == 3)
-    std::printf("load average %s: %.2f %.2f %.2f (1, 5, 15 min)\n", when, load[0], load[1], load[2]);
 }
 
 }  // namespace

@@ -7,7 +7,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
-# The Kalman predictor's small fixed-size matrices (tracking/kalman_predictor.cpp).
+# The Kalman predictor's small fixed-size matrices (tracking/kalman_predictor.cpp) and the least
+# squares of the render-time cost model (render/cost_model.cpp).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
@@ -16,6 +17,9 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 # fails unless openimageio-tools is installed (its targets name /usr/bin/iconvert), so pkg-config it is.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(tinyobjloader REQUIRED)
+# render/simplify.cpp: mesh simplification (edge collapse under quadric error). Debian's
+# libmeshoptimizer-dev ships a CMake package (meshoptimizer::meshoptimizer), no pkg-config file.
+find_package(meshoptimizer CONFIG REQUIRED)
 if(MTPSIM_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()

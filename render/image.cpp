@@ -123,4 +123,13 @@ int max_difference(const ColorImage& a, const ColorImage& b, const std::vector<b
   return m;
 }
 
+double mean_abs_difference(const ColorImage& a, const ColorImage& b) {
+  check_sizes(a, b, nullptr);
+  if (a.pixels.empty()) return 0.0;
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) sum += static_cast<std::uint64_t>(std::abs(int(a.pixels[i][c]) - int(b.pixels[i][c])));
+  return double(sum) / (3.0 * double(a.pixels.size()));
+}
+
 }  // namespace mtp::render

@@ -54,5 +54,7 @@ std::size_t count_differing(const ColorImage& a, const ColorImage& b, int tolera
                             const std::vector<bool>* mask = nullptr);
 // The largest |R, G or B difference| over the pixels (where mask[i] is true, if given).
 int max_difference(const ColorImage& a, const ColorImage& b, const std::vector<bool>* mask = nullptr);
+// The mean of |a − b| over every pixel and its R, G and B channels (0..255); same sizes, as above.
+double mean_abs_difference(const ColorImage& a, const ColorImage& b);
 
 }  // namespace mtp::render

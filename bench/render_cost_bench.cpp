@@ -5,13 +5,14 @@
 // 2160×2160 × without and with 4× MSAA × untextured and textured × 1 and 2 threads × the eye at 1.5
 // (the spec's), 2, 3 and 6 from the sphere's centre along +Z (covered pixels vary apart from triangles:
 // about 70 %, 32 %, 11 % and 2.5 % of the 1080×1200 image; the whole sphere stays in view, so nothing is
-// clipped: nearer eyes clip the sphere at the guard band, a path this model does not cover). A frame is timed as render_bench times it (scene-spec.md
-// §6: clear, draw, MSAA resolve; median of at least 7 frames after 3 warm-up ones and at least
-// min_seconds); its features are the rasterizer's own counters (RasterStats). The model is fitted on
-// every configuration except those with the eye at 3 (held out: their residuals say how it predicts
-// coverage it was not fitted to), and the residual table lists both. Baseline in the same run: a plain
-// clear + copy of each resolution, which the model's constant and per-pixel terms should come close to.
-// Usage: render_cost_bench [--force] [--with-1m] [--min-seconds S] [model.json]
+// clipped: nearer eyes clip the sphere at the guard band, a path this model does not cover). A frame is timed
+// as render_bench times it (scene-spec.md §6: clear, draw, MSAA resolve; median of at least 7 frames after 3
+// warm-up ones and at least min_seconds); its features are the rasterizer's own counters (RasterStats). The
+// model is fitted (by relative error, render/cost_model.h) on every configuration except those with the eye
+// at 3 (held out: their residuals say how it predicts coverage it was not fitted to), and the residual table
+// lists both. Baseline in the same run: a plain clear + copy of each resolution, which the model's constant
+// and per-pixel terms should come close to. Usage: render_cost_bench [--force] [--with-1m] [--min-seconds S]
+// [model.json]
 //   model.json (default render_cost_model.json in the current folder) is written; an existing file is
 //   refused unless --force (the bench never overwrites what it did not write).
 #include <cmath>
@@ -176,16 +177,16 @@ int main(int argc, char** argv) {
     std::printf("%-34s %9.3f %9.3f %+8.1f %s\n", r.c.name().c_str(), r.sample.ms, p,
                 100.0 * (p - r.sample.ms) / r.sample.ms, r.held_out ? "held out" : "fit");
   }
-  std::printf("\n%-10s %-9s %8s %9s %11s %9s %8s\n", "threads", "set", "samples", "rms ms", "max abs ms",
-              "max rel %", "R^2");
+  std::printf("\n%-10s %-9s %8s %9s %11s %9s %9s %8s\n", "threads", "set", "samples", "rms ms", "max abs ms",
+              "rms rel %", "max rel %", "R^2");
   for (const ThreadCost& t : model.by_threads) {
     std::vector<CostSample> h;
     for (const CostSample& s : held)
       if (s.features.threads == t.threads) h.push_back(s);
     const CostResiduals hr = cost_residuals(model, h);
     for (const auto& [set, r] : {std::pair{"fit", t.fit}, std::pair{"held out", hr}})
-      std::printf("%-10d %-9s %8zu %9.3f %11.3f %9.1f %8.4f\n", t.threads, set, r.samples, r.rms_ms,
-                  r.max_abs_ms, 100.0 * r.max_relative, r.r_squared);
+      std::printf("%-10d %-9s %8zu %9.3f %11.3f %9.1f %9.1f %8.4f\n", t.threads, set, r.samples, r.rms_ms,
+                  r.max_abs_ms, 100.0 * r.rms_relative, 100.0 * r.max_relative, r.r_squared);
   }
   write_cost_model(out, model);
   std::printf("\nwrote %s\n", out.string().c_str());

@@ -71,20 +71,22 @@ CostResiduals cost_residuals(const CostModel& model, const std::vector<CostSampl
   double mean = 0;
   for (const CostSample& s : samples) mean += s.ms;
   mean /= double(samples.size());
-  double ss_res = 0, ss_tot = 0;
+  double ss_res = 0, ss_tot = 0, ss_rel = 0;
   for (const CostSample& s : samples) {
     const double e = model.predict(s.features) - s.ms;
     ss_res += e * e;
     ss_tot += (s.ms - mean) * (s.ms - mean);
     r.max_abs_ms = std::max(r.max_abs_ms, std::abs(e));
     r.max_relative = std::max(r.max_relative, std::abs(e) / s.ms);
+    ss_rel += (e / s.ms) * (e / s.ms);
   }
   r.rms_ms = std::sqrt(ss_res / double(samples.size()));
+  r.rms_relative = std::sqrt(ss_rel / double(samples.size()));
   r.r_squared = ss_tot > 0 ? 1.0 - ss_res / ss_tot : (ss_res == 0 ? 1.0 : 0.0);
   return r;
 }
 
-CostModel fit_cost_model(const std::vector<CostSample>& samples) {
+CostModel fit_cost_model(const std::vector<CostSample>& samples, CostFitError error) {
   std::map<int, std::vector<const CostSample*>> by_threads;
   for (const CostSample& s : samples) {
     if (!(s.ms > 0) || !std::isfinite(s.ms))
@@ -101,8 +103,10 @@ CostModel fit_cost_model(const std::vector<CostSample>& samples) {
     Eigen::VectorXd b(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const auto x = cost_terms(rows[static_cast<std::size_t>(i)]->features);
-      for (Eigen::Index j = 0; j < k; ++j) a(i, j) = x[static_cast<std::size_t>(j)];
-      b(i) = rows[static_cast<std::size_t>(i)]->ms;
+      const double ms = rows[static_cast<std::size_t>(i)]->ms;
+      const double w = error == CostFitError::relative ? 1.0 / ms : 1.0;
+      for (Eigen::Index j = 0; j < k; ++j) a(i, j) = w * x[static_cast<std::size_t>(j)];
+      b(i) = w * ms;
     }
     // Columns to unit norm, so that the rank test compares like with like (a constant of 1 beside
     // millions of pixels); a zero column is undetermined outright.
@@ -150,6 +154,7 @@ void write_cost_model(const std::filesystem::path& file, const CostModel& model)
                      {{"samples", t.fit.samples},
                       {"rms_ms", t.fit.rms_ms},
                       {"max_abs_ms", t.fit.max_abs_ms},
+                      {"rms_relative", t.fit.rms_relative},
                       {"max_relative", t.fit.max_relative},
                       {"r_squared", t.fit.r_squared}}}});
   }
@@ -230,6 +235,7 @@ CostModel read_cost_model(const std::filesystem::path& file) {
       t.fit.samples = samples > 0 ? static_cast<std::size_t>(samples) : 0;
       num("rms_ms", t.fit.rms_ms);
       num("max_abs_ms", t.fit.max_abs_ms);
+      num("rms_relative", t.fit.rms_relative);
       num("max_relative", t.fit.max_relative);
       num("r_squared", t.fit.r_squared);
     }

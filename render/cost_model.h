@@ -6,9 +6,11 @@
 // submitted (vertex and setup work); per triangle set up (binning and traversal); per fragment shaded
 // (pixels covered, counted by the rasterizer's RasterStats::fragments), with extra per-fragment terms
 // when textured (trilinear fetches) and with 4× MSAA (coverage and depth per sample). The coefficients
-// are fitted by ordinary least squares (Eigen's column-pivoting QR on columns scaled to unit norm, so a
-// set of samples that leaves a term undetermined is refused by name), and the residuals are reported:
-// RMS and largest absolute error (ms), largest relative error, R². This is the "render-cost" of the
+// are fitted by least squares (Eigen's column-pivoting QR on columns scaled to unit norm, so a set of
+// samples that leaves a term undetermined is refused by name), by default of the relative error (each
+// row weighted by 1/measured: frame times span two orders of magnitude, and an absolute fit would let
+// the slowest frames decide), and the residuals are reported: RMS and largest absolute error (ms), RMS
+// and largest relative error, R². This is the "render-cost" of the
 // book's §7.4 made a function of the scene, in the spirit of the per-primitive and per-pixel cost
 // models of Funkhouser & Séquin 1993 ("Adaptive display algorithm for interactive frame rates").
 // Ignores: cache effects (a cost per triangle that grows with the mesh's size in memory), overdraw
@@ -58,6 +60,7 @@ struct CostResiduals {
   std::size_t samples = 0;
   double rms_ms = 0;        // sqrt(mean (predicted − measured)²)
   double max_abs_ms = 0;    // max |predicted − measured|
+  double rms_relative = 0;  // sqrt(mean ((predicted − measured) / measured)²)
   double max_relative = 0;  // max |predicted − measured| / measured
   double r_squared = 0;     // 1 − SS_res / SS_tot (1 when SS_tot is 0 and the fit is exact)
 };
@@ -85,9 +88,13 @@ struct CostSample {
   double ms = 0;  // measured frame time
 };
 
+// What the least squares minimise: Σ (predicted − measured)² (absolute) or Σ ((predicted − measured) /
+// measured)² (relative).
+enum class CostFitError { absolute, relative };
+
 // Least squares per thread count. Throws std::invalid_argument when a thread count's samples leave a
 // term undetermined (naming the thread count and the terms), or when a measured time is not positive.
-CostModel fit_cost_model(const std::vector<CostSample>& samples);
+CostModel fit_cost_model(const std::vector<CostSample>& samples, CostFitError error = CostFitError::relative);
 // The model's residuals on `samples` (all of them; thread counts the model lacks throw as predict()).
 CostResiduals cost_residuals(const CostModel& model, const std::vector<CostSample>& samples);
 

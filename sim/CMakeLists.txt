@@ -2,12 +2,14 @@
 #   mtpsim::pipeline  the stages wired together: the VWG loop's arrangements and the experiment run
 #   mtpsim::config    experiments from strict TOML (toml++ stays inside)
 #   mtpsim::app       results folders and the CLI's commands; the mtpsim executable is main.cpp
-# The only place where tracking, display and render meet.
+# The only place where tracking, display and render meet (the render-cost stage's raster_model kind asks
+# render/cost_model.h for frame times).
 file(GLOB pipeline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
 add_library(mtpsim_pipeline STATIC ${pipeline_sources})
 add_library(mtpsim::pipeline ALIAS mtpsim_pipeline)
 target_link_libraries(mtpsim_pipeline
-  PUBLIC mtpsim::core mtpsim::tracking mtpsim::display mtpsim::metrics nlohmann_json::nlohmann_json)
+  PUBLIC mtpsim::core mtpsim::tracking mtpsim::display mtpsim::metrics mtpsim::render
+         nlohmann_json::nlohmann_json)
 target_compile_definitions(mtpsim_pipeline PUBLIC MTPSIM_VERSION="${PROJECT_VERSION}")
 mtpsim_warnings(mtpsim_pipeline)
 

@@ -24,6 +24,8 @@ constexpr std::string_view kVariants[] = {
     "[predictor]\nkind = \"kalman\"\n",
     "[render_cost]\nkind = \"log_normal\"\nsd_ms = 1\n",
     "[render_cost]\nkind = \"empirical\"\npath = \"frames.csv\"\n",
+    "[render_cost]\nkind = \"raster_model\"\npath = \"model.json\"\n"
+    "triangles = 100000\ncovered_fraction = 0.5\n",
     "[motion]\nkind = \"sinusoid\"\n",
     "[motion]\nkind = \"min_jerk\"\n",
     "[motion]\nkind = \"random\"\n",

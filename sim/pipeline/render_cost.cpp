@@ -1,5 +1,6 @@
 #include "sim/pipeline/render_cost.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -124,6 +125,45 @@ std::string EmpiricalRenderCost::describe() const {
   return std::string(sequence_ ? "replayed in order" : "drawn with replacement") + " from " +
          std::to_string(data_.times.size()) + " frame times in " + data_.file.filename().string() + " (mean " +
          ms(mean_) + ")";
+}
+
+RasterModelRenderCost::RasterModelRenderCost(std::shared_ptr<const render::CostModel> model,
+                                             RasterCostScene scene, double jitter, RandomStream stream,
+                                             std::string model_name)
+    : model_(std::move(model)),
+      scene_(scene),
+      jitter_(jitter),
+      stream_(stream),
+      name_(std::move(model_name)) {
+  if (!model_) throw std::invalid_argument("render cost: no cost model");
+  if (scene_.images < 1) throw std::invalid_argument("render cost: at least one image per frame");
+  if (!(jitter_ >= 0)) throw std::invalid_argument("render cost: the jitter must be >= 0");
+  const double ms_per_frame = model_->predict(scene_.eye) * scene_.images;
+  if (!(ms_per_frame >= kMinRenderTime.millis()) || ms_per_frame > 1e6)
+    throw std::invalid_argument("render cost: the model predicts " + std::to_string(ms_per_frame) +
+                                " ms per frame, outside [0.001, 1e6] ms");
+  mean_ = Duration::from_seconds(ms_per_frame * 1e-3);
+}
+
+Duration RasterModelRenderCost::frame_time(std::int64_t) {
+  if (jitter_ == 0) return mean_;
+  const double factor = std::exp(jitter_ * stream_.normal() - 0.5 * jitter_ * jitter_);
+  return std::max(kMinRenderTime, Duration::from_seconds(mean_.seconds() * factor));
+}
+
+std::string RasterModelRenderCost::describe() const {
+  const render::FrameFeatures& f = scene_.eye;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%g triangles, %g of %g pixels covered, %dx, %s, %d thread(s), %d image(s)",
+                f.triangles, f.fragments, f.pixels, f.samples, f.textured ? "textured" : "untextured",
+                f.threads, scene_.images);
+  std::string s = "raster cost model" + (name_.empty() ? std::string() : " " + name_) + ": " + buf + ": " +
+                  ms(mean_) + " per frame";
+  if (jitter_ > 0) {
+    std::snprintf(buf, sizeof buf, ", log-normal jitter σ %g", jitter_);
+    s += buf;
+  }
+  return s;
 }
 
 }  // namespace mtp::sim

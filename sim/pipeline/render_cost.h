@@ -3,8 +3,9 @@
 // Models: the CPU+GPU time of each application frame (or beam-racing slice), drawn per frame: fixed;
 // seeded distributions (normal and log-normal, each truncated below at `min`, so a draw never goes
 // non-positive); an empirical distribution of real frame times read from a CSV, sampled with replacement
-// or replayed in order (cycling); and the interface a rasterizer cost model implements (a function of
-// the frame's scene and features), so that experiments needing timing but no pixels draw nothing. Every
+// or replayed in order (cycling); and a rasterizer cost model's prediction (render/cost_model.h: a
+// function of the frame's triangles, covered pixels and features, fitted to measured frames), so that
+// experiments needing timing but no pixels draw nothing. Every
 // draw comes from the experiment's "render_cost" random stream, so a run is reproducible from its seed.
 // Ignores: correlation between consecutive frames (except in replayed sequences), GPU contention.
 #pragma once
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "render/cost_model.h"
 #include "sim/core/enum_names.h"
 #include "sim/core/random.h"
 #include "sim/core/time.h"
@@ -47,12 +49,13 @@ class FixedRenderCost final : public RenderCost {
 enum class RenderCostDistribution { normal, log_normal };
 
 // The render cost stages, as the config names them ([render_cost] kind).
-enum class RenderCostKind { fixed, normal, log_normal, empirical };
-inline constexpr EnumNames<RenderCostKind, 4> kRenderCostKindNames{
+enum class RenderCostKind { fixed, normal, log_normal, empirical, raster_model };
+inline constexpr EnumNames<RenderCostKind, 5> kRenderCostKindNames{
     {{RenderCostKind::fixed, "fixed"},
      {RenderCostKind::normal, "normal"},
      {RenderCostKind::log_normal, "log_normal"},
-     {RenderCostKind::empirical, "empirical"}}};
+     {RenderCostKind::empirical, "empirical"},
+     {RenderCostKind::raster_model, "raster_model"}}};
 inline const char* to_string(RenderCostKind k) {
   return name_of(kRenderCostKindNames, k).data();
 }
@@ -98,6 +101,33 @@ class EmpiricalRenderCost final : public RenderCost {
   bool sequence_;
   Duration mean_;
   RandomStream stream_;
+};
+
+// What the application draws each frame, as the cost model sees it: one eye's image, `images` times.
+struct RasterCostScene {
+  render::FrameFeatures eye;
+  int images = 2;  // per frame: one per eye
+};
+
+// The model's prediction for the scene (per eye image × images), drawn nothing; with jitter σ > 0 each
+// frame is multiplied by a log-normal factor of mean 1 whose logarithm has standard deviation σ.
+class RasterModelRenderCost final : public RenderCost {
+ public:
+  // Throws std::invalid_argument when the model has no coefficients for the scene's thread count, the
+  // prediction is under 1 µs, images < 1 or jitter < 0.
+  RasterModelRenderCost(std::shared_ptr<const render::CostModel> model, RasterCostScene scene, double jitter,
+                        RandomStream stream, std::string model_name = {});
+  Duration frame_time(std::int64_t frame) override;
+  Duration mean() const override { return mean_; }
+  std::string describe() const override;
+
+ private:
+  std::shared_ptr<const render::CostModel> model_;
+  RasterCostScene scene_;
+  double jitter_;
+  Duration mean_;
+  RandomStream stream_;
+  std::string name_;
 };
 
 }  // namespace mtp::sim

@@ -4,8 +4,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/config/config.h"
+#include "render/cost_model.h"
 #include "sim/app/results.h"
+#include "sim/config/config.h"
 #include "sim/config/experiment_config.h"
 #include "sim/pipeline/experiment.h"
 #include "test_support.h"
@@ -130,6 +131,56 @@ TEST_CASE("The named latency spans add up to the latency of every measured refre
     // Without a late warp the application span is the render time.
     REQUIRE_THAT(f.app_ms, WithinAbs(render_ms, 1e-6));
   }
+}
+
+TEST_CASE("A raster-model render cost runs without drawing and its app span is the model's prediction",
+          "[sim]") {
+  test::ScratchDir dir("raster_model");
+  render::CostModel m;
+  m.by_threads.push_back({2, {0.5, 1e-6, 2e-5, 4e-5, 6e-6, 3e-6, 2e-6}, {}});
+  render::write_cost_model(dir.path() / "model.json", m);
+  // 1080×1200 pixels per eye, 40 % covered, 100k triangles of which half are set up, textured, no MSAA;
+  // two eyes. By hand: 0.5 + 1e-6·1296000 + 2e-5·1e5 + 4e-5·5e4 + (6e-6 + 3e-6)·518400 ms per eye.
+  const double render_ms = 2 * (0.5 + 1.296 + 2.0 + 2.0 + 9e-6 * 518400);
+  std::string text = turn_experiment(100.0, "rolling", 8.0);
+  text = text.substr(0, text.find("[app]")) + text.substr(text.find("[metrics]"));
+  text +=
+      "[render_cost]\nkind = \"raster_model\"\npath = \"model.json\"\ntriangles = 100000\n"
+      "covered_fraction = 0.4\ntextured = true\nthreads = 2\n";
+  const ExperimentSpec spec = load_experiment(write_file(dir.path() / "e.toml", text));
+  CHECK_THAT(spec.loop.render_time.millis(), WithinAbs(render_ms, 1e-6));
+  const ExperimentResult r = run_experiment(spec);
+  REQUIRE_FALSE(r.frames.empty());
+  for (const DisplayedFrame& f : r.frames) REQUIRE_THAT(f.app_ms, WithinAbs(render_ms, 1e-6));
+}
+
+TEST_CASE("A raster-model render cost names the key or the model file at fault", "[sim]") {
+  test::ScratchDir dir("raster_model_bad");
+  render::CostModel m;
+  m.by_threads.push_back({1, {0.5, 1e-6, 2e-5, 4e-5, 6e-6, 3e-6, 2e-6}, {}});
+  render::write_cost_model(dir.path() / "model.json", m);
+  std::ofstream(dir.path() / "broken.json")
+      << R"({"format": "mtpsim raster cost model", "version": 1, "fits": [{"threads": 1}]})";
+  const std::string base = "[experiment]\nduration_s = 1\n[render_cost]\nkind = \"raster_model\"\n";
+  const auto [extra, want] = GENERATE(table<std::string, std::string>({
+      {"path = \"model.json\"\ncovered_fraction = 0.5\n", "key 'render_cost.triangles'"},
+      {"path = \"model.json\"\ntriangles = 1000\ncovered_fraction = 0.5\ntriangels = 3\n",
+       "key 'render_cost.triangels': unknown key"},
+      {"triangles = 1000\ncovered_fraction = 0.5\n", "key 'render_cost.path'"},
+      {"path = \"absent.json\"\ntriangles = 1000\ncovered_fraction = 0.5\n", "absent.json"},
+      {"path = \"broken.json\"\ntriangles = 1000\ncovered_fraction = 0.5\n", "field 'fits[0].coefficients'"},
+      {"path = \"model.json\"\ntriangles = 1000\ncovered_fraction = 0.5\nthreads = 2\n", "fitted: 1"},
+      {"path = \"model.json\"\ntriangles = 1000\ncovered_fraction = 1.5\n",
+       "key 'render_cost.covered_fraction'"},
+      {"path = \"model.json\"\ntriangles = 1000\ncovered_fraction = 0.5\n[app]\nrender_time_ms = 5\n",
+       "key 'app.render_time_ms'"},
+  }));
+  const auto file = write_file(dir.path() / "e.toml", base + extra);
+  INFO(base + extra);
+  CHECK_THROWS_WITH(load_experiment(file), Contains(want));
+  const auto other = write_file(dir.path() / "f.toml", "[render_cost]\nkind = \"fixed\"\ntriangles = 5\n");
+  CHECK_THROWS_WITH(load_experiment(other),
+                    Contains("key 'render_cost.triangles'") && Contains("raster_model"));
 }
 
 TEST_CASE("For a sinusoid the MTP error is the angle travelled between pose sample and photon", "[sim]") {

@@ -177,3 +177,52 @@ TEST_CASE("An empirical render cost replays its file in order or draws from it",
   CHECK_THROWS_WITH(read_frame_times(file, "cpu_ms"), Contains("no column 'cpu_ms'"));
   CHECK_THROWS_WITH(read_frame_times(file, ""), Contains("[render_cost] column"));
 }
+
+namespace {
+// A cost model with hand-picked coefficients for 1 and 2 threads (ms per unit, kCostTermNames' order).
+std::shared_ptr<const render::CostModel> hand_model() {
+  render::CostModel m;
+  m.by_threads.push_back({1, {0.5, 1e-6, 2e-5, 4e-5, 6e-6, 3e-6, 2e-6}, {}});
+  m.by_threads.push_back({2, {0.7, 8e-7, 1e-5, 2e-5, 3e-6, 1.5e-6, 1e-6}, {}});
+  return std::make_shared<const render::CostModel>(m);
+}
+}  // namespace
+
+TEST_CASE("A raster-model render cost is the model's prediction for its scene, per image", "[pipeline]") {
+  RasterCostScene scene;
+  scene.eye = {100000, 50000, 1080.0 * 1200, 0.7 * 1080 * 1200, 4, true, 1};
+  scene.images = 2;
+  RasterModelRenderCost cost(hand_model(), scene, 0.0, RandomStream(3), "hand.json");
+  // By hand: 0.5 + 1e-6·4·1296000 + 2e-5·1e5 + 4e-5·5e4 + (6e-6 + 3e-6 + 2e-6)·907200 ms per image.
+  const double per_image = 0.5 + 5.184 + 2.0 + 2.0 + 11e-6 * 907200;
+  CHECK_THAT(cost.mean().millis(), WithinAbs(2 * per_image, 1e-6));
+  CHECK(cost.frame_time(0) == cost.mean());
+  CHECK(cost.frame_time(99) == cost.mean());
+  CHECK_THAT(cost.describe(), Contains("hand.json") && Contains("100000 triangles"));
+  scene.eye.threads = 3;
+  CHECK_THROWS_WITH(RasterModelRenderCost(hand_model(), scene, 0.0, RandomStream(3)),
+                    Contains("fitted: 1, 2"));
+}
+
+TEST_CASE("A raster-model render cost with jitter varies about the prediction with the stated spread",
+          "[pipeline]") {
+  RasterCostScene scene;
+  scene.eye = {10000, 5000, 1080.0 * 1200, 0.5 * 1080 * 1200, 1, false, 2};
+  const double sigma = 0.1;
+  RasterModelRenderCost cost(hand_model(), scene, sigma, RandomStream(11));
+  const double mean = cost.mean().millis();
+  const int n = 100000;
+  double sum = 0, sum_log = 0, sum_log2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double v = cost.frame_time(i).millis();
+    sum += v;
+    sum_log += std::log(v / mean);
+    sum_log2 += std::log(v / mean) * std::log(v / mean);
+  }
+  CHECK_THAT(sum / n, WithinRel(mean, 0.002));
+  const double m = sum_log / n;
+  CHECK_THAT(std::sqrt(sum_log2 / n - m * m), WithinRel(sigma, 0.01));
+  RasterModelRenderCost again(hand_model(), scene, sigma, RandomStream(11));
+  CHECK(again.frame_time(0) ==
+        RasterModelRenderCost(hand_model(), scene, sigma, RandomStream(11)).frame_time(0));
+}

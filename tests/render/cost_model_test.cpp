@@ -79,13 +79,31 @@ TEST_CASE("Noise on the frame times leaves a residual RMS close to the noise's s
   std::vector<CostSample> s;
   for (int rep = 0; rep < 20; ++rep)
     for (const FrameFeatures& f : sweep(1)) s.push_back({f, truth(kTruth1, f) + noise(rng)});
-  const CostModel m = fit_cost_model(s);
+  const CostModel m = fit_cost_model(s, CostFitError::absolute);
   const CostResiduals& r = m.by_threads.at(0).fit;
   CHECK(r.samples == s.size());
   // n = 1440 samples, 7 parameters: the RMS is σ·sqrt((n − 7)/n) in expectation, within a few percent.
   CHECK_THAT(r.rms_ms, WithinRel(sigma, 0.06));
   CHECK(r.max_abs_ms > r.rms_ms);
   CHECK(r.r_squared > 0.9);
+}
+
+TEST_CASE("Multiplicative noise fitted by relative error leaves a relative RMS close to the noise",
+          "[render]") {
+  const double sigma = GENERATE(0.02, 0.1);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<CostSample> s;
+  for (int rep = 0; rep < 20; ++rep)
+    for (const FrameFeatures& f : sweep(2)) s.push_back({f, truth(kTruth2, f) / (1.0 + noise(rng))});
+  const CostModel m = fit_cost_model(s);
+  const CostResiduals& r = m.by_threads.at(0).fit;
+  // (p − t)/t with t = p/(1 + ε) is ε itself: the relative fit is ordinary least squares on rows x/t with
+  // residual ε, so the relative RMS is σ·sqrt((n − 7)/n) in expectation.
+  CHECK_THAT(r.rms_relative, WithinRel(sigma, 0.06));
+  // Unbiased, and 20 repeats per frame: the predictions land far closer to the noise-free truth than one
+  // measurement does.
+  for (const FrameFeatures& f : sweep(2)) REQUIRE_THAT(m.predict(f), WithinRel(truth(kTruth2, f), sigma / 3));
 }
 
 TEST_CASE("Samples that cannot tell two terms apart are refused, naming the thread count", "[render]") {
@@ -123,6 +141,7 @@ TEST_CASE("A fitted model written as JSON reads back with the same coefficients 
     CHECK(back.by_threads[t].coefficients == m.by_threads[t].coefficients);
     CHECK(back.by_threads[t].fit.samples == m.by_threads[t].fit.samples);
     CHECK(back.by_threads[t].fit.r_squared == m.by_threads[t].fit.r_squared);
+    CHECK(back.by_threads[t].fit.rms_relative == m.by_threads[t].fit.rms_relative);
   }
 }
 

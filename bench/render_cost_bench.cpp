@@ -4,7 +4,7 @@
 // Sweep: the spec's UV sphere of 10k and 100k triangles (and 1M with --with-1m) × 1080×1200 and
 // 2160×2160 × without and with 4× MSAA × untextured and textured × 1 and 2 threads × the eye at 1.5
 // (the spec's), 2, 3 and 6 from the sphere's centre along +Z (covered pixels vary apart from triangles:
-// about 70 %, 32 %, 11 % and 2.5 % of the 1080×1200 image; the whole sphere stays in view, so nothing is
+// about 70 %, 29 %, 11 % and 2.5 % of the 1080×1200 image; the whole sphere stays in view, so nothing is
 // clipped: nearer eyes clip the sphere at the guard band, a path this model does not cover). A frame is timed
 // as render_bench times it (scene-spec.md §6: clear, draw, MSAA resolve; median of at least 7 frames after 3
 // warm-up ones and at least min_seconds); its features are the rasterizer's own counters (RasterStats). The

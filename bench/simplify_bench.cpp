@@ -52,12 +52,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ofstream csv(out);
-  csv << "mesh,fraction,triangles,error,ms,cpu_ms,mean_abs_diff,share_differing\n";
+  csv << "mesh,fraction,triangles,error,ms,cpu_ms,mean_abs_diff,share_differing,set_up,fragments\n";
   std::printf("simplify_bench: %dx%d, untextured, no MSAA, 1 thread; differing = any channel by > %d\n",
               kWidth, kHeight, kDiffersBy);
   mtp::bench::print_load("at the start");
-  std::printf("%-6s %8s %10s %10s %9s %9s %14s %10s\n", "mesh", "fraction", "triangles", "error", "ms",
-              "cpu ms", "mean |diff|", "differing");
+  std::printf("%-6s %8s %10s %10s %9s %9s %14s %10s %8s %9s %10s\n", "mesh", "fraction", "triangles", "error",
+              "ms", "cpu ms", "mean |diff|", "differing", "set up", "fragments", "simd tiles");
   std::vector<int> stacks{158};
   if (with_1m) stacks.push_back(500);
   const Camera camera = benchmark_camera(kWidth, kHeight);
@@ -70,10 +70,11 @@ int main(int argc, char** argv) {
       const Simplified s = simplify(full, fraction, kNoErrorBound);
       scene.objects[0].mesh = s.mesh;
       Framebuffer fb(kWidth, kHeight);
+      RasterStats stats;
       const auto t = mtp::bench::time_frames(
           [&] {
             fb.clear(scene.clear_color, 1.0f);
-            draw(scene, camera, fb);
+            stats = draw(scene, camera, fb);
           },
           min_seconds);
       const ColorImage img = fb.resolve();
@@ -81,11 +82,13 @@ int main(int argc, char** argv) {
       const double mad = mean_abs_difference(img, reference);
       const double share =
           double(count_differing(img, reference, kDiffersBy)) / (double(kWidth) * double(kHeight));
-      std::printf("%-6s %8.2f %10zu %10.3g %9.3f %9.3f %14.4f %9.3f%%\n", name, fraction,
-                  s.mesh.triangle_count(), s.error, t.median_ms, t.cpu_median_ms, mad, 100.0 * share);
+      std::printf("%-6s %8.2f %10zu %10.3g %9.3f %9.3f %14.4f %9.3f%% %8zu %9zu %10zu\n", name, fraction,
+                  s.mesh.triangle_count(), s.error, t.median_ms, t.cpu_median_ms, mad, 100.0 * share,
+                  stats.set_up, stats.fragments, stats.simd_tiles);
       std::fflush(stdout);
       csv << name << "," << fraction << "," << s.mesh.triangle_count() << "," << s.error << "," << t.median_ms
-          << "," << t.cpu_median_ms << "," << mad << "," << share << "\n";
+          << "," << t.cpu_median_ms << "," << mad << "," << share << "," << stats.set_up << ","
+          << stats.fragments << "\n";
     }
   }
   mtp::bench::print_load("at the end");

@@ -1,6 +1,6 @@
 // cost_model.h: the rasterizer's frame time as a linear function of what the frame draws.
 //
-// Models: t = Σ cᵢ·fᵢ (ms) over the terms of kCostTerms, one set of coefficients per thread count (the
+// Models: t = Σ cᵢ·fᵢ (ms) over the terms of kCostTermNames, one set of coefficients per thread count (the
 // threads divide the work unevenly, so each count is fitted on its own rather than through a speed-up
 // term): a per-frame constant; the clear and resolve, proportional to pixels × samples; per triangle
 // submitted (vertex and setup work); per triangle set up (binning and traversal); per fragment shaded
@@ -10,11 +10,13 @@
 // samples that leaves a term undetermined is refused by name), by default of the relative error (each
 // row weighted by 1/measured: frame times span two orders of magnitude, and an absolute fit would let
 // the slowest frames decide), and the residuals are reported: RMS and largest absolute error (ms), RMS
-// and largest relative error, R². This is the "render-cost" of the
-// book's §7.4 made a function of the scene, in the spirit of the per-primitive and per-pixel cost
-// models of Funkhouser & Séquin 1993 ("Adaptive display algorithm for interactive frame rates").
-// Ignores: cache effects (a cost per triangle that grows with the mesh's size in memory), overdraw
-// beyond the fragments counted, the vertex count apart from the triangle count, load from other
+// and largest relative error, R². This is the render cost of the book's §7.4 made a function of the
+// scene, in the spirit of the per-primitive and per-pixel cost models of Funkhouser & Séquin 1993
+// ("Adaptive display algorithm for interactive frame rates").
+// Ignores: cache effects (a cost per triangle that grows with the mesh's size in memory), the pixels a
+// triangle's bounds hold beyond those it covers (large or thin triangles cost more per fragment: the
+// sphere simplified to 1 % in simplify_bench, or clipped at the guard band with the eye inside 1.5),
+// overdraw beyond the fragments counted, the vertex count apart from the triangle count, load from other
 // processes (measure on a quiet machine), and any interaction between the terms other than those above.
 #pragma once
 

@@ -69,6 +69,8 @@ C = {
  'beam_racing_slices_zero.toml': '[beam_racing]\nenabled = true\nslices = 0\n',
  'capture_bad_gzip.toml': '[tracker]\nkind = "capture"\ncapture = "../usbmon/bad_gzip.pcap.gz"\n',
  'capture_missing_file.toml': '[tracker]\nkind = "capture"\ncapture = "no_such_capture.pcap"\n',
+ 'raster_model_missing_file.toml': '[render_cost]\nkind = "raster_model"\npath = "no_such_model.json"\n'
+                                   'triangles = 1000\ncovered_fraction = 0.5\n',
 }
 for k, v in C.items(): w('config/' + k, v)
 

@@ -23,6 +23,12 @@ foreach(src ${bench_sources})
   endif()
   if(name STREQUAL "warp_bench")
     target_link_libraries(${name} PRIVATE mtpsim::render)  # the compositor passes of issue 11
+    if(OSMESA_FOUND)  # the same passes through llvmpipe beside them
+      target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/llvmpipe/llvmpipe_passes.cpp)
+      target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      target_link_libraries(${name} PRIVATE PkgConfig::OSMESA)
+      target_compile_definitions(${name} PRIVATE MTPSIM_HAVE_OSMESA)
+    endif()
   endif()
   if(name STREQUAL "predict_bench")
     target_compile_definitions(${name} PRIVATE MTPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # finds ../shared

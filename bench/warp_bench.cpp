@@ -9,8 +9,10 @@
 // rdtsc (TSC cycles: the constant-rate reference clock, not the core's actual cycles under turbo), against
 // the targets of issue 11 (timewarp ≤ 3×, distortion ≤ 5×, fused ≤ 6× the floor). At 1080×1200 the
 // passes' check values are compared with llvmpipe's (scene-spec.md §9). Then the three inverses of the
-// lens model (render/lens_distortion.h): their error in pixels across the lens and their cost.
-// llvmpipe's compositor passes are not run here; the issue's figures for them are printed as quoted.
+// lens model (sim/core/lens_distortion.h): their error in pixels across the lens and their cost; and
+// the distortion mesh against the per-pixel pass. Where OSMesa is found, the same four passes run
+// through Mesa's llvmpipe (bench/llvmpipe/llvmpipe_passes.h, LP_NUM_THREADS=1 unless set) beside ours,
+// with their check values and the pixels where the two differ by more than a level.
 // Usage: warp_bench [min_seconds]   (default 0.5 per pass)
 #include <algorithm>
 #include <chrono>
@@ -19,11 +21,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <x86intrin.h>
 
+#ifdef MTPSIM_HAVE_OSMESA
+#include "llvmpipe/llvmpipe_passes.h"
+#endif
 #include "render/distortion_mesh.h"
 #include "render/distortion_pass.h"
 #include "sim/core/lens_distortion.h"
@@ -111,6 +117,56 @@ std::string check_against_spec(const char* pass, const ColorImage& out, const Rg
   return "";
 }
 
+#ifdef MTPSIM_HAVE_OSMESA
+// The same passes through llvmpipe (LP_NUM_THREADS=1 unless set: one rasterizer thread), beside ours:
+// its time, ours over its, the spec's check values, and the pixels whose channels differ from ours by
+// more than 1 level (the two filter in different fixed-point arithmetic).
+void bench_llvmpipe(const ColorImage& src, const glm::dmat3& H, const LensDistortion& lens, Rgba8 clear,
+                    const std::map<std::string, double>& ours_ms, bool spec_size, double min_seconds) {
+  try {
+    bench::LlvmpipePasses lp(src, H, lens);
+    std::printf("llvmpipe (LP_NUM_THREADS=%s), the same passes:\n", std::getenv("LP_NUM_THREADS"));
+    std::printf("%-20s %9s %17s %5s %12s %10s %10s  %s\n", "pass", "median_ms", "min-max", "runs", "ours/llvm",
+                "target", "px_differ", spec_size ? "check values (§9)" : "");
+    struct Peer {
+      const char* name;
+      bench::CompositorPass pass;
+      std::function<void(ColorImage&)> ours;
+    };
+    const Peer peers[] = {
+        {"copy", bench::CompositorPass::copy, [&](ColorImage& d) { d = src; }},
+        {"timewarp", bench::CompositorPass::timewarp, [&](ColorImage& d) { rotational_warp(src, H, d, Border::black); }},
+        {"distortion+CA", bench::CompositorPass::distortion,
+         [&](ColorImage& d) { distortion_pass(src, lens, d, Border::black); }},
+        {"fused", bench::CompositorPass::fused,
+         [&](ColorImage& d) { fused_timewarp_distortion_pass(src, H, lens, d, Border::black); }},
+    };
+    ColorImage ours(src.width, src.height);
+    for (const Peer& p : peers) {
+      const Timing t = time_runs([&] { lp.run(p.pass); }, min_seconds);
+      const ColorImage theirs = lp.image();
+      p.ours(ours);
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < ours.pixels.size(); ++i) {
+        const Rgba8 a = ours.pixels[i], b = theirs.pixels[i];
+        differ += std::abs(a.r - b.r) > 1 || std::abs(a.g - b.g) > 1 || std::abs(a.b - b.b) > 1;
+      }
+      const double ratio = ours_ms.at(p.name) / t.median_ms;
+      char target[32] = "-";
+      if (std::string(p.name) != "copy")
+        std::snprintf(target, sizeof target, "%s<=1/15", ratio <= 1.0 / 15.0 ? "met " : "MISS ");
+      char range[40];
+      std::snprintf(range, sizeof range, "%.3f-%.3f", t.min_ms, t.max_ms);
+      const std::string check = spec_size ? check_against_spec(p.name, theirs, clear) : "";
+      std::printf("%-20s %9.3f %17s %5zu %12.3f %10s %10zu  %s\n", p.name, t.median_ms, range, t.runs, ratio,
+                  target, differ, check.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::printf("llvmpipe compositor passes: not measured (%s)\n", e.what());
+  }
+}
+#endif
+
 void bench_resolution(int width, int height, double min_seconds) {
   const Scene scene = benchmark_scene(kSphereStacks, false);
   const ColorImage src = render_frame(scene, benchmark_camera(width, height), width, height);
@@ -152,8 +208,10 @@ void bench_resolution(int width, int height, double min_seconds) {
   std::printf("%-20s %9s %17s %5s %9s %7s %7s %8s %10s  %s\n", "pass", "median_ms", "min-max", "runs",
               "GB/s(r+w)", "x_floor", "x_dram", "tsc/px", "target", spec_size ? "check values (§9)" : "");
   double floor_ms = 0, dram_ms = 0, tsc_per_ms = 0;
+  std::map<std::string, double> ours_ms;
   for (const Pass& p : passes) {
     const Timing t = time_runs(p.run, min_seconds);
+    ours_ms[p.name] = t.median_ms;
     const bool is_floor = floor_ms == 0, is_dram = !is_floor && dram_ms == 0;
     if (is_floor) floor_ms = t.median_ms;
     if (is_dram) dram_ms = t.median_ms;
@@ -173,6 +231,11 @@ void bench_resolution(int width, int height, double min_seconds) {
                 check.c_str());
   }
   std::printf("(TSC %.2f GHz, from rdtsc over steady_clock)\n", tsc_per_ms / 1e6);
+#ifdef MTPSIM_HAVE_OSMESA
+  bench_llvmpipe(src, H, lens, scene.clear_color, ours_ms, spec_size, min_seconds);
+#else
+  std::printf("llvmpipe compositor passes: not available (built without OSMesa: install libosmesa6-dev)\n");
+#endif
 }
 
 void bench_inverses() {
@@ -236,6 +299,7 @@ void bench_mesh(double min_seconds) {
 
 int main(int argc, char** argv) {
   const double min_seconds = argc > 1 ? std::atof(argv[1]) : kDefaultMinSeconds;
+  setenv("LP_NUM_THREADS", "1", 0);  // llvmpipe at our thread count, unless the user says otherwise
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3)
     std::printf("load average: %.2f %.2f %.2f (1, 5, 15 min)\n", load[0], load[1], load[2]);
@@ -247,9 +311,8 @@ int main(int argc, char** argv) {
       detail::simd_target_name());
   bench_resolution(1080, 1200, min_seconds);
   bench_resolution(2160, 2160, min_seconds);
-  std::printf("\nllvmpipe compositor passes: not measured\n");
   std::printf(
-      "llvmpipe, quoted from issue 11 (not measured here), 1080x1200, one thread: timewarp %.1f ms, "
+      "\nllvmpipe, quoted by issue 11 for this machine, 1080x1200, one thread: timewarp %.1f ms, "
       "distortion %.1f ms\n",
       kQuotedLlvmpipeTimewarpMs, kQuotedLlvmpipeDistortionMs);
   bench_inverses();

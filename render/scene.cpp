@@ -28,6 +28,21 @@ Scene benchmark_scene(int stacks, bool textured) {
   return s;
 }
 
+Scene backdrop_scene(int stacks) {
+  Scene s = benchmark_scene(stacks, true);
+  Object wall;
+  wall.mesh = grid_plane(16);
+  wall.model = glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 0.0, kBackdropZ)) *
+               glm::scale(glm::dmat4(1.0), glm::dvec3(kBackdropHalfSize, kBackdropHalfSize, 1.0));
+  const glm::vec3 albedo(0.4f, 0.6f, 0.8f);
+  wall.material.ambient = 0.2f * albedo;
+  wall.material.diffuse = 0.8f * albedo;
+  wall.material.texture = std::make_shared<const Texture>(benchmark_texture());
+  wall.material.uv_scale = {16.0f, 16.0f};
+  s.objects.push_back(std::move(wall));
+  return s;
+}
+
 Camera benchmark_camera(int width, int height) {
   const Projection p(Fov::symmetric_vertical(glm::radians(90.0), double(width) / height), width, height);
   Pose head;

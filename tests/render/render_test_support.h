@@ -1,8 +1,12 @@
 // render_test_support.h: the spec's frames, rendered once per test process and shared by the tests.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <map>
 #include <tuple>
+
+#include <glm/geometric.hpp>
 
 #include "render/rasterizer.h"
 #include "render/ray_caster.h"
@@ -24,12 +28,44 @@ inline constexpr SpecRow kSpec100kTex{158, 1, true, 0.6980, 72.27, 43.11, 35.14}
 inline constexpr SpecRow kSpec100kMsaa{158, 4, false, 0.6990, 107.08, 72.34, 52.64};
 inline constexpr int kWidth = 1080, kHeight = 1200;
 
+// A symmetric frustum of the given vertical field of view over width × height pixels.
+inline Projection symmetric_projection(int width, int height, double vertical_fov_deg = 90.0) {
+  return Projection(Fov::symmetric_vertical(deg_to_rad(vertical_fov_deg), double(width) / height), width,
+                    height);
+}
+
 inline const Scene& spec_scene(int stacks, bool textured) {
   static std::map<std::pair<int, bool>, Scene> cache;
   auto it = cache.find({stacks, textured});
   if (it == cache.end())
     it = cache.emplace(std::make_pair(stacks, textured), benchmark_scene(stacks, textured)).first;
   return it->second;
+}
+
+// A Gaussian blob (σ = 1.5 px, peak 255 in R) centred at pixel coordinates `at`, on black.
+inline ColorImage blob_image(int width, int height, glm::dvec2 at) {
+  ColorImage img(width, height, Rgba8(0, 0, 0, 255));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const glm::dvec2 d = glm::dvec2(x + 0.5, y + 0.5) - at;
+      img.at(x, y).r =
+          static_cast<std::uint8_t>(std::lround(255.0 * std::exp(-glm::dot(d, d) / (2 * 1.5 * 1.5))));
+    }
+  return img;
+}
+
+// The intensity-weighted centroid of R within `radius` pixels of `near` (pixel coordinates).
+inline glm::dvec2 centroid(const ColorImage& img, glm::dvec2 near, int radius) {
+  glm::dvec2 sum(0.0);
+  double weight = 0;
+  for (int y = int(near.y) - radius; y <= int(near.y) + radius; ++y)
+    for (int x = int(near.x) - radius; x <= int(near.x) + radius; ++x) {
+      if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
+      const double w = img.at(x, y).r;
+      sum += w * glm::dvec2(x + 0.5, y + 0.5);
+      weight += w;
+    }
+  return sum / weight;
 }
 
 // The rasterizer's frame of the spec scene at 1080×1200, on the SIMD path or the scalar one.

@@ -16,41 +16,13 @@ using namespace mtp;
 using namespace mtp::render;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using mtp::render::test::blob_image;
+using mtp::render::test::centroid;
+using mtp::render::test::symmetric_projection;
 
 namespace {
 
 const Quat kIdentity(1.0, 0.0, 0.0, 0.0);
-
-Projection symmetric_projection(int width, int height, double vertical_fov_deg = 90.0) {
-  return Projection(Fov::symmetric_vertical(deg_to_rad(vertical_fov_deg), double(width) / height), width,
-                    height);
-}
-
-// A Gaussian blob (σ = 1.5 px, peak 255 in R) centred at pixel coordinates `at`, on black.
-ColorImage blob_image(int width, int height, glm::dvec2 at) {
-  ColorImage img(width, height, Rgba8(0, 0, 0, 255));
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const glm::dvec2 d = glm::dvec2(x + 0.5, y + 0.5) - at;
-      img.at(x, y).r =
-          static_cast<std::uint8_t>(std::lround(255.0 * std::exp(-glm::dot(d, d) / (2 * 1.5 * 1.5))));
-    }
-  return img;
-}
-
-// The intensity-weighted centroid of R within `radius` pixels of `near` (pixel coordinates).
-glm::dvec2 centroid(const ColorImage& img, glm::dvec2 near, int radius) {
-  glm::dvec2 sum(0.0);
-  double weight = 0;
-  for (int y = int(near.y) - radius; y <= int(near.y) + radius; ++y)
-    for (int x = int(near.x) - radius; x <= int(near.x) + radius; ++x) {
-      if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
-      const double w = img.at(x, y).r;
-      sum += w * glm::dvec2(x + 0.5, y + 0.5);
-      weight += w;
-    }
-  return sum / weight;
-}
 
 glm::dmat3 rotation_y(double a) {
   const double c = std::cos(a), s = std::sin(a);

@@ -1,0 +1,77 @@
+// positional_warp.h: the positional (3D) warp, which re-projects a rendered image with its depth buffer
+// for a newer position and orientation of the eye, and finds, counts and fills the holes it opens.
+//
+// Models: Mark, McMillan & Bishop 1997, "Post-rendering 3D warping" (the forward warp of McMillan's
+// thesis): every rendered pixel centre p with view depth d (the rasterizer's window depth turned back
+// into −z by the clip matrix's near/far, sim/core/projection.h) is the eye-space point d·K⁻¹p (K of
+// render/rotational_warp.h, tangents with z = −1), taken to the world by the rendered eye's pose and into
+// the target eye by its view, projected by the target's K, and splatted into the output with a depth test
+// (a z-buffer of target view depth: the nearest wins). Cleared depth (window z = 1: the background, no
+// geometry) is a point at infinity: warped as a direction, by the rotation alone, as the rotational warp
+// does, and behind every finite point in the depth test. Splats: one pixel (the pixel containing the
+// projected centre), or that pixel plus a 2×2 footprint (the four pixels whose centres surround the
+// projected point) that writes only pixels no one-pixel splat reached, so it closes the cracks of
+// expansion (moving towards a surface spreads its pixels apart) without growing silhouettes; zero motion
+// stays exact. Holes, the output pixels nothing landed on, are filled per row from the nearest covered
+// pixel to the left or right with the farther depth (disoccluded regions show the background behind the
+// occluder, the usual fill of MMB97 §4), or black. A hole is "outside" when the backward ray of its pixel,
+// at the depth its fill takes (infinity when the row has no covered pixel), projects outside the rendered
+// image or behind the rendered eye: the rendered view never saw it; else a disocclusion. Ignores: view-
+// dependent shading (a warped pixel keeps its colour), reconstruction beyond the 2×2 footprint (no
+// surface splats, no mesh warp), a backward search, MSAA depth (sample 0 per pixel, as depth_image), and
+// filling holes across rows.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "render/camera.h"
+#include "render/image.h"
+
+namespace mtp::render {
+
+// View depth d = −z of window depth w ∈ [0, 1] (GL: NDC z = 2w − 1) for the clip matrix's near and far:
+// d = 2·f·n / ((f + n) − (2w − 1)·(f − n)); w = 1 (the clear) gives f, and window_depth the inverse.
+double view_depth(double window_depth, double near, double far);
+double window_depth(double view_depth, double near, double far);
+
+enum class Splat { point, footprint_2x2 };
+enum class HoleFill { black, background };
+enum class HoleKind : std::uint8_t { none, disocclusion, outside };
+
+struct PositionalWarpOptions {
+  Splat splat = Splat::footprint_2x2;
+  HoleFill fill = HoleFill::background;
+};
+
+struct PositionalWarpResult {
+  ColorImage colour;           // the target camera's size
+  std::vector<float> depth;    // target view depth per pixel (+inf: background or a black-filled hole)
+  std::vector<HoleKind> hole;  // per pixel, row 0 at the bottom
+  std::size_t disocclusion_holes = 0, outside_holes = 0;
+  std::size_t holes() const { return disocclusion_holes + outside_holes; }
+  double hole_fraction() const;
+};
+
+// Where the rendered pixel coordinates `pixel` with view depth `depth` (+inf: a direction) land in the
+// target camera, in its pixel coordinates, with its view depth (+inf for a direction); nullopt when the
+// point lies behind the target eye. In double, the reference the pass follows.
+struct WarpedPoint {
+  glm::dvec2 pixel{0.0};
+  double depth = 0;
+};
+std::optional<WarpedPoint> reproject(const Camera& rendered, const Camera& target, const glm::dvec2& pixel,
+                                     double depth);
+
+// The forward warp of a rendered frame (colour and window depth of `rendered`'s size and camera) to the
+// target camera (its projection gives the output's size; its near/far are not used). Throws
+// std::invalid_argument when the images' sizes differ from the rendered projection's.
+PositionalWarpResult positional_warp(const ColorImage& colour, const DepthImage& depth,
+                                     const Camera& rendered, const Camera& target,
+                                     const PositionalWarpOptions& options = {});
+
+}  // namespace mtp::render

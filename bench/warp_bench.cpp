@@ -11,7 +11,15 @@
 // passes' check values are compared with llvmpipe's (scene-spec.md §9). Then the three inverses of the
 // lens model (render/lens_distortion.h): their error in pixels across the lens and their cost.
 // llvmpipe's compositor passes are not run here; the issue's figures for them are printed as quoted.
-// Usage: warp_bench [min_seconds]   (default 0.5 per pass)
+// Then the positional warp (render/positional_warp.h): ms per pass at 1080×1200 beside the copies of the
+// images it reads (colour and depth), and issue 11's accuracy table (render/warp_accuracy.h): the
+// spec's textured sphere before a textured wall 4 m away (backdrop_scene) rendered at the spec's eye,
+// then moved by each rotation (0.1°, 1°, 5°, 20° about yaw, pitch, roll) and translation (1 mm, 1 cm,
+// 10 cm along x, y, −z) alone and re-rendered there; per warp (none: the stale frame; rotational: the
+// homography, black outside; positional: 2×2 footprint, background fill) the displacement of scene
+// points through the re-rendered depth (away from its depth edges), the hole fraction (rotational: the
+// pixels sampled outside the frame), and the mean absolute RGB difference and PSNR over all pixels.
+// Usage: warp_bench [min_seconds] [positional]   (default 0.5 per pass; "positional": only the last two)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,11 +32,16 @@
 
 #include <x86intrin.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
 #include "render/distortion_pass.h"
 #include "render/lens_distortion.h"
+#include "render/positional_warp.h"
 #include "render/rasterizer.h"
 #include "render/rotational_warp.h"
 #include "render/scene.h"
+#include "render/warp_accuracy.h"
 #include "render/warp_kernels.h"
 
 using namespace mtp;
@@ -206,8 +219,149 @@ void bench_inverses() {
 
 }  // namespace
 
+struct DepthFrame {
+  ColorImage colour;
+  DepthImage depth;
+};
+
+DepthFrame render_with_depth(const Scene& scene, const Camera& camera) {
+  Framebuffer fb(camera.projection.width(), camera.projection.height());
+  fb.clear(scene.clear_color);
+  draw(scene, camera, fb);
+  return {fb.resolve(), fb.depth_image()};
+}
+
+constexpr int kAccuracyWidth = 1080, kAccuracyHeight = 1200;
+constexpr int kDepthEdgeMargin = 2;  // pixels kept from depth edges for the displacement
+
+Camera moved_camera(const Camera& base, const glm::dvec3& translation, const Quat& rotation) {
+  Camera c = base;
+  c.world_from_eye =
+      glm::translate(glm::dmat4(1.0), translation) * base.world_from_eye * glm::mat4_cast(rotation);
+  return c;
+}
+
+void bench_positional(double min_seconds) {
+  const int W = kAccuracyWidth, H = kAccuracyHeight;
+  const Scene scene = backdrop_scene(kSphereStacks);
+  const Camera a = benchmark_camera(W, H);
+  const DepthFrame f = render_with_depth(scene, a);
+  const Camera b = moved_camera(a, {0.01, 0.0, 0.0}, quat_from_yaw_pitch_roll(deg_to_rad(1.0), 0.0, 0.0));
+  ColorImage dst(W, H);
+  std::vector<float> depth_dst(f.depth.depth.size());
+  const double pixels = double(W) * H;
+  const Timing copy =
+      time_runs([&] { std::memcpy(dst.pixels.data(), f.colour.pixels.data(), pixels * 4); }, min_seconds);
+  const Timing copy2 = time_runs(
+      [&] {
+        std::memcpy(dst.pixels.data(), f.colour.pixels.data(), pixels * 4);
+        std::memcpy(depth_dst.data(), f.depth.depth.data(), pixels * 4);
+      },
+      min_seconds);
+  const glm::dmat3 Hm = timewarp_homography(a.projection, Quat(1.0, 0.0, 0.0, 0.0),
+                                            quat_from_yaw_pitch_roll(deg_to_rad(1.0), 0.0, 0.0));
+  const Timing rot = time_runs([&] { rotational_warp(f.colour, Hm, dst, Border::black); }, min_seconds);
+  std::size_t holes = 0;
+  const auto positional = [&](Splat splat) {
+    return time_runs(
+        [&] {
+          const PositionalWarpResult r =
+              positional_warp(f.colour, f.depth, a, b, {splat, HoleFill::background});
+          holes = r.holes();
+        },
+        min_seconds);
+  };
+  const Timing pos_point = positional(Splat::point);
+  const std::size_t holes_point = holes;
+  const Timing pos_fp = positional(Splat::footprint_2x2);
+  std::printf("\npositional warp, %dx%d, one thread (1 cm x + 1 deg yaw; includes allocating its outputs)\n",
+              W, H);
+  std::printf("  %-34s %8s %8s %10s\n", "pass", "ms", "x copy", "cycles/px");
+  const auto row = [&](const char* name, const Timing& t) {
+    std::printf("  %-34s %8.3f %8.2f %10.2f\n", name, t.median_ms, t.median_ms / copy.median_ms,
+                t.median_tsc / pixels);
+  };
+  row("copy colour (floor)", copy);
+  row("copy colour + depth", copy2);
+  row("rotational warp (SIMD)", rot);
+  row("positional, 1-pixel splat", pos_point);
+  row("positional, 2x2 footprint", pos_fp);
+  std::printf("  holes: 1-pixel splat %zu, 2x2 footprint %zu (of %.0f pixels)\n", holes_point, holes, pixels);
+}
+
+void accuracy_table() {
+  const int W = kAccuracyWidth, H = kAccuracyHeight;
+  const Scene scene = backdrop_scene(kSphereStacks);
+  const Camera a = benchmark_camera(W, H);
+  const DepthFrame fa = render_with_depth(scene, a);
+  struct Motion {
+    std::string name;
+    glm::dvec3 translation;
+    Quat rotation;
+  };
+  std::vector<Motion> motions;
+  for (double deg : {0.1, 1.0, 5.0, 20.0}) {
+    const double r = deg_to_rad(deg);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "yaw %.1f deg", deg);
+    motions.push_back({buf, glm::dvec3(0.0), quat_from_yaw_pitch_roll(r, 0.0, 0.0)});
+    std::snprintf(buf, sizeof buf, "pitch %.1f deg", deg);
+    motions.push_back({buf, glm::dvec3(0.0), quat_from_yaw_pitch_roll(0.0, r, 0.0)});
+    std::snprintf(buf, sizeof buf, "roll %.1f deg", deg);
+    motions.push_back({buf, glm::dvec3(0.0), quat_from_yaw_pitch_roll(0.0, 0.0, r)});
+  }
+  for (double m : {0.001, 0.01, 0.1}) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "x %g mm", m * 1000);
+    motions.push_back({buf, glm::dvec3(m, 0.0, 0.0), Quat(1.0, 0.0, 0.0, 0.0)});
+    std::snprintf(buf, sizeof buf, "y %g mm", m * 1000);
+    motions.push_back({buf, glm::dvec3(0.0, m, 0.0), Quat(1.0, 0.0, 0.0, 0.0)});
+    std::snprintf(buf, sizeof buf, "-z %g mm", m * 1000);
+    motions.push_back({buf, glm::dvec3(0.0, 0.0, -m), Quat(1.0, 0.0, 0.0, 0.0)});
+  }
+  std::printf("\naccuracy against re-rendering, %dx%d, backdrop scene (sphere 0.5-2.5 m, wall 4 m)\n", W, H);
+  std::printf(
+      "  displacement of scene points through depth (px, away from depth edges); holes %% of pixels\n");
+  std::printf("  %-16s %-10s %8s %8s %8s %8s %8s %8s %7s %7s\n", "motion", "warp", "mean", "p99", "max",
+              "holes%", "disocc%", "outside%", "MAD", "PSNR");
+  const double pixels = double(W) * H;
+  for (const Motion& m : motions) {
+    const Camera b = moved_camera(a, m.translation, m.rotation);
+    const DepthFrame fb = render_with_depth(scene, b);
+    const std::vector<bool> away = away_from_depth_edges(fb.depth, b.near, b.far, kDepthEdgeMargin);
+    const glm::dmat3 Hm = timewarp_homography(a.projection, Quat(1.0, 0.0, 0.0, 0.0), m.rotation);
+    ColorImage rotated(W, H);
+    rotational_warp(fa.colour, Hm, rotated, Border::black);
+    std::size_t rot_outside = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const glm::dvec3 s = Hm * glm::dvec3(x + 0.5, y + 0.5, 1.0);
+        const bool in = s.z > 0 && s.x / s.z >= 0 && s.y / s.z >= 0 && s.x / s.z < W && s.y / s.z < H;
+        rot_outside += !in;
+      }
+    const PositionalWarpResult pos = positional_warp(fa.colour, fa.depth, a, b);
+    const auto line = [&](const char* warp, WarpKind kind, const ColorImage& out, double holes, double disocc,
+                          double outside) {
+      const Displacement d = scene_point_displacement(kind, fa.depth, a, fb.depth, b, &away);
+      const ImageDifference diff = image_difference(out, fb.colour);
+      std::printf("  %-16s %-10s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %7.2f %7.2f\n", m.name.c_str(), warp,
+                  d.mean_px, d.p99_px, d.max_px, 100 * holes, 100 * disocc, 100 * outside, diff.mean_abs,
+                  diff.psnr_db);
+    };
+    line("none", WarpKind::none, fa.colour, 0, 0, 0);
+    line("rotational", WarpKind::rotational, rotated, rot_outside / pixels, 0, rot_outside / pixels);
+    line("positional", WarpKind::positional, pos.colour, pos.hole_fraction(), pos.disocclusion_holes / pixels,
+         pos.outside_holes / pixels);
+  }
+}
+
 int main(int argc, char** argv) {
   const double min_seconds = argc > 1 ? std::atof(argv[1]) : kDefaultMinSeconds;
+  if (argc > 2 && std::string(argv[2]) == "positional") {
+    bench_positional(min_seconds);
+    accuracy_table();
+    return 0;
+  }
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3)
     std::printf("load average: %.2f %.2f %.2f (1, 5, 15 min)\n", load[0], load[1], load[2]);
@@ -225,5 +379,7 @@ int main(int argc, char** argv) {
       "distortion %.1f ms\n",
       kQuotedLlvmpipeTimewarpMs, kQuotedLlvmpipeDistortionMs);
   bench_inverses();
+  bench_positional(min_seconds);
+  accuracy_table();
   return 0;
 }

@@ -54,7 +54,8 @@ Displacement scene_point_displacement(WarpKind warp, const DepthImage& rendered_
       const float w = rendered_depth.depth[static_cast<std::size_t>(py) * sw + px];
       if (!(w < 1.0f)) continue;
       const double dp = view_depth(w, rendered.near, rendered.far);
-      if (dp < -X.z * (1.0 - kVisibleDepthTolerance)) continue;  // hidden in the rendered frame
+      // Another surface at p in the rendered frame: X hidden there, or only part of a pixel at a silhouette.
+      if (std::abs(dp + X.z) > -X.z * kVisibleDepthTolerance) continue;
       glm::dvec2 shown = *p;
       if (warp == WarpKind::rotational) {
         shown = apply_homography(H_inv, *p);

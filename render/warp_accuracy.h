@@ -8,10 +8,10 @@
 // image, W(p) = p), rotational (W(p) = H⁻¹·p, render/rotational_warp.h), positional (the rendered pixel
 // containing p reprojected through its own depth, render/positional_warp.h, then rounded to the centre of
 // the output pixel its one-pixel splat lands in, as the output image shows it: its displacement is then
-// between pixel centres, 0, 1, √2, ... pixels). Points hidden in the
-// rendered frame (its depth at p more than kVisibleDepthTolerance nearer than X) have no image to warp
-// and are left out: they are the positional warp's holes. Ignores: background pixels (no depth, no
-// point; the rotational warp is exact for them), sub-pixel colour error.
+// between pixel centres, 0, 1, √2, ... pixels). Points the rendered frame does not show (its depth at p
+// differs from X's by more than kVisibleDepthTolerance: X hidden, or a sub-pixel sliver at a silhouette)
+// have no image to warp and are left out: they are the positional warp's holes. Ignores: background pixels
+// (no depth, no point; the rotational warp is exact for them), sub-pixel colour error.
 #pragma once
 
 #include <cstddef>

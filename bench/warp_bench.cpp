@@ -262,11 +262,11 @@ void bench_positional(double min_seconds) {
                                             quat_from_yaw_pitch_roll(deg_to_rad(1.0), 0.0, 0.0));
   const Timing rot = time_runs([&] { rotational_warp(f.colour, Hm, dst, Border::black); }, min_seconds);
   std::size_t holes = 0;
+  PositionalWarpResult r;  // its buffers reused from pass to pass
   const auto positional = [&](Splat splat) {
     return time_runs(
         [&] {
-          const PositionalWarpResult r =
-              positional_warp(f.colour, f.depth, a, b, {splat, HoleFill::background});
+          positional_warp(f.colour, f.depth, a, b, {splat, HoleFill::background}, r);
           holes = r.holes();
         },
         min_seconds);
@@ -274,8 +274,7 @@ void bench_positional(double min_seconds) {
   const Timing pos_point = positional(Splat::point);
   const std::size_t holes_point = holes;
   const Timing pos_fp = positional(Splat::footprint_2x2);
-  std::printf("\npositional warp, %dx%d, one thread (1 cm x + 1 deg yaw; includes allocating its outputs)\n",
-              W, H);
+  std::printf("\npositional warp, %dx%d, one thread (1 cm x + 1 deg yaw; output buffers reused)\n", W, H);
   std::printf("  %-34s %8s %8s %10s\n", "pass", "ms", "x copy", "cycles/px");
   const auto row = [&](const char* name, const Timing& t) {
     std::printf("  %-34s %8.3f %8.2f %10.2f\n", name, t.median_ms, t.median_ms / copy.median_ms,

@@ -31,7 +31,10 @@ struct Tangents {
   }
   glm::dvec3 direction(const glm::dvec2& p) const { return {(p.x - cx) / fx, (p.y - cy) / fy, -1.0}; }
   // The pixel of a view-space point (or direction) q with q.z < 0.
-  glm::dvec2 pixel(const glm::dvec3& q) const { return {fx * q.x / -q.z + cx, fy * q.y / -q.z + cy}; }
+  glm::dvec2 pixel(const glm::dvec3& q) const {
+    const double r = -1.0 / q.z;
+    return {fx * q.x * r + cx, fy * q.y * r + cy};
+  }
 };
 
 bool inside(const glm::dvec2& p, const Projection& projection) {
@@ -67,17 +70,27 @@ std::optional<WarpedPoint> reproject(const Camera& rendered, const Camera& targe
 PositionalWarpResult positional_warp(const ColorImage& colour, const DepthImage& depth,
                                      const Camera& rendered, const Camera& target,
                                      const PositionalWarpOptions& options) {
+  PositionalWarpResult out;
+  positional_warp(colour, depth, rendered, target, options, out);
+  return out;
+}
+
+void positional_warp(const ColorImage& colour, const DepthImage& depth, const Camera& rendered,
+                     const Camera& target, const PositionalWarpOptions& options, PositionalWarpResult& out) {
   const int sw = rendered.projection.width(), sh = rendered.projection.height();
   if (colour.width != sw || colour.height != sh || depth.width != sw || depth.height != sh ||
       depth.depth.size() != colour.pixels.size())
     throw std::invalid_argument("positional_warp: colour and depth must have the rendered projection's size");
   const int W = target.projection.width(), H = target.projection.height();
   const std::size_t n = static_cast<std::size_t>(W) * H;
-  PositionalWarpResult out;
-  out.colour = ColorImage(W, H, Rgba8(0, 0, 0, 255));
+  out.colour.width = W;
+  out.colour.height = H;
+  out.colour.pixels.assign(n, Rgba8(0, 0, 0, 255));
   out.depth.assign(n, static_cast<float>(kInfinity));
   out.hole.assign(n, HoleKind::none);
-  std::vector<Cover> cover(n, Cover::empty);
+  out.disocclusion_holes = out.outside_holes = 0;
+  out.coverage.assign(n, static_cast<std::uint8_t>(Cover::empty));
+  const auto cover = [&](std::size_t i) -> Cover { return static_cast<Cover>(out.coverage[i]); };
 
   const Tangents src(rendered.projection), dst(target.projection);
   const glm::dmat4 M = target.view() * rendered.world_from_eye;  // target eye from rendered eye
@@ -88,9 +101,9 @@ PositionalWarpResult positional_warp(const ColorImage& colour, const DepthImage&
 
   const auto write = [&](int x, int y, double d, Rgba8 c, Cover kind) {
     const std::size_t i = static_cast<std::size_t>(y) * W + x;
-    if (kind == Cover::footprint && cover[i] == Cover::point) return;  // a point splat takes precedence
-    if (cover[i] == kind && !(d < out.depth[i])) return;               // the nearer wins; ties keep the first
-    cover[i] = kind;
+    if (kind == Cover::footprint && cover(i) == Cover::point) return;  // a point splat takes precedence
+    if (cover(i) == kind && !(d < out.depth[i])) return;               // the nearer wins; ties keep the first
+    out.coverage[i] = static_cast<std::uint8_t>(kind);
     out.depth[i] = static_cast<float>(d);
     out.colour.at(x, y) = c;
   };
@@ -137,12 +150,12 @@ PositionalWarpResult positional_warp(const ColorImage& colour, const DepthImage&
     int x = 0;
     while (x < W) {
       const std::size_t row = static_cast<std::size_t>(y) * W;
-      if (cover[row + x] != Cover::empty) {
+      if (cover(row + x) != Cover::empty) {
         ++x;
         continue;
       }
       const int a = x;
-      while (x < W && cover[row + x] == Cover::empty) ++x;
+      while (x < W && cover(row + x) == Cover::empty) ++x;
       const int left = a - 1, right = x;  // covered ends, where they lie in the row
       int from = -1;
       if (left >= 0 && right < W)
@@ -166,7 +179,6 @@ PositionalWarpResult positional_warp(const ColorImage& colour, const DepthImage&
       }
     }
   }
-  return out;
 }
 
 }  // namespace mtp::render

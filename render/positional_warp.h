@@ -53,6 +53,7 @@ struct PositionalWarpResult {
   std::vector<float> depth;    // target view depth per pixel (+inf: background or a black-filled hole)
   std::vector<HoleKind> hole;  // per pixel, row 0 at the bottom
   std::size_t disocclusion_holes = 0, outside_holes = 0;
+  std::vector<std::uint8_t> coverage;  // the pass's scratch: what each output pixel's splats were
   std::size_t holes() const { return disocclusion_holes + outside_holes; }
   double hole_fraction() const;
 };
@@ -69,9 +70,12 @@ std::optional<WarpedPoint> reproject(const Camera& rendered, const Camera& targe
 
 // The forward warp of a rendered frame (colour and window depth of `rendered`'s size and camera) to the
 // target camera (its projection gives the output's size; its near/far are not used). Throws
-// std::invalid_argument when the images' sizes differ from the rendered projection's.
+// std::invalid_argument when the images' sizes differ from the rendered projection's. The second form
+// writes into `out`, reusing its buffers (a pass per frame allocates nothing once they have the size).
 PositionalWarpResult positional_warp(const ColorImage& colour, const DepthImage& depth,
                                      const Camera& rendered, const Camera& target,
                                      const PositionalWarpOptions& options = {});
+void positional_warp(const ColorImage& colour, const DepthImage& depth, const Camera& rendered,
+                     const Camera& target, const PositionalWarpOptions& options, PositionalWarpResult& out);
 
 }  // namespace mtp::render

@@ -143,37 +143,50 @@ void positional_warp(const ColorImage& colour, const DepthImage& depth, const Ca
   splat_pass(Cover::point);
   if (options.splat == Splat::footprint_2x2) splat_pass(Cover::footprint);
 
-  // Holes: runs of empty pixels along each row, filled from the farther of their two covered ends.
+  // Holes: runs of empty pixels along each row, filled from the farther of their two covered ends; a row
+  // with no covered pixel (a border the rendered view never saw) takes, per pixel, the farther of the
+  // nearest covered pixels above and below in its column.
+  constexpr std::ptrdiff_t kNone = -1;
+  const auto farther = [&](std::ptrdiff_t a, std::ptrdiff_t b) {
+    if (a == kNone) return b;
+    if (b == kNone) return a;
+    return out.depth[static_cast<std::size_t>(a)] >= out.depth[static_cast<std::size_t>(b)] ? a : b;
+  };
+  const auto column_source = [&](int x, int y) {
+    std::ptrdiff_t below = kNone, above = kNone;
+    for (int yy = y - 1; yy >= 0 && below == kNone; --yy)
+      if (cover(static_cast<std::size_t>(yy) * W + x) != Cover::empty) below = std::ptrdiff_t{yy} * W + x;
+    for (int yy = y + 1; yy < H && above == kNone; ++yy)
+      if (cover(static_cast<std::size_t>(yy) * W + x) != Cover::empty) above = std::ptrdiff_t{yy} * W + x;
+    return farther(below, above);
+  };
   const glm::dmat3 Rinv = glm::transpose(R);
   const glm::dvec3 tinv = -(Rinv * t);
   for (int y = 0; y < H; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * W;
     int x = 0;
     while (x < W) {
-      const std::size_t row = static_cast<std::size_t>(y) * W;
       if (cover(row + x) != Cover::empty) {
         ++x;
         continue;
       }
       const int a = x;
       while (x < W && cover(row + x) == Cover::empty) ++x;
-      const int left = a - 1, right = x;  // covered ends, where they lie in the row
-      int from = -1;
-      if (left >= 0 && right < W)
-        from = out.depth[row + left] >= out.depth[row + right] ? left : right;
-      else if (left >= 0)
-        from = left;
-      else if (right < W)
-        from = right;
-      const double fill_depth = from >= 0 ? static_cast<double>(out.depth[row + from]) : kInfinity;
+      // The run's covered ends, where they lie in the row.
+      const std::ptrdiff_t left = a > 0 ? static_cast<std::ptrdiff_t>(row) + a - 1 : kNone;
+      const std::ptrdiff_t right = x < W ? static_cast<std::ptrdiff_t>(row) + x : kNone;
+      const std::ptrdiff_t row_source = farther(left, right);
       for (int h = a; h < x; ++h) {
+        const std::ptrdiff_t from = row_source != kNone ? row_source : column_source(h, y);
+        const double fill_depth =
+            from != kNone ? static_cast<double>(out.depth[static_cast<std::size_t>(from)]) : kInfinity;
         const glm::dvec3 dir = dst.direction({h + 0.5, y + 0.5});
         const glm::dvec3 back = std::isinf(fill_depth) ? Rinv * dir : Rinv * (fill_depth * dir) + tinv;
         const bool seen = back.z < 0.0 && inside(src.pixel(back), rendered.projection);
-        const HoleKind kind = seen ? HoleKind::disocclusion : HoleKind::outside;
-        out.hole[row + h] = kind;
+        out.hole[row + h] = seen ? HoleKind::disocclusion : HoleKind::outside;
         ++(seen ? out.disocclusion_holes : out.outside_holes);
-        if (options.fill == HoleFill::background && from >= 0) {
-          out.colour.at(h, y) = out.colour.at(from, y);
+        if (options.fill == HoleFill::background && from != kNone) {
+          out.colour.pixels[row + h] = out.colour.pixels[static_cast<std::size_t>(from)];
           out.depth[row + h] = static_cast<float>(fill_depth);
         }
       }

@@ -14,9 +14,10 @@
 // expansion (moving towards a surface spreads its pixels apart) without growing silhouettes; zero motion
 // stays exact. Holes, the output pixels nothing landed on, are filled per row from the nearest covered
 // pixel to the left or right with the farther depth (disoccluded regions show the background behind the
-// occluder, the usual fill of MMB97 §4), or black. A hole is "outside" when the backward ray of its pixel,
-// at the depth its fill takes (infinity when the row has no covered pixel), projects outside the rendered
-// image or behind the rendered eye: the rendered view never saw it; else a disocclusion. Ignores: view-
+// occluder, the usual disocclusion fill), in a row with no covered pixel from the farther of the nearest
+// covered pixels above and below, or black. A hole is "outside" when the backward ray of its pixel, at
+// the depth its fill takes (infinity when nothing is covered), projects outside the rendered image or
+// behind the rendered eye: the rendered view never saw it; else a disocclusion. Ignores: view-
 // dependent shading (a warped pixel keeps its colour), reconstruction beyond the 2×2 footprint (no
 // surface splats, no mesh warp), a backward search, MSAA depth (sample 0 per pixel, as depth_image), and
 // filling holes across rows.

@@ -281,3 +281,26 @@ TEST_CASE(
   CHECK(r.hole_fraction() < 0.05);
   CHECK(r.disocclusion_holes > 0);  // the sphere uncovers the wall
 }
+
+TEST_CASE(
+    "A move upwards leaves the top rows outside the rendered view, counted as outside and filled from "
+    "below",
+    "[render]") {
+  const double dy = GENERATE(0.01, 0.04);
+  constexpr int W = 151, H = 201;
+  constexpr double d = 2.0;
+  const double f = H / 2.0;
+  const Projection projection = symmetric_projection(W, H);
+  const Camera rendered = camera_at(projection, kSpecEye),
+               target = camera_at(projection, kSpecEye + glm::dvec3(0.0, dy, 0.0));
+  const Frame fr = flat_frame(ColorImage(W, H, kWall), d);
+  const PositionalWarpResult out =
+      positional_warp(fr.colour, fr.depth, rendered, target, {Splat::point, HoleFill::background});
+  const double shift = f * dy / d;  // the eye moves up: the plane moves down
+  const int empty_rows = H - 1 - static_cast<int>(std::floor(H - 0.5 - shift));
+  INFO("dy " << dy << " m: shift " << shift << " px, " << empty_rows << " rows see nothing");
+  CHECK(empty_rows >= 1);
+  CHECK(out.disocclusion_holes == 0);
+  CHECK(out.outside_holes == static_cast<std::size_t>(empty_rows) * W);
+  for (int y = H - empty_rows; y < H; ++y) CHECK(out.colour.at(W / 2, y) == kWall);
+}

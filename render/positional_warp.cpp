@@ -16,8 +16,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr float kClearedDepth = 1.0f;  // window depth of the clear: no geometry, the background
 
-// What the output pixel holds while splatting: nothing yet, a one-pixel splat, or only a footprint's.
-enum class Cover : std::uint8_t { empty, point, footprint };
+// What landed on an output pixel: a one-pixel splat, a footprint (or both; neither: a hole).
+constexpr std::uint8_t kPointBit = 1, kFootprintBit = 2;
 
 // The affine map of pixel coordinates to view tangents (tx, ty) = K⁻¹p for K = intrinsic_matrix.
 struct Tangents {
@@ -89,8 +89,7 @@ void positional_warp(const ColorImage& colour, const DepthImage& depth, const Ca
   out.depth.assign(n, static_cast<float>(kInfinity));
   out.hole.assign(n, HoleKind::none);
   out.disocclusion_holes = out.outside_holes = 0;
-  out.coverage.assign(n, static_cast<std::uint8_t>(Cover::empty));
-  const auto cover = [&](std::size_t i) -> Cover { return static_cast<Cover>(out.coverage[i]); };
+  out.coverage.assign(n, 0);
 
   const Tangents src(rendered.projection), dst(target.projection);
   const glm::dmat4 M = target.view() * rendered.world_from_eye;  // target eye from rendered eye
@@ -99,49 +98,63 @@ void positional_warp(const ColorImage& colour, const DepthImage& depth, const Ca
   const glm::dvec3 step = R * glm::dvec3(1.0 / src.fx, 0.0, 0.0);  // R·direction per pixel along a row
   const double near = rendered.near, far = rendered.far;
 
-  const auto write = [&](int x, int y, double d, Rgba8 c, Cover kind) {
-    const std::size_t i = static_cast<std::size_t>(y) * W + x;
-    if (kind == Cover::footprint && cover(i) == Cover::point) return;  // a point splat takes precedence
-    if (cover(i) == kind && !(d < out.depth[i])) return;               // the nearer wins; ties keep the first
-    out.coverage[i] = static_cast<std::uint8_t>(kind);
-    out.depth[i] = static_cast<float>(d);
-    out.colour.at(x, y) = c;
-  };
-  // One pass over the rendered pixels: the one-pixel splats, or the footprints after them.
-  const auto splat_pass = [&](Cover kind) {
-    for (int y = 0; y < sh; ++y) {
-      const glm::dvec3 row = R * src.direction({0.5, y + 0.5});
-      for (int x = 0; x < sw; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * sw + x;
-        const glm::dvec3 dir = row + static_cast<double>(x) * step;
-        const float w = depth.depth[i];
-        glm::dvec3 q;
-        double d;
-        if (w >= kClearedDepth) {
-          q = dir;  // a direction: rotation only
-          d = kInfinity;
-        } else {
-          q = view_depth(w, near, far) * dir + t;
-          d = -q.z;
-        }
-        if (!(q.z < 0.0)) continue;  // behind the target eye
-        const glm::dvec2 p = dst.pixel(q);
-        const Rgba8 c = colour.pixels[i];
-        if (kind == Cover::point) {
-          if (inside(p, target.projection)) write(static_cast<int>(p.x), static_cast<int>(p.y), d, c, kind);
-          continue;
-        }
-        // The four pixels whose centres surround p: [floor(p − 0.5), floor(p − 0.5) + 1]².
-        if (!(p.x >= -0.5 && p.y >= -0.5 && p.x < W + 0.5 && p.y < H + 0.5)) continue;
-        const int x0 = static_cast<int>(std::floor(p.x - 0.5)), y0 = static_cast<int>(std::floor(p.y - 0.5));
-        for (int yy = y0; yy <= y0 + 1; ++yy)
-          for (int xx = x0; xx <= x0 + 1; ++xx)
-            if (xx >= 0 && yy >= 0 && xx < W && yy < H) write(xx, yy, d, c, kind);
+  const bool footprint = options.splat == Splat::footprint_2x2;
+  if (footprint) {
+    out.footprint_depth.assign(n, static_cast<float>(kInfinity));
+    out.footprint_colour.resize(n);
+  }
+  // One pass over the rendered pixels: each point splat into the output, and its footprint into a buffer
+  // of its own (the nearer wins in each; ties keep the first), merged where no point landed.
+  for (int y = 0; y < sh; ++y) {
+    const glm::dvec3 row = R * src.direction({0.5, y + 0.5});
+    for (int x = 0; x < sw; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * sw + x;
+      const glm::dvec3 dir = row + static_cast<double>(x) * step;
+      const float w = depth.depth[i];
+      glm::dvec3 q;
+      double d;
+      if (w >= kClearedDepth) {
+        q = dir;  // a direction: rotation only
+        d = kInfinity;
+      } else {
+        q = view_depth(w, near, far) * dir + t;
+        d = -q.z;
       }
+      if (!(q.z < 0.0)) continue;  // behind the target eye
+      const glm::dvec2 p = dst.pixel(q);
+      const Rgba8 c = colour.pixels[i];
+      const auto df = static_cast<float>(d);
+      if (inside(p, target.projection)) {
+        const std::size_t o = static_cast<std::size_t>(static_cast<int>(p.y)) * W + static_cast<int>(p.x);
+        if (!(out.coverage[o] & kPointBit) || df < out.depth[o]) {
+          out.coverage[o] |= kPointBit;
+          out.depth[o] = df;
+          out.colour.pixels[o] = c;
+        }
+      }
+      // The four pixels whose centres surround p: [floor(p − 0.5), floor(p − 0.5) + 1]².
+      if (!footprint || !(p.x >= -0.5 && p.y >= -0.5 && p.x < W + 0.5 && p.y < H + 0.5)) continue;
+      // floor(p − 0.5) by truncation, p + 0.5 being >= 0 here (std::floor is a libm call without SSE4.1).
+      const int x0 = static_cast<int>(p.x + 0.5) - 1, y0 = static_cast<int>(p.y + 0.5) - 1;
+      for (int yy = y0; yy <= y0 + 1; ++yy)
+        for (int xx = x0; xx <= x0 + 1; ++xx) {
+          if (xx < 0 || yy < 0 || xx >= W || yy >= H) continue;
+          const std::size_t o = static_cast<std::size_t>(yy) * W + xx;
+          if (!(out.coverage[o] & kFootprintBit) || df < out.footprint_depth[o]) {
+            out.coverage[o] |= kFootprintBit;
+            out.footprint_depth[o] = df;
+            out.footprint_colour[o] = c;
+          }
+        }
     }
-  };
-  splat_pass(Cover::point);
-  if (options.splat == Splat::footprint_2x2) splat_pass(Cover::footprint);
+  }
+  if (footprint)
+    for (std::size_t o = 0; o < n; ++o)
+      if (out.coverage[o] == kFootprintBit) {
+        out.depth[o] = out.footprint_depth[o];
+        out.colour.pixels[o] = out.footprint_colour[o];
+      }
+  const auto covered = [&](std::size_t o) { return out.coverage[o] != 0; };
 
   // Holes: runs of empty pixels along each row, filled from the farther of their two covered ends; a row
   // with no covered pixel (a border the rendered view never saw) takes, per pixel, the farther of the
@@ -155,9 +168,9 @@ void positional_warp(const ColorImage& colour, const DepthImage& depth, const Ca
   const auto column_source = [&](int x, int y) {
     std::ptrdiff_t below = kNone, above = kNone;
     for (int yy = y - 1; yy >= 0 && below == kNone; --yy)
-      if (cover(static_cast<std::size_t>(yy) * W + x) != Cover::empty) below = std::ptrdiff_t{yy} * W + x;
+      if (covered(static_cast<std::size_t>(yy) * W + x)) below = std::ptrdiff_t{yy} * W + x;
     for (int yy = y + 1; yy < H && above == kNone; ++yy)
-      if (cover(static_cast<std::size_t>(yy) * W + x) != Cover::empty) above = std::ptrdiff_t{yy} * W + x;
+      if (covered(static_cast<std::size_t>(yy) * W + x)) above = std::ptrdiff_t{yy} * W + x;
     return farther(below, above);
   };
   const glm::dmat3 Rinv = glm::transpose(R);
@@ -166,12 +179,12 @@ void positional_warp(const ColorImage& colour, const DepthImage& depth, const Ca
     const std::size_t row = static_cast<std::size_t>(y) * W;
     int x = 0;
     while (x < W) {
-      if (cover(row + x) != Cover::empty) {
+      if (covered(row + x)) {
         ++x;
         continue;
       }
       const int a = x;
-      while (x < W && cover(row + x) == Cover::empty) ++x;
+      while (x < W && !covered(row + x)) ++x;
       // The run's covered ends, where they lie in the row.
       const std::ptrdiff_t left = a > 0 ? static_cast<std::ptrdiff_t>(row) + a - 1 : kNone;
       const std::ptrdiff_t right = x < W ? static_cast<std::ptrdiff_t>(row) + x : kNone;

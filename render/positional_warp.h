@@ -54,7 +54,11 @@ struct PositionalWarpResult {
   std::vector<float> depth;    // target view depth per pixel (+inf: background or a black-filled hole)
   std::vector<HoleKind> hole;  // per pixel, row 0 at the bottom
   std::size_t disocclusion_holes = 0, outside_holes = 0;
-  std::vector<std::uint8_t> coverage;  // the pass's scratch: what each output pixel's splats were
+  // The pass's scratch, kept to reuse its allocations: what landed on each output pixel, and the
+  // nearest footprint's depth and colour.
+  std::vector<std::uint8_t> coverage;
+  std::vector<float> footprint_depth;
+  std::vector<Rgba8> footprint_colour;
   std::size_t holes() const { return disocclusion_holes + outside_holes; }
   double hole_fraction() const;
 };

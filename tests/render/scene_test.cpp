@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "render/positional_warp.h"
+#include "render/rasterizer.h"
 #include "render/scene.h"
 #include "render/texture.h"
 
@@ -41,4 +43,24 @@ TEST_CASE("The benchmark camera is the spec's view and projection", "[render]") 
   CHECK_THAT(m[0][0], WithinAbs(1200.0 / 1080.0, 1e-12));
   CHECK_THAT(m[2][2], WithinAbs(-1.002002, 1e-6));
   CHECK_THAT(m[3][2], WithinAbs(-1.002002 * -1.5 - 0.2002002, 1e-6));  // the view's translation folded in
+}
+
+TEST_CASE("The backdrop scene's wall fills the spec camera's view 4 m away behind the sphere", "[render]") {
+  constexpr int W = 108, H = 120;
+  const Camera cam = benchmark_camera(W, H);
+  const Scene scene = backdrop_scene(50);
+  Framebuffer fb(W, H);
+  fb.clear(scene.clear_color);
+  draw(scene, cam, fb);
+  const DepthImage depth = fb.depth_image();
+  const auto at = [&](int x, int y) {
+    return view_depth(depth.depth[static_cast<std::size_t>(y) * W + x], cam.near, cam.far);
+  };
+  for (float w : depth.depth) REQUIRE(w < 1.0f);  // no background pixel
+  // A fronto-parallel wall at z = kBackdropZ: view depth 1.5 − kBackdropZ at every corner; the sphere's
+  // nearest point (radius 1, at the origin) 0.5 m away at the centre.
+  for (const auto& [x, y] :
+       {std::pair{0, 0}, std::pair{W - 1, 0}, std::pair{0, H - 1}, std::pair{W - 1, H - 1}})
+    CHECK_THAT(at(x, y), WithinAbs(1.5 - kBackdropZ, 1e-3));
+  CHECK_THAT(at(W / 2, H / 2), WithinAbs(0.5, 2e-3));
 }

@@ -3,7 +3,7 @@
 //
 // Models: scene-spec.md §7's compositor passes. Distortion: for output pixel centre p (y up), d = p − c,
 // r² = |d|²/R0², and per channel k the rendered image is sampled at q_k = c + d·(1 + c1_k r² + c2_k r⁴
-// + c3_k r⁶) (render/lens_distortion.h: the forward model, no inverse needed), taking channel k of the
+// + c3_k r⁶) (sim/core/lens_distortion.h: the forward model, no inverse needed), taking channel k of the
 // bilinear fetch: three fetches per pixel, alpha 255. Fused: per channel the distorted point goes
 // through the timewarp homography (render/rotational_warp.h), s_k = H·(q_k, 1), sampled at s_k/s_k.z:
 // three homographies and three fetches per pixel, as a GPU compositor does in one pass. Written as

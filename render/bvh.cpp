@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -27,19 +32,99 @@ struct Box {
   }
 };
 
-// Slab test; returns the entry distance or +inf when the box is missed. Inlined: it runs twice per
-// inner node visited.
-[[gnu::always_inline]] inline float hit_box(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& o,
-                                            const glm::vec3& inv_d, float t_min, float t_max) {
-  const float x0 = (lo.x - o.x) * inv_d.x, x1 = (hi.x - o.x) * inv_d.x;
-  const float y0 = (lo.y - o.y) * inv_d.y, y1 = (hi.y - o.y) * inv_d.y;
-  const float z0 = (lo.z - o.z) * inv_d.z, z1 = (hi.z - o.z) * inv_d.z;
-  const float enter = std::max(std::max(std::min(x0, x1), std::min(y0, y1)), std::max(std::min(z0, z1), t_min));
-  const float leave = std::min(std::min(std::max(x0, x1), std::max(y0, y1)), std::min(std::max(z0, z1), t_max));
-  return enter <= leave ? enter : INFINITY;
+// The float filter's error bound: every float quantity of the Möller–Trumbore test (det, u·det, v·det,
+// t·det) is within kFloatFilterSlack · (product of its operands' L1 norms) of its exact value. The
+// rounding of one cross and one dot product (with the edges rounded to float) stays below about 16 ulps
+// of that product; 128 ulps leave room for the comparisons' own rounding.
+constexpr float kFloatFilterSlack = 128.0f * 5.9604645e-8f;  // 2^-17
+
+[[gnu::always_inline]] inline float l1(const glm::vec3& v) {
+  return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
 }
 
 }  // namespace
+
+bool Bvh::surely_misses(const FilterRay& fr, const Ray& r, const Triangle& tri) {
+  // Möller–Trumbore in float without the division: U = u·det, V = v·det, T = t·det, each with its error
+  // bound (kFloatFilterSlack). A miss is reported only when it holds for every value within the bounds.
+  const glm::vec3 pv = glm::cross(r.direction, tri.e2);
+  const float det = glm::dot(tri.e1, pv);
+  const float err_det = kFloatFilterSlack * tri.n_e1 * fr.n_dir * tri.n_e2;
+  const float adet = std::abs(det);
+  if (!(adet > err_det)) return false;  // the sign of det is not certain (or NaN): ask the double test
+  const float s = det > 0.0f ? 1.0f : -1.0f;
+  const glm::vec3 tv = r.origin - tri.p0;
+  const float n_tv = l1(tv) + fr.n_origin + tri.n_p0;  // bounds |tv| and its rounding
+  const float det_hi = adet + err_det, det_lo = adet - err_det;
+  const float U = s * glm::dot(tv, pv);
+  const float err_u = kFloatFilterSlack * n_tv * fr.n_dir * tri.n_e2;
+  if (U + err_u < -kEdgeTolerance * det_hi) return true;
+  if (U - err_u > (1.0f + kEdgeTolerance) * det_hi) return true;
+  const glm::vec3 qv = glm::cross(tv, tri.e1);
+  const float V = s * glm::dot(r.direction, qv);
+  const float err_v = kFloatFilterSlack * n_tv * fr.n_dir * tri.n_e1;
+  if (V + err_v < -kEdgeTolerance * det_hi) return true;
+  if (U + V - err_u - err_v > (1.0f + kEdgeTolerance) * det_hi) return true;
+  const float T = s * glm::dot(tri.e2, qv);
+  const float err_t = kFloatFilterSlack * n_tv * tri.n_e1 * tri.n_e2;
+  const float t_lo = r.t_min >= 0.0f ? r.t_min * det_lo : r.t_min * det_hi;
+  if (T + err_t < t_lo) return true;
+  const float t_hi = r.t_max >= 0.0f ? r.t_max * det_hi : r.t_max * det_lo;  // may overflow to inf
+  if (T - err_t > t_hi) return true;
+  return false;
+}
+
+#if defined(__SSE2__)
+int Bvh::filter4(const FilterRay& fr, const Ray& r, const float* tri, std::size_t stride) {
+  // surely_misses on four consecutive triangles (lanes): the same bounds, one lane per triangle.
+  const auto load = [&](Component c) { return _mm_loadu_ps(tri + static_cast<std::size_t>(c) * stride); };
+  const __m128 sign_bit = _mm_set1_ps(-0.0f);
+  const auto vabs = [&](__m128 v) { return _mm_andnot_ps(sign_bit, v); };
+  const auto madd = [](__m128 a, __m128 b, __m128 c) { return _mm_add_ps(_mm_mul_ps(a, b), c); };
+  const __m128 dx = _mm_set1_ps(r.direction.x), dy = _mm_set1_ps(r.direction.y),
+               dz = _mm_set1_ps(r.direction.z);
+  const __m128 e1x = load(kE1x), e1y = load(kE1y), e1z = load(kE1z);
+  const __m128 e2x = load(kE2x), e2y = load(kE2y), e2z = load(kE2z);
+  const __m128 ne1 = load(kNe1), ne2 = load(kNe2);
+  const __m128 slack = _mm_set1_ps(kFloatFilterSlack), n_dir = _mm_set1_ps(fr.n_dir);
+  // pv = dir × e2, det = e1 · pv
+  const __m128 pvx = _mm_sub_ps(_mm_mul_ps(dy, e2z), _mm_mul_ps(dz, e2y));
+  const __m128 pvy = _mm_sub_ps(_mm_mul_ps(dz, e2x), _mm_mul_ps(dx, e2z));
+  const __m128 pvz = _mm_sub_ps(_mm_mul_ps(dx, e2y), _mm_mul_ps(dy, e2x));
+  const __m128 det = madd(e1x, pvx, madd(e1y, pvy, _mm_mul_ps(e1z, pvz)));
+  const __m128 err_det = _mm_mul_ps(_mm_mul_ps(slack, ne1), _mm_mul_ps(n_dir, ne2));
+  const __m128 adet = vabs(det);
+  const __m128 certain = _mm_cmpgt_ps(adet, err_det);  // false on NaN
+  const __m128 s = _mm_and_ps(det, sign_bit);          // multiplying by sign(det): xor with its sign bit
+  const __m128 tvx = _mm_sub_ps(_mm_set1_ps(r.origin.x), load(kP0x));
+  const __m128 tvy = _mm_sub_ps(_mm_set1_ps(r.origin.y), load(kP0y));
+  const __m128 tvz = _mm_sub_ps(_mm_set1_ps(r.origin.z), load(kP0z));
+  const __m128 n_tv = _mm_add_ps(_mm_add_ps(_mm_add_ps(vabs(tvx), vabs(tvy)), vabs(tvz)),
+                                 _mm_add_ps(_mm_set1_ps(fr.n_origin), load(kNp0)));
+  const __m128 det_hi = _mm_add_ps(adet, err_det), det_lo = _mm_sub_ps(adet, err_det);
+  const __m128 lo_edge = _mm_mul_ps(_mm_set1_ps(-kEdgeTolerance), det_hi);
+  const __m128 hi_edge = _mm_mul_ps(_mm_set1_ps(1.0f + kEdgeTolerance), det_hi);
+  const __m128 U = _mm_xor_ps(madd(tvx, pvx, madd(tvy, pvy, _mm_mul_ps(tvz, pvz))), s);
+  const __m128 err_u = _mm_mul_ps(_mm_mul_ps(slack, n_tv), _mm_mul_ps(n_dir, ne2));
+  __m128 miss =
+      _mm_or_ps(_mm_cmplt_ps(_mm_add_ps(U, err_u), lo_edge), _mm_cmpgt_ps(_mm_sub_ps(U, err_u), hi_edge));
+  // qv = tv × e1
+  const __m128 qx = _mm_sub_ps(_mm_mul_ps(tvy, e1z), _mm_mul_ps(tvz, e1y));
+  const __m128 qy = _mm_sub_ps(_mm_mul_ps(tvz, e1x), _mm_mul_ps(tvx, e1z));
+  const __m128 qz = _mm_sub_ps(_mm_mul_ps(tvx, e1y), _mm_mul_ps(tvy, e1x));
+  const __m128 V = _mm_xor_ps(madd(dx, qx, madd(dy, qy, _mm_mul_ps(dz, qz))), s);
+  const __m128 err_v = _mm_mul_ps(_mm_mul_ps(slack, n_tv), _mm_mul_ps(n_dir, ne1));
+  miss = _mm_or_ps(miss, _mm_cmplt_ps(_mm_add_ps(V, err_v), lo_edge));
+  miss = _mm_or_ps(miss, _mm_cmpgt_ps(_mm_sub_ps(_mm_add_ps(U, V), _mm_add_ps(err_u, err_v)), hi_edge));
+  const __m128 T = _mm_xor_ps(madd(e2x, qx, madd(e2y, qy, _mm_mul_ps(e2z, qz))), s);
+  const __m128 err_t = _mm_mul_ps(_mm_mul_ps(slack, n_tv), _mm_mul_ps(ne1, ne2));
+  const __m128 t_lo = _mm_mul_ps(_mm_set1_ps(r.t_min), r.t_min >= 0.0f ? det_lo : det_hi);
+  const __m128 t_hi = _mm_mul_ps(_mm_set1_ps(r.t_max), r.t_max >= 0.0f ? det_hi : det_lo);
+  miss = _mm_or_ps(miss, _mm_cmplt_ps(_mm_add_ps(T, err_t), t_lo));
+  miss = _mm_or_ps(miss, _mm_cmpgt_ps(_mm_sub_ps(T, err_t), t_hi));
+  return ~_mm_movemask_ps(_mm_and_ps(miss, certain)) & 0xf;
+}
+#endif
 
 std::optional<RayHit> intersect_triangle(const Ray& r, const glm::vec3& p0, const glm::vec3& p1,
                                          const glm::vec3& p2) {
@@ -79,6 +164,42 @@ Bvh::Bvh(std::vector<glm::vec3> corners) : corners_(std::move(corners)) {
   for (const std::uint32_t t : order_)
     for (std::uint32_t k = 0; k < 3; ++k) by_leaf.push_back(corners_[3 * t + k]);
   corners_ = std::move(by_leaf);
+  if (n > 0) {
+    if (nodes_[0].count > 0) {  // the root is a leaf: one wide node holding it in its first slot
+      wide_.push_back({});
+      WideNode& w = wide_[0];
+      for (int a = 0; a < 3; ++a)
+        for (int i = 0; i < kBvhWidth; ++i) {
+          w.lo[a][i] = i == 0 ? nodes_[0].lo[a] : INFINITY;
+          w.hi[a][i] = i == 0 ? nodes_[0].hi[a] : -INFINITY;
+        }
+      for (int i = 0; i < kBvhWidth; ++i) {
+        w.child[i] = i == 0 ? nodes_[0].first : 0;
+        w.count[i] = i == 0 ? nodes_[0].count : 0;
+      }
+    } else {
+      collapse(0);
+    }
+  }
+  tris_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
+    Triangle& t = tris_[i];
+    t.p0 = c[0];
+    t.e1 = c[1] - c[0];
+    t.e2 = c[2] - c[0];
+    t.n_p0 = l1(t.p0);
+    t.n_e1 = l1(t.e1);
+    t.n_e2 = l1(t.e2);
+  }
+  tri_stride_ = n + kBvhWidth - 1;
+  tri_soa_.assign(kComponents * tri_stride_, 0.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Triangle& t = tris_[i];
+    const float values[kComponents] = {t.p0.x, t.p0.y, t.p0.z, t.e1.x, t.e1.y, t.e1.z,
+                                       t.e2.x, t.e2.y, t.e2.z, t.n_p0, t.n_e1, t.n_e2};
+    for (std::size_t c = 0; c < kComponents; ++c) tri_soa_[c * tri_stride_ + i] = values[c];
+  }
 }
 
 void Bvh::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, int depth,
@@ -152,6 +273,53 @@ void Bvh::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, int 
   build(left + 1, mid, end, depth + 1, centroids);
 }
 
+std::uint32_t Bvh::collapse(std::uint32_t node) {
+  // Open the inner child of largest surface area into its two children until kBvhWidth children (or
+  // only leaves) remain: the wide node's children are the binary tree's nodes a few levels down.
+  std::array<std::uint32_t, kBvhWidth> kids{nodes_[node].first, nodes_[node].first + 1};
+  int n = 2;
+  while (n < kBvhWidth) {
+    int open = -1;
+    float open_area = -1.0f;
+    for (int i = 0; i < n; ++i) {
+      const Node& c = nodes_[kids[static_cast<std::size_t>(i)]];
+      if (c.count > 0) continue;
+      const float a = Box{c.lo, c.hi}.area();
+      if (a > open_area) {
+        open_area = a;
+        open = i;
+      }
+    }
+    if (open < 0) break;
+    const std::uint32_t first = nodes_[kids[static_cast<std::size_t>(open)]].first;
+    kids[static_cast<std::size_t>(open)] = first;
+    kids[static_cast<std::size_t>(n++)] = first + 1;
+  }
+  const auto w = static_cast<std::uint32_t>(wide_.size());
+  wide_.push_back({});
+  for (int i = 0; i < kBvhWidth; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (i >= n) {
+      for (int a = 0; a < 3; ++a) {
+        wide_[w].lo[a][k] = INFINITY;
+        wide_[w].hi[a][k] = -INFINITY;
+      }
+      wide_[w].child[k] = 0;
+      wide_[w].count[k] = 0;
+      continue;
+    }
+    const Node c = nodes_[kids[k]];
+    for (int a = 0; a < 3; ++a) {
+      wide_[w].lo[a][k] = c.lo[a];
+      wide_[w].hi[a][k] = c.hi[a];
+    }
+    const std::uint32_t child = c.count > 0 ? c.first : collapse(kids[k]);  // may grow wide_
+    wide_[w].child[k] = child;
+    wide_[w].count[k] = c.count;
+  }
+  return w;
+}
+
 std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   std::optional<RayHit> best;
   if (order_.empty()) return best;
@@ -162,23 +330,49 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   for (int k = 0; k < 3; ++k)
     if (std::abs(d[k]) < 1e-20f) d[k] = std::copysign(1e-20f, d[k]);
   const glm::vec3 inv_d = 1.0f / d;
+  const FilterRay fr{l1(r.direction), l1(r.origin)};
   // Each entry keeps its box's entry distance: a subtree whose box starts beyond the closest hit so far
-  // is skipped when popped.
+  // is skipped when popped. An entry is a wide node (count 0) or a leaf's triangle range.
   struct Entry {
-    std::uint32_t node;
+    std::uint32_t child, count;
     float t_enter;
   };
-  std::array<Entry, kMaxDepth + 2> stack;
+  // Each wide node visited leaves at most kBvhWidth - 1 entries behind; the collapsed tree is no deeper
+  // than the binary one.
+  std::array<Entry, (kBvhWidth - 1) * (kMaxDepth + 1) + 2> stack;
   int sp = 0;
-  const float t_root = hit_box(nodes_[0].lo, nodes_[0].hi, r.origin, inv_d, r.t_min, r.t_max);
-  if (t_root == INFINITY) return best;
-  stack[static_cast<std::size_t>(sp++)] = {0, t_root};
+  stack[static_cast<std::size_t>(sp++)] = {0, 0, r.t_min};
+  // The slab test reads each axis's near plane first: lo where the direction is positive, hi otherwise.
+  const bool neg[3] = {inv_d.x < 0.0f, inv_d.y < 0.0f, inv_d.z < 0.0f};
+#if defined(__SSE2__)
+  const __m128 ox = _mm_set1_ps(r.origin.x), oy = _mm_set1_ps(r.origin.y), oz = _mm_set1_ps(r.origin.z);
+  const __m128 ix = _mm_set1_ps(inv_d.x), iy = _mm_set1_ps(inv_d.y), iz = _mm_set1_ps(inv_d.z);
+  const __m128 tmin = _mm_set1_ps(r.t_min);
+#endif
   while (sp > 0) {
     const Entry e = stack[static_cast<std::size_t>(--sp)];
     if (e.t_enter > r.t_max) continue;
-    const Node& n = nodes_[e.node];
-    if (n.count > 0) {
-      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
+    if (e.count > 0) {
+#if defined(__SSE2__)
+      // The float filter on kBvhWidth triangles at once; the double test on those it does not rule out.
+      for (std::uint32_t first = e.child; first < e.child + e.count; first += kBvhWidth) {
+        const std::uint32_t lanes = std::min<std::uint32_t>(kBvhWidth, e.child + e.count - first);
+        int maybe = filter4(fr, r, &tri_soa_[first], tri_stride_) & ((1 << lanes) - 1);
+        while (maybe != 0) {
+          const std::uint32_t i =
+              first + static_cast<std::uint32_t>(__builtin_ctz(static_cast<unsigned>(maybe)));
+          maybe &= maybe - 1;
+          const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
+          if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
+            h->triangle = order_[i];
+            r.t_max = h->t;
+            best = h;
+          }
+        }
+      }
+#else
+      for (std::uint32_t i = e.child; i < e.child + e.count; ++i) {
+        if (surely_misses(fr, r, tris_[i])) continue;
         const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
         if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
           h->triangle = order_[i];
@@ -186,17 +380,51 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
           best = h;
         }
       }
+#endif
       continue;
     }
-    const float tl = hit_box(nodes_[n.first].lo, nodes_[n.first].hi, r.origin, inv_d, r.t_min, r.t_max);
-    const float tr =
-        hit_box(nodes_[n.first + 1].lo, nodes_[n.first + 1].hi, r.origin, inv_d, r.t_min, r.t_max);
-    // Push the far child first so the near one is visited first.
-    const bool left_near = tl <= tr;
-    const float t_near = left_near ? tl : tr, t_far = left_near ? tr : tl;
-    const std::uint32_t near = left_near ? n.first : n.first + 1, far = left_near ? n.first + 1 : n.first;
-    if (t_far != INFINITY) stack[static_cast<std::size_t>(sp++)] = {far, t_far};
-    if (t_near != INFINITY) stack[static_cast<std::size_t>(sp++)] = {near, t_near};
+    const WideNode& w = wide_[e.child];
+    alignas(16) float enter[kBvhWidth];
+    int hit_bits = 0;
+#if defined(__SSE2__)
+    static_assert(kBvhWidth == 4, "one SSE register of child boxes");
+    const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[0] ? w.hi[0] : w.lo[0]), ox), ix);
+    const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[1] ? w.hi[1] : w.lo[1]), oy), iy);
+    const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[2] ? w.hi[2] : w.lo[2]), oz), iz);
+    const __m128 fx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[0] ? w.lo[0] : w.hi[0]), ox), ix);
+    const __m128 fy = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[1] ? w.lo[1] : w.hi[1]), oy), iy);
+    const __m128 fz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[2] ? w.lo[2] : w.hi[2]), oz), iz);
+    const __m128 t_enter = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, tmin));
+    const __m128 t_leave = _mm_min_ps(_mm_min_ps(fx, fy), _mm_min_ps(fz, _mm_set1_ps(r.t_max)));
+    hit_bits = _mm_movemask_ps(_mm_cmple_ps(t_enter, t_leave));
+    _mm_store_ps(enter, t_enter);
+#else
+    for (int k = 0; k < kBvhWidth; ++k) {
+      float t0 = r.t_min, t1 = r.t_max;
+      for (int a = 0; a < 3; ++a) {
+        const float n_plane = neg[a] ? w.hi[a][k] : w.lo[a][k], f_plane = neg[a] ? w.lo[a][k] : w.hi[a][k];
+        t0 = std::max(t0, (n_plane - r.origin[a]) * inv_d[a]);
+        t1 = std::min(t1, (f_plane - r.origin[a]) * inv_d[a]);
+      }
+      enter[k] = t0;
+      if (t0 <= t1) hit_bits |= 1 << k;
+    }
+#endif
+    if (hit_bits == 0) continue;
+    // The children hit, nearest first (insertion sort of at most kBvhWidth), pushed far first.
+    Entry hits[kBvhWidth];
+    int n_hits = 0;
+    for (int k = 0; k < kBvhWidth; ++k) {
+      if (!(hit_bits & (1 << k))) continue;
+      const Entry h{w.child[k], w.count[k], enter[k]};
+      int j = n_hits++;
+      while (j > 0 && hits[j - 1].t_enter > h.t_enter) {
+        hits[j] = hits[j - 1];
+        --j;
+      }
+      hits[j] = h;
+    }
+    for (int j = n_hits - 1; j >= 0; --j) stack[static_cast<std::size_t>(sp++)] = hits[j];
   }
   return best;
 }

@@ -2,12 +2,21 @@
 //
 // Models: a binary BVH of axis-aligned boxes (MacDonald & Booth 1990's SAH, evaluated over kSahBins
 // bins of the centroid bounds along the widest axis, as Wald 2007), leaves of at most kMaxLeafSize
-// triangles; closest-hit traversal near child first with Möller–Trumbore ray–triangle tests
-// (Möller & Trumbore 1997, evaluated in double so the thin triangles at a sphere's poles and grazing rays
-// keep their digits), two-sided (no back-face culling, as Embree's default), t in [t_min, t_max].
-// Barycentric tests accept kEdgeTolerance beyond the edges, so a ray exactly through a shared edge (the
-// sphere's seam, a pixel centre on an edge) hits one of its triangles instead of slipping through both.
-// Ignores: refitting, instancing, SIMD packets, spatial splits, exact watertightness (Woop et al. 2013).
+// triangles, collapsed for traversal into a kBvhWidth-wide BVH (each wide node's children are the binary
+// nodes below it, the largest box opened first, as Embree's BVH4; their boxes stored side by side and
+// tested against one ray in one SSE2 register). Closest-hit traversal near child first with
+// Möller–Trumbore ray–triangle tests (Möller & Trumbore 1997), two-sided (no back-face culling, as
+// Embree's default), t in [t_min, t_max]. The test that decides is in double, so the thin triangles at a
+// sphere's poles and grazing rays keep their digits; in front of it a float test of kBvhWidth triangles
+// at once rules out the triangles a ray surely misses: it rejects only when the miss holds for every
+// value within its error bound (kFloatFilterSlack of the operands' norms in bvh.cpp), so its verdicts are
+// the double test's and the hits are the double test's bit for bit; what it cannot rule out (hits, near
+// misses, tiny determinants) goes to the double test. Barycentric tests accept kEdgeTolerance beyond the
+// edges, so a ray exactly through a shared edge (the sphere's seam, a pixel centre on an edge) hits one
+// of its triangles instead of slipping through both.
+// Ignores: refitting, instancing, ray packets (one ray at a time; Embree's 16-ray packets are not
+// modelled), AVX/AVX-512 widths (x86-64's baseline SSE2 only, no run-time dispatch), spatial splits,
+// exact watertightness (Woop et al. 2013).
 #pragma once
 
 #include <cstdint>
@@ -22,6 +31,7 @@ constexpr int kSahBins = 16;
 constexpr int kMaxLeafSize = 4;
 constexpr float kEdgeTolerance = 1e-6f;  // barycentric slack at the edges
 constexpr int kMaxDepth = 60;            // deeper nodes become (larger) leaves
+constexpr int kBvhWidth = 4;             // children per node of the traversed (collapsed) BVH
 
 struct Ray {
   glm::vec3 origin{0.0f};
@@ -51,16 +61,47 @@ class Bvh {
   int depth() const { return depth_; }
 
  private:
+  // A triangle in the float filter's form (leaf order): its first corner, its edges rounded to float,
+  // and the L1 norms the filter's error bound uses.
+  struct Triangle {
+    glm::vec3 p0, e1, e2;
+    float n_p0 = 0, n_e1 = 0, n_e2 = 0;
+  };
+  struct FilterRay {
+    float n_dir, n_origin;  // L1 norms of the ray's direction and origin
+  };
+  // True only when the ray certainly misses the triangle in the double test (intersect_triangle) too.
+  static bool surely_misses(const FilterRay& fr, const Ray& r, const Triangle& tri);
+  // The same on kBvhWidth consecutive triangles of tri_soa_ from `tri` on: bit k set where triangle k
+  // may be hit (SSE2; x86-64's baseline).
+  static int filter4(const FilterRay& fr, const Ray& r, const float* tri, std::size_t stride);
   struct Node {
     glm::vec3 lo, hi;
     std::uint32_t first = 0;  // leaf: first index into order_; inner: left child (right = first + 1)
     std::uint32_t count = 0;  // leaf: triangle count; inner: 0
   };
+  // A node of the collapsed BVH: its children's boxes side by side (structure of arrays), tested against
+  // one ray at once. An empty slot has lo = +inf, hi = -inf, which no ray enters.
+  struct WideNode {
+    alignas(16) float lo[3][kBvhWidth];  // [axis][child]
+    alignas(16) float hi[3][kBvhWidth];
+    std::uint32_t child[kBvhWidth];  // leaf: first index into order_; inner: index into wide_
+    std::uint32_t count[kBvhWidth];  // leaf: triangle count (> 0); inner or empty: 0
+  };
+  std::uint32_t collapse(std::uint32_t node);  // the wide node over binary inner node `node`
   void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, int depth,
              const std::vector<glm::vec3>& centroids);
   std::vector<glm::vec3> corners_;    // during the build by original index, then in leaf order (order_'s)
   std::vector<std::uint32_t> order_;  // leaf ranges index this; order_[i] is the original triangle index
-  std::vector<Node> nodes_;
+  std::vector<Triangle> tris_;        // the float filter's triangles, in leaf order
+  // The same as 15 float arrays (p0, e1, e2 by axis, then the three norms), each of tri_stride_ floats
+  // (kBvhWidth - 1 zeros of padding after the last), so that kBvhWidth consecutive triangles of a leaf
+  // load as one vector per component.
+  enum Component { kP0x, kP0y, kP0z, kE1x, kE1y, kE1z, kE2x, kE2y, kE2z, kNp0, kNe1, kNe2, kComponents };
+  std::vector<float> tri_soa_;
+  std::size_t tri_stride_ = 0;
+  std::vector<Node> nodes_;     // the binary SAH BVH, collapsed into wide_ for traversal
+  std::vector<WideNode> wide_;  // wide_[0] is the root
   int depth_ = 0;
 };
 

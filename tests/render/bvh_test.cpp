@@ -80,6 +80,61 @@ TEST_CASE("The SAH BVH of the spec sphere is shallow and finds its surface", "[r
   CHECK(h->t <= expected + 0.002f / std::sqrt(1.0f - z * z));
 }
 
+TEST_CASE("The wide BVH's float-filtered traversal finds the double test's hits on the sphere", "[render]") {
+  // The traversal (kBvhWidth-wide nodes, a float test that only rules triangles out, the double test for
+  // the rest) against brute force over the double test: the same closest t on random rays into the
+  // sphere, rays exactly through its vertices and edge midpoints (shared by two triangles), and grazing
+  // rays; every ray aimed at the interior from outside hits (no ray slips through the closed mesh).
+  const int stacks = GENERATE(50, 158);
+  const Mesh m = uv_sphere(stacks);
+  std::vector<glm::vec3> corners;
+  for (auto i : m.indices) corners.push_back(m.vertices[i].position);
+  const Bvh bvh(corners);
+  const auto n_tris = static_cast<std::uint32_t>(corners.size() / 3);
+  const auto brute = [&](const Ray& r) {
+    std::optional<RayHit> best;
+    for (std::uint32_t t = 0; t < n_tris; ++t)
+      if (auto h = intersect_triangle(r, corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]))
+        if (!best || h->t < best->t) best = RayHit{h->t, t, h->u, h->v};
+    return best;
+  };
+  const auto same = [&](const Ray& r, bool must_hit) {
+    const auto want = brute(r), got = bvh.closest_hit(r);
+    REQUIRE(got.has_value() == want.has_value());
+    if (must_hit) REQUIRE(got.has_value());
+    if (!got) return;
+    CHECK(got->t == want->t);
+    // On a tie (a ray through a shared edge or vertex) either triangle is the closest hit.
+    const std::uint32_t k = got->triangle;
+    const auto own = intersect_triangle(r, corners[3 * k], corners[3 * k + 1], corners[3 * k + 2]);
+    REQUIRE(own);
+    CHECK(own->t == got->t);
+  };
+  RandomStream rng{static_cast<std::uint64_t>(stacks)};
+  const auto outside = [&] {
+    const glm::vec3 p = random_point(rng, 1);
+    return glm::normalize(p) * float(rng.uniform(1.5, 6.0));
+  };
+  for (int i = 0; i < 300; ++i) {  // into the interior (within 0.9 of the centre: inside the facets)
+    const glm::vec3 o = outside(), target = random_point(rng, 0.5f);
+    same(Ray{o, glm::normalize(target - o)}, true);
+  }
+  for (int i = 0; i < 300; ++i) {  // exactly at a vertex or an edge midpoint of a random triangle
+    const auto t = static_cast<std::uint32_t>(rng.uniform() * n_tris) % n_tris;
+    const glm::vec3 a = corners[3 * t], b = corners[3 * t + 1 + std::uint32_t(i % 2)];
+    const glm::vec3 target = i % 3 == 0 ? a : 0.5f * (a + b);
+    const glm::vec3 o = glm::normalize(target) * 3.0f + random_point(rng, 0.5f);
+    same(Ray{o, glm::normalize(target - o)}, true);
+  }
+  for (int i = 0; i < 300; ++i) {  // grazing: nearly tangent at a point just inside or outside the surface
+    const glm::vec3 n = glm::normalize(random_point(rng, 1));
+    const glm::vec3 tangent = glm::normalize(glm::cross(n, glm::normalize(random_point(rng, 1))));
+    const glm::vec3 p = n * float(rng.uniform(0.995, 1.001));
+    const glm::vec3 o = p - 3.0f * tangent;
+    same(Ray{o, glm::normalize(p - o)}, false);
+  }
+}
+
 TEST_CASE("An empty BVH hits nothing", "[render]") {
   const Bvh bvh({});
   CHECK_FALSE(bvh.closest_hit(Ray{}));

@@ -341,7 +341,15 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   // than the binary one.
   std::array<Entry, (kBvhWidth - 1) * (kMaxDepth + 1) + 2> stack;
   int sp = 0;
-  stack[static_cast<std::size_t>(sp++)] = {0, 0, r.t_min};
+  // The nearest pending entry that may still hold a closer hit; false when none is left.
+  const auto pop = [&](Entry& next) {
+    while (sp > 0) {
+      next = stack[static_cast<std::size_t>(--sp)];
+      if (next.t_enter <= r.t_max) return true;
+    }
+    return false;
+  };
+  Entry e{0, 0, r.t_min};  // the entry being visited: the nearest child is visited without the stack
   // The slab test reads each axis's near plane first: lo where the direction is positive, hi otherwise.
   const bool neg[3] = {inv_d.x < 0.0f, inv_d.y < 0.0f, inv_d.z < 0.0f};
 #if defined(__SSE2__)
@@ -349,9 +357,7 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   const __m128 ix = _mm_set1_ps(inv_d.x), iy = _mm_set1_ps(inv_d.y), iz = _mm_set1_ps(inv_d.z);
   const __m128 tmin = _mm_set1_ps(r.t_min);
 #endif
-  while (sp > 0) {
-    const Entry e = stack[static_cast<std::size_t>(--sp)];
-    if (e.t_enter > r.t_max) continue;
+  for (;;) {
     if (e.count > 0) {
 #if defined(__SSE2__)
       // The float filter on kBvhWidth triangles at once; the double test on those it does not rule out.
@@ -381,6 +387,7 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
         }
       }
 #endif
+      if (!pop(e)) break;
       continue;
     }
     const WideNode& w = wide_[e.child];
@@ -410,7 +417,15 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
       if (t0 <= t1) hit_bits |= 1 << k;
     }
 #endif
-    if (hit_bits == 0) continue;
+    if (hit_bits == 0) {
+      if (!pop(e)) break;
+      continue;
+    }
+    if ((hit_bits & (hit_bits - 1)) == 0) {  // one child hit: visit it next
+      const auto k = static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(hit_bits)));
+      e = Entry{w.child[k], w.count[k], enter[k]};
+      continue;
+    }
     // The children hit, nearest first (insertion sort of at most kBvhWidth), pushed far first.
     Entry hits[kBvhWidth];
     int n_hits = 0;
@@ -424,7 +439,8 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
       }
       hits[j] = h;
     }
-    for (int j = n_hits - 1; j >= 0; --j) stack[static_cast<std::size_t>(sp++)] = hits[j];
+    for (int j = n_hits - 1; j > 0; --j) stack[static_cast<std::size_t>(sp++)] = hits[j];
+    e = hits[0];
   }
   return best;
 }

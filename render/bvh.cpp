@@ -320,6 +320,37 @@ std::uint32_t Bvh::collapse(std::uint32_t node) {
   return w;
 }
 
+void Bvh::test_leaf(const FilterRay& fr, Ray& r, std::uint32_t first_tri, std::uint32_t count,
+                    std::optional<RayHit>& best) const {
+#if defined(__SSE2__)
+  // The float filter on kBvhWidth triangles at once; the double test on those it does not rule out.
+  for (std::uint32_t first = first_tri; first < first_tri + count; first += kBvhWidth) {
+    const std::uint32_t lanes = std::min<std::uint32_t>(kBvhWidth, first_tri + count - first);
+    int maybe = filter4(fr, r, &tri_soa_[first], tri_stride_) & ((1 << lanes) - 1);
+    while (maybe != 0) {
+      const std::uint32_t i = first + static_cast<std::uint32_t>(__builtin_ctz(static_cast<unsigned>(maybe)));
+      maybe &= maybe - 1;
+      const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
+      if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
+        h->triangle = order_[i];
+        r.t_max = h->t;
+        best = h;
+      }
+    }
+  }
+#else
+  for (std::uint32_t i = first_tri; i < first_tri + count; ++i) {
+    if (surely_misses(fr, r, tris_[i])) continue;
+    const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
+    if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
+      h->triangle = order_[i];
+      r.t_max = h->t;
+      best = h;
+    }
+  }
+#endif
+}
+
 std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   std::optional<RayHit> best;
   if (order_.empty()) return best;
@@ -359,34 +390,7 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
 #endif
   for (;;) {
     if (e.count > 0) {
-#if defined(__SSE2__)
-      // The float filter on kBvhWidth triangles at once; the double test on those it does not rule out.
-      for (std::uint32_t first = e.child; first < e.child + e.count; first += kBvhWidth) {
-        const std::uint32_t lanes = std::min<std::uint32_t>(kBvhWidth, e.child + e.count - first);
-        int maybe = filter4(fr, r, &tri_soa_[first], tri_stride_) & ((1 << lanes) - 1);
-        while (maybe != 0) {
-          const std::uint32_t i =
-              first + static_cast<std::uint32_t>(__builtin_ctz(static_cast<unsigned>(maybe)));
-          maybe &= maybe - 1;
-          const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
-          if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
-            h->triangle = order_[i];
-            r.t_max = h->t;
-            best = h;
-          }
-        }
-      }
-#else
-      for (std::uint32_t i = e.child; i < e.child + e.count; ++i) {
-        if (surely_misses(fr, r, tris_[i])) continue;
-        const glm::vec3* c = &corners_[3 * static_cast<std::size_t>(i)];
-        if (auto h = intersect_triangle(r, c[0], c[1], c[2])) {
-          h->triangle = order_[i];
-          r.t_max = h->t;
-          best = h;
-        }
-      }
-#endif
+      test_leaf(fr, r, e.child, e.count, best);
       if (!pop(e)) break;
       continue;
     }
@@ -443,6 +447,102 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
     e = hits[0];
   }
   return best;
+}
+
+void Bvh::closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) const {
+#if defined(__SSE2__)
+  static_assert(kPacketSize == 4, "one SSE register of rays");
+  for (int i = 0; i < n; ++i) hits[i].reset();
+  if (order_.empty() || n <= 0) return;
+  Ray r[kPacketSize];
+  FilterRay fr[kPacketSize];
+  alignas(16) float o[3][kPacketSize], inv[3][kPacketSize], t_min[kPacketSize], t_max[kPacketSize];
+  for (int i = 0; i < kPacketSize; ++i) {
+    r[i] = rays[std::min(i, n - 1)];
+    glm::vec3 d = r[i].direction;  // as closest_hit: no zero components
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(d[k]) < 1e-20f) d[k] = std::copysign(1e-20f, d[k]);
+    fr[i] = FilterRay{l1(r[i].direction), l1(r[i].origin)};
+    for (int k = 0; k < 3; ++k) {
+      o[k][i] = r[i].origin[k];
+      inv[k][i] = 1.0f / d[k];
+    }
+    t_min[i] = r[i].t_min;
+    t_max[i] = i < n ? r[i].t_max : -INFINITY;  // a missing ray enters no box
+  }
+  const __m128 ox = _mm_load_ps(o[0]), oy = _mm_load_ps(o[1]), oz = _mm_load_ps(o[2]);
+  const __m128 ix = _mm_load_ps(inv[0]), iy = _mm_load_ps(inv[1]), iz = _mm_load_ps(inv[2]);
+  const __m128 tmin = _mm_load_ps(t_min);
+  // An entry: a wide node (count 0) or a leaf, the rays that entered its box (bits), and the nearest
+  // of their entry distances.
+  struct Entry {
+    std::uint32_t child, count;
+    int rays;
+    float t_enter;
+  };
+  std::array<Entry, (kBvhWidth - 1) * (kMaxDepth + 1) + 2> stack;
+  int sp = 0;
+  const auto pop = [&](Entry& next) {
+    while (sp > 0) {
+      next = stack[static_cast<std::size_t>(--sp)];
+      for (int i = 0; i < kPacketSize; ++i)
+        if ((next.rays & (1 << i)) && next.t_enter <= t_max[i]) return true;
+    }
+    return false;
+  };
+  Entry e{0, 0, (1 << n) - 1, -INFINITY};
+  for (;;) {
+    if (e.count > 0) {
+      for (int i = 0; i < kPacketSize; ++i) {
+        if (!(e.rays & (1 << i))) continue;
+        test_leaf(fr[i], r[i], e.child, e.count, hits[i]);
+        t_max[i] = r[i].t_max;
+      }
+      if (!pop(e)) break;
+      continue;
+    }
+    const WideNode& w = wide_[e.child];
+    const __m128 tmax = _mm_load_ps(t_max);
+    Entry found[kBvhWidth];
+    int n_found = 0;
+    for (int k = 0; k < kBvhWidth; ++k) {
+      if (w.child[k] == 0 && w.count[k] == 0) continue;  // an empty slot (no node's child is the root)
+      // The slab test with min/max per axis: the rays' directions may differ in sign.
+      const __m128 x0 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.lo[0][k]), ox), ix);
+      const __m128 x1 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.hi[0][k]), ox), ix);
+      const __m128 y0 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.lo[1][k]), oy), iy);
+      const __m128 y1 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.hi[1][k]), oy), iy);
+      const __m128 z0 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.lo[2][k]), oz), iz);
+      const __m128 z1 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.hi[2][k]), oz), iz);
+      const __m128 t_enter = _mm_max_ps(_mm_max_ps(_mm_min_ps(x0, x1), _mm_min_ps(y0, y1)),
+                                        _mm_max_ps(_mm_min_ps(z0, z1), tmin));
+      const __m128 t_leave = _mm_min_ps(_mm_min_ps(_mm_max_ps(x0, x1), _mm_max_ps(y0, y1)),
+                                        _mm_min_ps(_mm_max_ps(z0, z1), tmax));
+      const int in = _mm_movemask_ps(_mm_cmple_ps(t_enter, t_leave)) & e.rays;
+      if (in == 0) continue;
+      alignas(16) float enter[kPacketSize];
+      _mm_store_ps(enter, t_enter);
+      float nearest = INFINITY;
+      for (int i = 0; i < kPacketSize; ++i)
+        if (in & (1 << i)) nearest = std::min(nearest, enter[i]);
+      const Entry f{w.child[k], w.count[k], in, nearest};
+      int j = n_found++;  // insertion sort, nearest first
+      while (j > 0 && found[j - 1].t_enter > f.t_enter) {
+        found[j] = found[j - 1];
+        --j;
+      }
+      found[j] = f;
+    }
+    if (n_found == 0) {
+      if (!pop(e)) break;
+      continue;
+    }
+    for (int j = n_found - 1; j > 0; --j) stack[static_cast<std::size_t>(sp++)] = found[j];
+    e = found[0];
+  }
+#else
+  for (int i = 0; i < n; ++i) hits[i] = closest_hit(rays[i]);
+#endif
 }
 
 }  // namespace mtp::render

@@ -32,6 +32,7 @@ constexpr int kMaxLeafSize = 4;
 constexpr float kEdgeTolerance = 1e-6f;  // barycentric slack at the edges
 constexpr int kMaxDepth = 60;            // deeper nodes become (larger) leaves
 constexpr int kBvhWidth = 4;             // children per node of the traversed (collapsed) BVH
+constexpr int kPacketSize = 4;           // rays traversed together by Bvh::closest_hits (a 2×2 pixel quad)
 
 struct Ray {
   glm::vec3 origin{0.0f};
@@ -56,6 +57,10 @@ class Bvh {
   explicit Bvh(std::vector<glm::vec3> corners);
 
   std::optional<RayHit> closest_hit(const Ray& r) const;
+  // The closest hits of kPacketSize rays at once (the first n of rays; n <= kPacketSize), each the same
+  // as closest_hit's (on a tie in t, a ray through a shared edge, either triangle): the rays share the
+  // node visits, each wide node's child boxes tested against all of them in one SSE2 register.
+  void closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) const;
   std::size_t triangle_count() const { return order_.size(); }
   std::size_t node_count() const { return nodes_.size(); }
   int depth() const { return depth_; }
@@ -88,7 +93,10 @@ class Bvh {
     std::uint32_t child[kBvhWidth];  // leaf: first index into order_; inner: index into wide_
     std::uint32_t count[kBvhWidth];  // leaf: triangle count (> 0); inner or empty: 0
   };
-  std::uint32_t collapse(std::uint32_t node);  // the wide node over binary inner node `node`
+  std::uint32_t collapse(std::uint32_t node);
+  // The float filter and the double test on a leaf's triangles; a closer hit lowers r.t_max.
+  void test_leaf(const FilterRay& fr, Ray& r, std::uint32_t first_tri, std::uint32_t count,
+                 std::optional<RayHit>& best) const;  // the wide node over binary inner node `node`
   void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, int depth,
              const std::vector<glm::vec3>& centroids);
   std::vector<glm::vec3> corners_;    // during the build by original index, then in leaf order (order_'s)

@@ -37,7 +37,10 @@ Bvh RayCaster::build(const Scene& scene, std::vector<glm::vec3>& world, std::vec
 RayCaster::RayCaster(const Scene& scene) : scene_(scene), bvh_(build(scene, world_, normal_, uv_, tris_)) {}
 
 Rgba8 RayCaster::trace(const Ray& ray, const glm::vec3& eye) const {
-  const auto hit = bvh_.closest_hit(ray);
+  return shade_hit(bvh_.closest_hit(ray), eye);
+}
+
+Rgba8 RayCaster::shade_hit(const std::optional<RayHit>& hit, const glm::vec3& eye) const {
   if (!hit) return scene_.clear_color;
   const TriangleRef& t = tris_[hit->triangle];
   const float w0 = 1.0f - hit->u - hit->v;
@@ -63,10 +66,23 @@ ColorImage RayCaster::render(const Camera& camera) const {
   const int W = camera.projection.width(), H = camera.projection.height();
   ColorImage img(W, H);
   const glm::vec3 eye(camera.position());
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const Ray r{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
-      img.at(x, y) = trace(r, eye);
+  // 2×2 pixel quads, traced together (Bvh::closest_hits); a quad cut by the image's edge has fewer rays.
+  static_assert(kPacketSize == 4, "a packet is a 2x2 quad");
+  for (int y0 = 0; y0 < H; y0 += 2)
+    for (int x0 = 0; x0 < W; x0 += 2) {
+      Ray rays[kPacketSize];
+      int px[kPacketSize], py[kPacketSize], n = 0;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int x = x0 + dx, y = y0 + dy;
+          if (x >= W || y >= H) continue;
+          rays[n] = Ray{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
+          px[n] = x;
+          py[n++] = y;
+        }
+      std::optional<RayHit> hits[kPacketSize];
+      bvh_.closest_hits(rays, n, hits);
+      for (int i = 0; i < n; ++i) img.at(px[i], py[i]) = shade_hit(hits[i], eye);
     }
   return img;
 }

@@ -10,6 +10,7 @@
 // derivatives here: textures are sampled bilinearly from level 0).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "render/bvh.h"
@@ -36,6 +37,8 @@ class RayCaster {
     std::uint32_t object;
     std::uint32_t v[3];  // indices into the world-space vertex arrays
   };
+  // The colour of a hit (shading.h), the clear colour for none.
+  Rgba8 shade_hit(const std::optional<RayHit>& hit, const glm::vec3& eye) const;
   const Scene& scene_;
   std::vector<glm::vec3> world_, normal_;
   std::vector<glm::vec2> uv_;

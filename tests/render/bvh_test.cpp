@@ -98,8 +98,26 @@ TEST_CASE("The wide BVH's float-filtered traversal finds the double test's hits 
         if (!best || h->t < best->t) best = RayHit{h->t, t, h->u, h->v};
     return best;
   };
+  RandomStream rng{static_cast<std::uint64_t>(stacks)};
+  const auto outside = [&] {
+    const glm::vec3 p = random_point(rng, 1);
+    return glm::normalize(p) * float(rng.uniform(1.5, 6.0));
+  };
   const auto same = [&](const Ray& r, bool must_hit) {
     const auto want = brute(r), got = bvh.closest_hit(r);
+    // The same ray as lane k of a packet of kPacketSize random rays gets the same closest t.
+    Ray packet[kPacketSize];
+    for (auto& p : packet) p = Ray{outside(), glm::normalize(random_point(rng, 1))};
+    const int lane = static_cast<int>(rng.uniform() * kPacketSize) % kPacketSize;
+    packet[lane] = r;
+    // A packet of lane + 1 rays (a quad cut by the image's edge has fewer than kPacketSize).
+    std::optional<RayHit> packed[kPacketSize];
+    bvh.closest_hits(packet, lane + 1, packed);
+    for (int k = 0; k <= lane; ++k) {
+      const auto single = bvh.closest_hit(packet[k]);
+      REQUIRE(packed[k].has_value() == single.has_value());
+      if (single) CHECK(packed[k]->t == single->t);
+    }
     REQUIRE(got.has_value() == want.has_value());
     if (must_hit) REQUIRE(got.has_value());
     if (!got) return;
@@ -109,11 +127,6 @@ TEST_CASE("The wide BVH's float-filtered traversal finds the double test's hits 
     const auto own = intersect_triangle(r, corners[3 * k], corners[3 * k + 1], corners[3 * k + 2]);
     REQUIRE(own);
     CHECK(own->t == got->t);
-  };
-  RandomStream rng{static_cast<std::uint64_t>(stacks)};
-  const auto outside = [&] {
-    const glm::vec3 p = random_point(rng, 1);
-    return glm::normalize(p) * float(rng.uniform(1.5, 6.0));
   };
   for (int i = 0; i < 300; ++i) {  // into the interior (within 0.9 of the centre: inside the facets)
     const glm::vec3 o = outside(), target = random_point(rng, 0.5f);

@@ -38,6 +38,18 @@ struct Box {
 // of that product; 128 ulps leave room for the comparisons' own rounding.
 constexpr float kFloatFilterSlack = 128.0f * 5.9604645e-8f;  // 2^-17
 
+// The slab test's slack: each float distance (bound - origin) · (1 / direction) is within 3 rounding
+// errors of exact (Ize 2013), so a box's far distance, and the closest hit's t it is compared with, are
+// widened by kBoxSlack (8 ulps, above Ize's 2·gamma(3)) of themselves: a ray exactly through a box's
+// edge or corner (a vertex, an edge of the mesh) enters the box instead of slipping past it.
+constexpr float kBoxSlack = 8.0f * 5.9604645e-8f;  // 2^-21
+
+#if defined(__SSE2__)
+[[gnu::always_inline]] inline __m128 widen_far(__m128 t) {
+  return _mm_add_ps(t, _mm_mul_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), t), _mm_set1_ps(kBoxSlack)));
+}
+#endif
+
 [[gnu::always_inline]] inline float l1(const glm::vec3& v) {
   return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
 }
@@ -376,7 +388,7 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
   const auto pop = [&](Entry& next) {
     while (sp > 0) {
       next = stack[static_cast<std::size_t>(--sp)];
-      if (next.t_enter <= r.t_max) return true;
+      if (next.t_enter <= r.t_max * (1.0f + kBoxSlack)) return true;
     }
     return false;
   };
@@ -406,17 +418,19 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
     const __m128 fy = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[1] ? w.lo[1] : w.hi[1]), oy), iy);
     const __m128 fz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(neg[2] ? w.lo[2] : w.hi[2]), oz), iz);
     const __m128 t_enter = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, tmin));
-    const __m128 t_leave = _mm_min_ps(_mm_min_ps(fx, fy), _mm_min_ps(fz, _mm_set1_ps(r.t_max)));
+    const __m128 t_leave =
+        _mm_min_ps(widen_far(_mm_min_ps(_mm_min_ps(fx, fy), fz)), _mm_set1_ps(r.t_max * (1.0f + kBoxSlack)));
     hit_bits = _mm_movemask_ps(_mm_cmple_ps(t_enter, t_leave));
     _mm_store_ps(enter, t_enter);
 #else
     for (int k = 0; k < kBvhWidth; ++k) {
-      float t0 = r.t_min, t1 = r.t_max;
+      float t0 = r.t_min, t1 = INFINITY;
       for (int a = 0; a < 3; ++a) {
         const float n_plane = neg[a] ? w.hi[a][k] : w.lo[a][k], f_plane = neg[a] ? w.lo[a][k] : w.hi[a][k];
         t0 = std::max(t0, (n_plane - r.origin[a]) * inv_d[a]);
         t1 = std::min(t1, (f_plane - r.origin[a]) * inv_d[a]);
       }
+      t1 = std::min(t1 + std::abs(t1) * kBoxSlack, r.t_max * (1.0f + kBoxSlack));
       enter[k] = t0;
       if (t0 <= t1) hit_bits |= 1 << k;
     }
@@ -451,7 +465,8 @@ std::optional<RayHit> Bvh::closest_hit(const Ray& ray) const {
 
 void Bvh::closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) const {
 #if defined(__SSE2__)
-  static_assert(kPacketSize == 4, "one SSE register of rays");
+  static_assert(kPacketSize % 4 == 0 && kPacketSize <= 32, "groups of 4 rays, one SSE register each");
+  constexpr int kGroups = kPacketSize / 4;
   for (int i = 0; i < n; ++i) hits[i].reset();
   if (order_.empty() || n <= 0) return;
   Ray r[kPacketSize];
@@ -470,14 +485,21 @@ void Bvh::closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) cons
     t_min[i] = r[i].t_min;
     t_max[i] = i < n ? r[i].t_max : -INFINITY;  // a missing ray enters no box
   }
-  const __m128 ox = _mm_load_ps(o[0]), oy = _mm_load_ps(o[1]), oz = _mm_load_ps(o[2]);
-  const __m128 ix = _mm_load_ps(inv[0]), iy = _mm_load_ps(inv[1]), iz = _mm_load_ps(inv[2]);
-  const __m128 tmin = _mm_load_ps(t_min);
+  __m128 ox[kGroups], oy[kGroups], oz[kGroups], ix[kGroups], iy[kGroups], iz[kGroups], tmin[kGroups];
+  for (int g = 0; g < kGroups; ++g) {
+    ox[g] = _mm_load_ps(o[0] + 4 * g);
+    oy[g] = _mm_load_ps(o[1] + 4 * g);
+    oz[g] = _mm_load_ps(o[2] + 4 * g);
+    ix[g] = _mm_load_ps(inv[0] + 4 * g);
+    iy[g] = _mm_load_ps(inv[1] + 4 * g);
+    iz[g] = _mm_load_ps(inv[2] + 4 * g);
+    tmin[g] = _mm_load_ps(t_min + 4 * g);
+  }
   // An entry: a wide node (count 0) or a leaf, the rays that entered its box (bits), and the nearest
   // of their entry distances.
   struct Entry {
     std::uint32_t child, count;
-    int rays;
+    std::uint32_t rays;
     float t_enter;
   };
   std::array<Entry, (kBvhWidth - 1) * (kMaxDepth + 1) + 2> stack;
@@ -485,16 +507,16 @@ void Bvh::closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) cons
   const auto pop = [&](Entry& next) {
     while (sp > 0) {
       next = stack[static_cast<std::size_t>(--sp)];
-      for (int i = 0; i < kPacketSize; ++i)
-        if ((next.rays & (1 << i)) && next.t_enter <= t_max[i]) return true;
+      for (std::uint32_t m = next.rays; m != 0; m &= m - 1)
+        if (next.t_enter <= t_max[__builtin_ctz(m)] * (1.0f + kBoxSlack)) return true;
     }
     return false;
   };
-  Entry e{0, 0, (1 << n) - 1, -INFINITY};
+  Entry e{0, 0, n >= 32 ? ~0u : (1u << n) - 1, -INFINITY};
   for (;;) {
     if (e.count > 0) {
-      for (int i = 0; i < kPacketSize; ++i) {
-        if (!(e.rays & (1 << i))) continue;
+      for (std::uint32_t m = e.rays; m != 0; m &= m - 1) {
+        const int i = __builtin_ctz(m);
         test_leaf(fr[i], r[i], e.child, e.count, hits[i]);
         t_max[i] = r[i].t_max;
       }
@@ -502,29 +524,41 @@ void Bvh::closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) cons
       continue;
     }
     const WideNode& w = wide_[e.child];
-    const __m128 tmax = _mm_load_ps(t_max);
     Entry found[kBvhWidth];
     int n_found = 0;
     for (int k = 0; k < kBvhWidth; ++k) {
       if (w.child[k] == 0 && w.count[k] == 0) continue;  // an empty slot (no node's child is the root)
-      // The slab test with min/max per axis: the rays' directions may differ in sign.
-      const __m128 x0 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.lo[0][k]), ox), ix);
-      const __m128 x1 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.hi[0][k]), ox), ix);
-      const __m128 y0 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.lo[1][k]), oy), iy);
-      const __m128 y1 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.hi[1][k]), oy), iy);
-      const __m128 z0 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.lo[2][k]), oz), iz);
-      const __m128 z1 = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(w.hi[2][k]), oz), iz);
-      const __m128 t_enter = _mm_max_ps(_mm_max_ps(_mm_min_ps(x0, x1), _mm_min_ps(y0, y1)),
-                                        _mm_max_ps(_mm_min_ps(z0, z1), tmin));
-      const __m128 t_leave = _mm_min_ps(_mm_min_ps(_mm_max_ps(x0, x1), _mm_max_ps(y0, y1)),
-                                        _mm_min_ps(_mm_max_ps(z0, z1), tmax));
-      const int in = _mm_movemask_ps(_mm_cmple_ps(t_enter, t_leave)) & e.rays;
-      if (in == 0) continue;
-      alignas(16) float enter[kPacketSize];
-      _mm_store_ps(enter, t_enter);
+      const __m128 lx = _mm_set1_ps(w.lo[0][k]), hx = _mm_set1_ps(w.hi[0][k]);
+      const __m128 ly = _mm_set1_ps(w.lo[1][k]), hy = _mm_set1_ps(w.hi[1][k]);
+      const __m128 lz = _mm_set1_ps(w.lo[2][k]), hz = _mm_set1_ps(w.hi[2][k]);
+      std::uint32_t in = 0;
       float nearest = INFINITY;
-      for (int i = 0; i < kPacketSize; ++i)
-        if (in & (1 << i)) nearest = std::min(nearest, enter[i]);
+      for (int g = 0; g < kGroups; ++g) {
+        const std::uint32_t group = (e.rays >> (4 * g)) & 0xfu;
+        if (group == 0) continue;
+        // The slab test with min/max per axis: the rays' directions may differ in sign.
+        const __m128 x0 = _mm_mul_ps(_mm_sub_ps(lx, ox[g]), ix[g]);
+        const __m128 x1 = _mm_mul_ps(_mm_sub_ps(hx, ox[g]), ix[g]);
+        const __m128 y0 = _mm_mul_ps(_mm_sub_ps(ly, oy[g]), iy[g]);
+        const __m128 y1 = _mm_mul_ps(_mm_sub_ps(hy, oy[g]), iy[g]);
+        const __m128 z0 = _mm_mul_ps(_mm_sub_ps(lz, oz[g]), iz[g]);
+        const __m128 z1 = _mm_mul_ps(_mm_sub_ps(hz, oz[g]), iz[g]);
+        const __m128 t_enter = _mm_max_ps(_mm_max_ps(_mm_min_ps(x0, x1), _mm_min_ps(y0, y1)),
+                                          _mm_max_ps(_mm_min_ps(z0, z1), tmin[g]));
+        const __m128 t_leave = _mm_min_ps(
+            widen_far(_mm_min_ps(_mm_min_ps(_mm_max_ps(x0, x1), _mm_max_ps(y0, y1)), _mm_max_ps(z0, z1))),
+            _mm_mul_ps(_mm_load_ps(t_max + 4 * g), _mm_set1_ps(1.0f + kBoxSlack)));
+        const __m128 inside = _mm_cmple_ps(t_enter, t_leave);
+        const auto bits = static_cast<std::uint32_t>(_mm_movemask_ps(inside)) & group;
+        if (bits == 0) continue;
+        in |= bits << (4 * g);
+        // The nearest entry among the rays inside: the others' lanes read +inf.
+        __m128 t = _mm_or_ps(_mm_and_ps(inside, t_enter), _mm_andnot_ps(inside, _mm_set1_ps(INFINITY)));
+        t = _mm_min_ps(t, _mm_shuffle_ps(t, t, _MM_SHUFFLE(2, 3, 0, 1)));
+        t = _mm_min_ps(t, _mm_shuffle_ps(t, t, _MM_SHUFFLE(1, 0, 3, 2)));
+        nearest = std::min(nearest, _mm_cvtss_f32(t));
+      }
+      if (in == 0) continue;
       const Entry f{w.child[k], w.count[k], in, nearest};
       int j = n_found++;  // insertion sort, nearest first
       while (j > 0 && found[j - 1].t_enter > f.t_enter) {

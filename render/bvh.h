@@ -32,7 +32,7 @@ constexpr int kMaxLeafSize = 4;
 constexpr float kEdgeTolerance = 1e-6f;  // barycentric slack at the edges
 constexpr int kMaxDepth = 60;            // deeper nodes become (larger) leaves
 constexpr int kBvhWidth = 4;             // children per node of the traversed (collapsed) BVH
-constexpr int kPacketSize = 4;           // rays traversed together by Bvh::closest_hits (a 2×2 pixel quad)
+constexpr int kPacketSize = 16;          // rays traversed together by Bvh::closest_hits (a 4×4 pixel block)
 
 struct Ray {
   glm::vec3 origin{0.0f};
@@ -59,7 +59,7 @@ class Bvh {
   std::optional<RayHit> closest_hit(const Ray& r) const;
   // The closest hits of kPacketSize rays at once (the first n of rays; n <= kPacketSize), each the same
   // as closest_hit's (on a tie in t, a ray through a shared edge, either triangle): the rays share the
-  // node visits, each wide node's child boxes tested against all of them in one SSE2 register.
+  // node visits, each wide node's child boxes tested against four of them per SSE2 register.
   void closest_hits(const Ray* rays, int n, std::optional<RayHit>* hits) const;
   std::size_t triangle_count() const { return order_.size(); }
   std::size_t node_count() const { return nodes_.size(); }

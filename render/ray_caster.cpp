@@ -66,14 +66,16 @@ ColorImage RayCaster::render(const Camera& camera) const {
   const int W = camera.projection.width(), H = camera.projection.height();
   ColorImage img(W, H);
   const glm::vec3 eye(camera.position());
-  // 2×2 pixel quads, traced together (Bvh::closest_hits); a quad cut by the image's edge has fewer rays.
-  static_assert(kPacketSize == 4, "a packet is a 2x2 quad");
-  for (int y0 = 0; y0 < H; y0 += 2)
-    for (int x0 = 0; x0 < W; x0 += 2) {
+  // Blocks of kPacketBlock × kPacketBlock pixels, traced together (Bvh::closest_hits); a block cut by the
+  // image's edge has fewer rays.
+  constexpr int kPacketBlock = 4;
+  static_assert(kPacketBlock * kPacketBlock == kPacketSize, "a packet is a square pixel block");
+  for (int y0 = 0; y0 < H; y0 += kPacketBlock)
+    for (int x0 = 0; x0 < W; x0 += kPacketBlock) {
       Ray rays[kPacketSize];
       int px[kPacketSize], py[kPacketSize], n = 0;
-      for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
+      for (int dy = 0; dy < kPacketBlock; ++dy)
+        for (int dx = 0; dx < kPacketBlock; ++dx) {
           const int x = x0 + dx, y = y0 + dy;
           if (x >= W || y >= H) continue;
           rays[n] = Ray{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};

@@ -121,6 +121,9 @@ TEST_CASE("The wide BVH's float-filtered traversal finds the double test's hits 
     REQUIRE(got.has_value() == want.has_value());
     if (must_hit) REQUIRE(got.has_value());
     if (!got) return;
+    INFO("ray " << r.origin.x << " " << r.origin.y << " " << r.origin.z << " dir " << r.direction.x << " "
+                << r.direction.y << " " << r.direction.z << " want tri " << want->triangle << " got "
+                << got->triangle);
     CHECK(got->t == want->t);
     // On a tie (a ray through a shared edge or vertex) either triangle is the closest hit.
     const std::uint32_t k = got->triangle;

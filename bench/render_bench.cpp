@@ -3,7 +3,8 @@
 // rays per second, each against a baseline measured in the same run:
 //   frames: a plain clear + copy of the 1080×1200 framebuffer (what every frame costs at least), and
 //           llvmpipe's median for the same configuration and thread count (target: ours ≤ ½ of it);
-//   rays:   generating the same primary rays without tracing them.
+//   rays:   generating the same primary rays without tracing them; traced and shaded (the frame), and
+//           traced only (closest hits, no shading).
 // Configurations: 10k, 100k and 1M triangles × 1080×1200 and 2160×2160 × without and with 4× MSAA ×
 // untextured and textured × 1 and 2 threads. llvmpipe reads LP_NUM_THREADS when its first context is
 // made, so the bench re-runs itself (--llvmpipe-child) per configuration and thread count with
@@ -283,10 +284,17 @@ int main(int argc, char** argv) {
   const auto r0 = Clock::now();
   const ColorImage ray_img = rc.render(camera);
   const double trace_s = std::chrono::duration<double>(Clock::now() - r0).count();
+  // Trace only: the same rays' closest hits (RayCaster::hit_mask), no shading.
+  const auto m0 = Clock::now();
+  const std::vector<bool> mask = rc.hit_mask(camera);
+  const double mask_s = std::chrono::duration<double>(Clock::now() - m0).count();
+  const double hit_fraction = double(std::count(mask.begin(), mask.end(), true)) / rays;
   const CheckValues v = check_values(ray_img, scene.clear_color);
   std::printf("%-34s %9.3f %12.3g %9.2f\n", "generate rays (baseline)", gen_s, rays / gen_s, 1.0);
   std::printf("%-34s %9.3f %12.3g %9.2f  %.4f %.2f %.2f %.2f\n", "trace + shade 100k", trace_s,
               rays / trace_s, trace_s / gen_s, v.coverage, v.mean_r, v.mean_g, v.mean_b);
+  std::printf("%-34s %9.3f %12.3g %9.2f  %.4f hit\n", "trace only (closest hits) 100k", mask_s, rays / mask_s,
+              mask_s / gen_s, hit_fraction);
   std::printf("BVH build (100k, SAH, %zu nodes, depth %d): %.3f s   (checksum %.1f)\n", rc.bvh().node_count(),
               rc.bvh().depth(), build_s, sink);
 }

@@ -62,14 +62,16 @@ Rgba8 RayCaster::shade_hit(const std::optional<RayHit>& hit, const glm::vec3& ey
   return Rgba8(q(c.r), q(c.g), q(c.b), 255);
 }
 
-ColorImage RayCaster::render(const Camera& camera) const {
-  const int W = camera.projection.width(), H = camera.projection.height();
-  ColorImage img(W, H);
-  const glm::vec3 eye(camera.position());
-  // Blocks of kPacketBlock × kPacketBlock pixels, traced together (Bvh::closest_hits); a block cut by the
-  // image's edge has fewer rays.
+namespace {
+
+// Calls f(x, y, hit) for every pixel, tracing blocks of kPacketBlock × kPacketBlock pixels together
+// (Bvh::closest_hits); a block cut by the image's edge has fewer rays.
+template <class F>
+void for_each_hit(const Bvh& bvh, const Camera& camera, F&& f) {
   constexpr int kPacketBlock = 4;
   static_assert(kPacketBlock * kPacketBlock == kPacketSize, "a packet is a square pixel block");
+  const int W = camera.projection.width(), H = camera.projection.height();
+  const glm::vec3 eye(camera.position());
   for (int y0 = 0; y0 < H; y0 += kPacketBlock)
     for (int x0 = 0; x0 < W; x0 += kPacketBlock) {
       Ray rays[kPacketSize];
@@ -83,21 +85,27 @@ ColorImage RayCaster::render(const Camera& camera) const {
           py[n++] = y;
         }
       std::optional<RayHit> hits[kPacketSize];
-      bvh_.closest_hits(rays, n, hits);
-      for (int i = 0; i < n; ++i) img.at(px[i], py[i]) = shade_hit(hits[i], eye);
+      bvh.closest_hits(rays, n, hits);
+      for (int i = 0; i < n; ++i) f(px[i], py[i], hits[i]);
     }
+}
+
+}  // namespace
+
+ColorImage RayCaster::render(const Camera& camera) const {
+  ColorImage img(camera.projection.width(), camera.projection.height());
+  const glm::vec3 eye(camera.position());
+  for_each_hit(bvh_, camera,
+               [&](int x, int y, const std::optional<RayHit>& hit) { img.at(x, y) = shade_hit(hit, eye); });
   return img;
 }
 
 std::vector<bool> RayCaster::hit_mask(const Camera& camera) const {
   const int W = camera.projection.width(), H = camera.projection.height();
   std::vector<bool> mask(static_cast<std::size_t>(W) * H);
-  const glm::vec3 eye(camera.position());
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const Ray r{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
-      mask[static_cast<std::size_t>(y) * W + x] = bvh_.closest_hit(r).has_value();
-    }
+  for_each_hit(bvh_, camera, [&](int x, int y, const std::optional<RayHit>& hit) {
+    mask[static_cast<std::size_t>(y) * W + x] = hit.has_value();
+  });
   return mask;
 }
 

@@ -3,20 +3,25 @@
 // Models: a binary BVH of axis-aligned boxes (MacDonald & Booth 1990's SAH, evaluated over kSahBins
 // bins of the centroid bounds along the widest axis, as Wald 2007), leaves of at most kMaxLeafSize
 // triangles, collapsed for traversal into a kBvhWidth-wide BVH (each wide node's children are the binary
-// nodes below it, the largest box opened first, as Embree's BVH4; their boxes stored side by side and
-// tested against one ray in one SSE2 register). Closest-hit traversal near child first with
-// Möller–Trumbore ray–triangle tests (Möller & Trumbore 1997), two-sided (no back-face culling, as
-// Embree's default), t in [t_min, t_max]. The test that decides is in double, so the thin triangles at a
-// sphere's poles and grazing rays keep their digits; in front of it a float test of kBvhWidth triangles
-// at once rules out the triangles a ray surely misses: it rejects only when the miss holds for every
-// value within its error bound (kFloatFilterSlack of the operands' norms in bvh.cpp), so its verdicts are
-// the double test's and the hits are the double test's bit for bit; what it cannot rule out (hits, near
-// misses, tiny determinants) goes to the double test. Barycentric tests accept kEdgeTolerance beyond the
-// edges, so a ray exactly through a shared edge (the sphere's seam, a pixel centre on an edge) hits one
-// of its triangles instead of slipping through both.
-// Ignores: refitting, instancing, ray packets (one ray at a time; Embree's 16-ray packets are not
-// modelled), AVX/AVX-512 widths (x86-64's baseline SSE2 only, no run-time dispatch), spatial splits,
-// exact watertightness (Woop et al. 2013).
+// nodes below it, the largest box opened first, as Embree's BVH4; their boxes stored side by side).
+// Closest-hit traversal near child first, of one ray (closest_hit: the kBvhWidth boxes against the ray in
+// one SSE2 register) or of a packet of kPacketSize coherent rays (closest_hits, as Embree's 16-ray
+// packets: one box against four rays per SSE2 register; a node is visited while any of the packet's rays
+// entered its box, each leaf tested for those rays only). Slab tests widen the far distance by kBoxSlack
+// (bvh.cpp; Ize 2013's bound on the float rounding) so a ray exactly through a box's edge or corner
+// enters it. Ray–triangle tests are Möller–Trumbore (Möller & Trumbore 1997), two-sided (no back-face
+// culling, as Embree's default), t in [t_min, t_max]. The test that decides is in double, so the thin
+// triangles at a sphere's poles and grazing rays keep their digits; in front of it a float test of
+// kBvhWidth triangles at once rules out the triangles a ray surely misses: it rejects only when the miss
+// holds for every value within its error bound (kFloatFilterSlack of the operands' norms, bvh.cpp), so
+// its verdicts are the double test's and each hit is the double test's bit for bit; what it cannot rule
+// out (hits, near misses, tiny determinants) goes to the double test. Barycentric tests accept
+// kEdgeTolerance beyond the edges, so a ray exactly through a shared edge (the sphere's seam, a pixel
+// centre on an edge) hits one of its triangles instead of slipping through both; on an exact tie in t
+// the triangle reported depends on the visiting order.
+// Ignores: refitting, instancing, AVX/AVX-512 widths (x86-64's baseline SSE2 only, no run-time dispatch;
+// the scalar loops for a target without SSE2 are not built or tested here), packet splitting or ray
+// reordering for incoherent rays, spatial splits, exact watertightness (Woop et al. 2013).
 #pragma once
 
 #include <cstdint>

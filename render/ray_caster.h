@@ -2,7 +2,8 @@
 //
 // Models: LaValle §7.1's ray casting: a ray from the eye through each pixel centre (x + 0.5, y + 0.5),
 // y up, in the camera's projection (scene-spec.md §8), the closest hit over all objects' world-space
-// triangles (bvh.h: SAH BVH, Möller–Trumbore, two-sided), shaded by shading.h with the hit's
+// triangles (bvh.h: SAH BVH collapsed to 4-wide, Möller–Trumbore, two-sided; the rays of each
+// 4×4 pixel block traced together as one packet), shaded by shading.h with the hit's
 // barycentric interpolation of world position, normal and uv, exactly what the rasterizer
 // interpolates. It shares only the scene, the camera and the shading equation with the rasterizer, so
 // agreement between the two checks clipping, setup, fill rule, interpolation and depth testing.

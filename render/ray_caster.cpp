@@ -37,7 +37,10 @@ Bvh RayCaster::build(const Scene& scene, std::vector<glm::vec3>& world, std::vec
 RayCaster::RayCaster(const Scene& scene) : scene_(scene), bvh_(build(scene, world_, normal_, uv_, tris_)) {}
 
 Rgba8 RayCaster::trace(const Ray& ray, const glm::vec3& eye) const {
-  const auto hit = bvh_.closest_hit(ray);
+  return shade_hit(bvh_.closest_hit(ray), eye);
+}
+
+Rgba8 RayCaster::shade_hit(const std::optional<RayHit>& hit, const glm::vec3& eye) const {
   if (!hit) return scene_.clear_color;
   const TriangleRef& t = tris_[hit->triangle];
   const float w0 = 1.0f - hit->u - hit->v;
@@ -59,27 +62,50 @@ Rgba8 RayCaster::trace(const Ray& ray, const glm::vec3& eye) const {
   return Rgba8(q(c.r), q(c.g), q(c.b), 255);
 }
 
-ColorImage RayCaster::render(const Camera& camera) const {
+namespace {
+
+// Calls f(x, y, hit) for every pixel, tracing blocks of kPacketBlock × kPacketBlock pixels together
+// (Bvh::closest_hits); a block cut by the image's edge has fewer rays.
+template <class F>
+void for_each_hit(const Bvh& bvh, const Camera& camera, F&& f) {
+  constexpr int kPacketBlock = 4;
+  static_assert(kPacketBlock * kPacketBlock == kPacketSize, "a packet is a square pixel block");
   const int W = camera.projection.width(), H = camera.projection.height();
-  ColorImage img(W, H);
   const glm::vec3 eye(camera.position());
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const Ray r{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
-      img.at(x, y) = trace(r, eye);
+  for (int y0 = 0; y0 < H; y0 += kPacketBlock)
+    for (int x0 = 0; x0 < W; x0 += kPacketBlock) {
+      Ray rays[kPacketSize];
+      int px[kPacketSize], py[kPacketSize], n = 0;
+      for (int dy = 0; dy < kPacketBlock; ++dy)
+        for (int dx = 0; dx < kPacketBlock; ++dx) {
+          const int x = x0 + dx, y = y0 + dy;
+          if (x >= W || y >= H) continue;
+          rays[n] = Ray{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
+          px[n] = x;
+          py[n++] = y;
+        }
+      std::optional<RayHit> hits[kPacketSize];
+      bvh.closest_hits(rays, n, hits);
+      for (int i = 0; i < n; ++i) f(px[i], py[i], hits[i]);
     }
+}
+
+}  // namespace
+
+ColorImage RayCaster::render(const Camera& camera) const {
+  ColorImage img(camera.projection.width(), camera.projection.height());
+  const glm::vec3 eye(camera.position());
+  for_each_hit(bvh_, camera,
+               [&](int x, int y, const std::optional<RayHit>& hit) { img.at(x, y) = shade_hit(hit, eye); });
   return img;
 }
 
 std::vector<bool> RayCaster::hit_mask(const Camera& camera) const {
   const int W = camera.projection.width(), H = camera.projection.height();
   std::vector<bool> mask(static_cast<std::size_t>(W) * H);
-  const glm::vec3 eye(camera.position());
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const Ray r{eye, glm::vec3(camera.ray_direction({x + 0.5, y + 0.5})), 0.0f, 3.0e38f};
-      mask[static_cast<std::size_t>(y) * W + x] = bvh_.closest_hit(r).has_value();
-    }
+  for_each_hit(bvh_, camera, [&](int x, int y, const std::optional<RayHit>& hit) {
+    mask[static_cast<std::size_t>(y) * W + x] = hit.has_value();
+  });
   return mask;
 }
 

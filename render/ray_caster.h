@@ -2,7 +2,8 @@
 //
 // Models: LaValle §7.1's ray casting: a ray from the eye through each pixel centre (x + 0.5, y + 0.5),
 // y up, in the camera's projection (scene-spec.md §8), the closest hit over all objects' world-space
-// triangles (bvh.h: SAH BVH, Möller–Trumbore, two-sided), shaded by shading.h with the hit's
+// triangles (bvh.h: SAH BVH collapsed to 4-wide, Möller–Trumbore, two-sided; the rays of each
+// 4×4 pixel block traced together as one packet), shaded by shading.h with the hit's
 // barycentric interpolation of world position, normal and uv, exactly what the rasterizer
 // interpolates. It shares only the scene, the camera and the shading equation with the rasterizer, so
 // agreement between the two checks clipping, setup, fill rule, interpolation and depth testing.
@@ -10,6 +11,7 @@
 // derivatives here: textures are sampled bilinearly from level 0).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "render/bvh.h"
@@ -36,6 +38,8 @@ class RayCaster {
     std::uint32_t object;
     std::uint32_t v[3];  // indices into the world-space vertex arrays
   };
+  // The colour of a hit (shading.h), the clear colour for none.
+  Rgba8 shade_hit(const std::optional<RayHit>& hit, const glm::vec3& eye) const;
   const Scene& scene_;
   std::vector<glm::vec3> world_, normal_;
   std::vector<glm::vec2> uv_;

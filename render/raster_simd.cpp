@@ -305,28 +305,247 @@ HWY_INLINE VU shade_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1,
                 hn::Or(hn::ShiftLeft<16>(q(out.z)), hn::Set(du, 0xff000000u)));
 }
 
-// Whether every edge value of t at the pixel centres (and samples) of [x0, x1] × [y0, y1] fits an int32.
-bool fits_int32(const SetupTriangle& t, int x0, int y0, int x1, int y1) {
-  constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max();
+// Whether every edge value of t at the pixel centres (and samples) of [x0, x1] × [y0, y1] is below
+// `limit` in magnitude.
+bool edges_within(const SetupTriangle& t, int x0, int y0, int x1, int y1, std::int64_t limit) {
   for (std::size_t i = 0; i < 3; ++i) {
     // Sample offsets are within half a pixel of the centre.
     const std::int64_t extra = (std::llabs(t.dx[i]) + std::llabs(t.dy[i])) * (kSubpixelScale / 2);
     for (const int x : {x0, x1})
       for (const int y : {y0, y1}) {
         const std::int64_t e = t.c[i] + x * t.step_x[i] + y * t.step_y[i];
-        if (std::llabs(e) + extra >= kLimit) return false;
+        if (std::llabs(e) + extra >= limit) return false;
       }
   }
   return true;
 }
+constexpr std::int64_t kInt32Limit = std::numeric_limits<std::int32_t>::max();
+constexpr std::int64_t kDoubleExactLimit = std::int64_t(1) << 53;  // integers a double holds exactly
+
+// A triangle's edge values over a quad, as floats (the scalar path's static_cast<float> of the int64
+// value: rounded to nearest once), and which lanes' samples they cover. Two ways, the same values:
+// int32 lanes where the triangle's values over the tile fit (Narrow), else double lanes (Wide: the
+// int64 values are exact there), each rounded to float once. A rounded value has its integer's sign
+// (round to nearest keeps 0 at 0 and a negative integer at or below -1), so e >= 0 is read off it.
+template <int Samples>
+struct QuadEdges {
+  VF e[3];
+  MF cover[Samples];
+  MF any;
+};
 
 template <int Samples>
-void draw_tile(const TileArgs& a, TileCounts& counts) {
+class NarrowEdges {
+ public:
+  NarrowEdges(const SetupTriangle& t, VI lx, VI ly) : t_(t) {
+    const DI di;
+    for (std::size_t i = 0; i < 3; ++i) {
+      lane_[i] = hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.step_x[i]))),
+                         hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.step_y[i]))));
+      for (int s = 0; s < Samples; ++s) {
+        // As traverse(): offsets in sub-pixel units, exact multiples of 1/8 pixel.
+        const auto ox = static_cast<std::int64_t>(sample_offset_x<Samples>(s) * kSubpixelScale);
+        const auto oy = static_cast<std::int64_t>(sample_offset_y<Samples>(s) * kSubpixelScale);
+        sample_[i][s] = static_cast<std::int32_t>(ox * t.dx[i] + oy * t.dy[i]);
+      }
+    }
+  }
+  QuadEdges<Samples> at(int qx, int qy) const {
+    const DF d;
+    const DI di;
+    const VI minus_one = hn::Set(di, -1);
+    QuadEdges<Samples> q;
+    VI e[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+      e[i] = hn::Add(hn::Set(di, static_cast<std::int32_t>(t_.c[i] + qx * t_.step_x[i] + qy * t_.step_y[i])),
+                     lane_[i]);
+      q.e[i] = hn::ConvertTo(d, e[i]);
+    }
+    if constexpr (Samples == 1) {
+      q.cover[0] = hn::RebindMask(d, hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), minus_one));
+      q.any = q.cover[0];
+    } else {
+      q.any = hn::FirstN(d, 0);
+      for (int s = 0; s < Samples; ++s) {
+        VI es[3];
+        for (std::size_t i = 0; i < 3; ++i) es[i] = hn::Add(e[i], hn::Set(di, sample_[i][s]));
+        q.cover[s] = hn::RebindMask(d, hn::Gt(hn::Or(hn::Or(es[0], es[1]), es[2]), minus_one));
+        q.any = hn::Or(q.any, q.cover[s]);
+      }
+    }
+    return q;
+  }
+
+ private:
+  const SetupTriangle& t_;
+  VI lane_[3];
+  std::int32_t sample_[3][Samples];
+};
+
+template <int Samples>
+class WideEdges {
+ public:
+  using DD = hn::FixedTag<double, kLanes / 2>;  // one row of the quad
+  using VD = hn::Vec<DD>;
+  explicit WideEdges(const SetupTriangle& t) : t_(t) {
+    const DD dd;
+    for (std::size_t i = 0; i < 3; ++i) {
+      HWY_ALIGN double lo[kQuadWidth], hi[kQuadWidth];
+      for (int k = 0; k < kQuadWidth; ++k) {
+        lo[k] = static_cast<double>(k * t.step_x[i]);
+        hi[k] = static_cast<double>(k * t.step_x[i] + t.step_y[i]);
+      }
+      row0_[i] = hn::Load(dd, lo);
+      row1_[i] = hn::Load(dd, hi);
+      for (int s = 0; s < Samples; ++s) {
+        const auto ox = static_cast<std::int64_t>(sample_offset_x<Samples>(s) * kSubpixelScale);
+        const auto oy = static_cast<std::int64_t>(sample_offset_y<Samples>(s) * kSubpixelScale);
+        sample_[i][s] = static_cast<double>(ox * t.dx[i] + oy * t.dy[i]);
+      }
+    }
+  }
+  QuadEdges<Samples> at(int qx, int qy) const {
+    const DF d;
+    const DD dd;
+    const hn::Rebind<float, DD> d4;
+    const auto to_float = [&](VD lo, VD hi) {
+      return hn::Combine(d, hn::DemoteTo(d4, hi), hn::DemoteTo(d4, lo));
+    };
+    const VF zero = hn::Zero(d);
+    QuadEdges<Samples> q;
+    VD lo[3], hi[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+      const VD base = hn::Set(dd, static_cast<double>(t_.c[i] + qx * t_.step_x[i] + qy * t_.step_y[i]));
+      lo[i] = hn::Add(base, row0_[i]);
+      hi[i] = hn::Add(base, row1_[i]);
+      q.e[i] = to_float(lo[i], hi[i]);
+    }
+    if constexpr (Samples == 1) {
+      q.cover[0] = hn::And(hn::And(hn::Ge(q.e[0], zero), hn::Ge(q.e[1], zero)), hn::Ge(q.e[2], zero));
+      q.any = q.cover[0];
+    } else {
+      q.any = hn::FirstN(d, 0);
+      for (int s = 0; s < Samples; ++s) {
+        MF c = hn::Not(hn::FirstN(d, 0));
+        for (std::size_t i = 0; i < 3; ++i) {
+          const VD o = hn::Set(dd, sample_[i][s]);
+          c = hn::And(c, hn::Ge(to_float(hn::Add(lo[i], o), hn::Add(hi[i], o)), zero));
+        }
+        q.cover[s] = c;
+        q.any = hn::Or(q.any, c);
+      }
+    }
+    return q;
+  }
+
+ private:
+  const SetupTriangle& t_;
+  VD row0_[3], row1_[3];
+  double sample_[3][Samples];
+};
+
+// One triangle over the quads of one tile: per kDepthBlockSize² block, trivial rejection by the edges
+// (rect_outside) and by the hierarchical depth, then per 4×2 quad coverage, early depth, shading and
+// writes. [x0, x1] × [y0, y1] is the triangle's part of the tile, (qx0, qy0) its first quad.
+template <int Samples, class Edges, class Scalar>
+void draw_quads(const TileArgs& a, const SetupTriangle& t, const Edges& edges, int qx0, int qy0, int x0,
+                int y0, int x1, int y1, const Scalar& scalar, TileBlocks& blocks, TileCounts& counts) {
   const DF d;
-  const DI di;
   const DU du;
   const DF4 d4;
   const DU4 du4;
+  Framebuffer& fb = a.fb;
+  const float near = nearest_depth(t);
+  const DepthPlane dp = depth_plane(t);
+  const VF inv_area2 = hn::Set(d, t.inv_area2);
+  const VF z0 = hn::Set(d, t.z[0]), z1 = hn::Set(d, t.z[1]), z2 = hn::Set(d, t.z[2]);
+  // Blocks aligned to the tile (whose sides are multiples of the block's, which are of the quad's).
+  const int bx_first = a.tx0 + ((x0 - a.tx0) & ~(kDepthBlockSize - 1));
+  const int by_first = a.ty0 + ((y0 - a.ty0) & ~(kDepthBlockSize - 1));
+  for (int by = by_first; by <= y1; by += kDepthBlockSize)
+    for (int bx = bx_first; bx <= x1; bx += kDepthBlockSize) {
+      if (rect_outside(t, std::max(bx, x0), std::max(by, y0), std::min(bx + kDepthBlockSize - 1, x1),
+                       std::min(by + kDepthBlockSize - 1, y1)))
+        continue;
+      const int qy_end = std::min(by + kDepthBlockSize - 1, y1),
+                qx_end = std::min(bx + kDepthBlockSize - 1, x1);
+      for (int qy = std::max(by, qy0); qy <= qy_end; qy += kQuadHeight) {
+        for (int qx = std::max(bx, qx0); qx <= qx_end; qx += kQuadWidth) {
+          if (a.occlusion && fb.block_depth(qx / kDepthBlockSize, qy / kDepthBlockSize) <= near) {
+            ++counts.occluded_quads;
+            continue;
+          }
+          if (qx + kQuadWidth - 1 > a.tx1 || qy + kQuadHeight - 1 > a.ty1) {  // at the image's edge
+            scalar(qx, qy, std::min(qx + kQuadWidth - 1, a.tx1), std::min(qy + kQuadHeight - 1, a.ty1));
+            continue;
+          }
+          const QuadEdges<Samples> q = edges.at(qx, qy);
+          const MF* cover = q.cover;
+          if (hn::AllFalse(d, q.any)) continue;
+          const VF l0 = hn::Mul(q.e[0], inv_area2), l1 = hn::Mul(q.e[1], inv_area2),
+                   l2 = hn::Mul(q.e[2], inv_area2);
+          const VF z = hn::Add(hn::Add(hn::Mul(l0, z0), hn::Mul(l1, z1)), hn::Mul(l2, z2));
+          float* dp0 = fb.depth_at(qx, qy);
+          float* dp1 = fb.depth_at(qx, qy + 1);
+          auto* cp0 = reinterpret_cast<std::uint32_t*>(fb.colour_at(qx, qy));
+          auto* cp1 = reinterpret_cast<std::uint32_t*>(fb.colour_at(qx, qy + 1));
+          if constexpr (Samples == 1) {
+            const VF old = hn::Combine(d, hn::LoadU(d4, dp1), hn::LoadU(d4, dp0));
+            const MF pass = hn::And(cover[0], hn::Lt(z, old));
+            if (hn::AllFalse(d, pass)) continue;
+            const VU c = shade_quad(a.shader, t, l0, l1, l2, pass);
+            const VF nd = hn::IfThenElse(pass, z, old);
+            hn::StoreU(hn::LowerHalf(d4, nd), d4, dp0);
+            hn::StoreU(hn::UpperHalf(d4, nd), d4, dp1);
+            const VU oc = hn::Combine(du, hn::LoadU(du4, cp1), hn::LoadU(du4, cp0));
+            const VU nc = hn::IfThenElse(hn::RebindMask(du, pass), c, oc);
+            hn::StoreU(hn::LowerHalf(du4, nc), du4, cp0);
+            hn::StoreU(hn::UpperHalf(du4, nc), du4, cp1);
+            counts.fragments += hn::CountTrue(d, pass);
+          } else {
+            hn::Vec<DF4> a0, a1, a2, a3, b0, b1, b2, b3;
+            hn::LoadInterleaved4(d4, dp0, a0, a1, a2, a3);
+            hn::LoadInterleaved4(d4, dp1, b0, b1, b2, b3);
+            const VF old[4] = {hn::Combine(d, b0, a0), hn::Combine(d, b1, a1), hn::Combine(d, b2, a2),
+                               hn::Combine(d, b3, a3)};
+            VF nd[4];
+            MF pass[4];
+            MF passed = hn::FirstN(d, 0);
+            const VF dzdx = hn::Set(d, dp.dzdx), dzdy = hn::Set(d, dp.dzdy);
+            for (int s = 0; s < 4; ++s) {
+              const VF zs = hn::Add(hn::Add(z, hn::Mul(dzdx, hn::Set(d, sample_offset_x<Samples>(s)))),
+                                    hn::Mul(dzdy, hn::Set(d, sample_offset_y<Samples>(s))));
+              pass[s] = hn::And(cover[s], hn::Lt(zs, old[s]));
+              passed = hn::Or(passed, pass[s]);
+              nd[s] = hn::IfThenElse(pass[s], zs, old[s]);
+            }
+            if (hn::AllFalse(d, passed)) continue;
+            const VU c = shade_quad(a.shader, t, l0, l1, l2, passed);
+            hn::StoreInterleaved4(hn::LowerHalf(d4, nd[0]), hn::LowerHalf(d4, nd[1]),
+                                  hn::LowerHalf(d4, nd[2]), hn::LowerHalf(d4, nd[3]), d4, dp0);
+            hn::StoreInterleaved4(hn::UpperHalf(d4, nd[0]), hn::UpperHalf(d4, nd[1]),
+                                  hn::UpperHalf(d4, nd[2]), hn::UpperHalf(d4, nd[3]), d4, dp1);
+            hn::Vec<DU4> c0, c1, c2, c3, c4, c5, c6, c7;
+            hn::LoadInterleaved4(du4, cp0, c0, c1, c2, c3);
+            hn::LoadInterleaved4(du4, cp1, c4, c5, c6, c7);
+            VU nc[4] = {hn::Combine(du, c4, c0), hn::Combine(du, c5, c1), hn::Combine(du, c6, c2),
+                        hn::Combine(du, c7, c3)};
+            for (int s = 0; s < 4; ++s) nc[s] = hn::IfThenElse(hn::RebindMask(du, pass[s]), c, nc[s]);
+            hn::StoreInterleaved4(hn::LowerHalf(du4, nc[0]), hn::LowerHalf(du4, nc[1]),
+                                  hn::LowerHalf(du4, nc[2]), hn::LowerHalf(du4, nc[3]), du4, cp0);
+            hn::StoreInterleaved4(hn::UpperHalf(du4, nc[0]), hn::UpperHalf(du4, nc[1]),
+                                  hn::UpperHalf(du4, nc[2]), hn::UpperHalf(du4, nc[3]), du4, cp1);
+            counts.fragments += hn::CountTrue(d, passed);
+          }
+          blocks.mark(qx, qy);
+        }
+      }
+    }
+}
+
+template <int Samples>
+void draw_tile(const TileArgs& a, TileCounts& counts) {
+  const DI di;
   Framebuffer& fb = a.fb;
   TileBlocks blocks{a.tx0 / kDepthBlockSize, a.ty0 / kDepthBlockSize, {}};
   // Lane k is pixel (k mod 4, k div 4) of the quad.
@@ -341,8 +560,7 @@ void draw_tile(const TileArgs& a, TileCounts& counts) {
     const int x0 = std::max(t.x0, a.tx0), x1 = std::min(t.x1, a.tx1);
     const int y0 = std::max(t.y0, a.ty0), y1 = std::min(t.y1, a.ty1);
     if (x0 > x1 || y0 > y1) continue;
-    const float near = nearest_depth(t);
-    if (a.occlusion && occluded(fb, near, x0, y0, x1, y1)) {
+    if (a.occlusion && occluded(fb, nearest_depth(t), x0, y0, x1, y1)) {
       ++counts.occluded_tile_triangles;
       continue;
     }
@@ -359,112 +577,14 @@ void draw_tile(const TileArgs& a, TileCounts& counts) {
     // Quads aligned to the tile (whose sides are multiples of 4 and 2).
     const int qx0 = a.tx0 + ((x0 - a.tx0) & ~(kQuadWidth - 1)),
               qy0 = a.ty0 + ((y0 - a.ty0) & ~(kQuadHeight - 1));
-    if (!fits_int32(t, qx0, qy0, x1 + kQuadWidth - 1, y1 + kQuadHeight - 1)) {
+    const int qx1 = x1 + kQuadWidth - 1, qy1 = y1 + kQuadHeight - 1;
+    if (edges_within(t, qx0, qy0, qx1, qy1, kInt32Limit))
+      draw_quads<Samples>(a, t, NarrowEdges<Samples>(t, lx, ly), qx0, qy0, x0, y0, x1, y1, scalar, blocks,
+                          counts);
+    else if (edges_within(t, qx0, qy0, qx1, qy1, kDoubleExactLimit))
+      draw_quads<Samples>(a, t, WideEdges<Samples>(t), qx0, qy0, x0, y0, x1, y1, scalar, blocks, counts);
+    else
       scalar(x0, y0, x1, y1);
-      continue;
-    }
-    VI lane_e[3];
-    std::int32_t sample_e[3][Samples];
-    for (std::size_t i = 0; i < 3; ++i) {
-      lane_e[i] = hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.step_x[i]))),
-                          hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.step_y[i]))));
-      for (int s = 0; s < Samples; ++s) {
-        // As traverse(): offsets in sub-pixel units, exact multiples of 1/8 pixel.
-        const auto ox = static_cast<std::int64_t>(sample_offset_x<Samples>(s) * kSubpixelScale);
-        const auto oy = static_cast<std::int64_t>(sample_offset_y<Samples>(s) * kSubpixelScale);
-        sample_e[i][s] = static_cast<std::int32_t>(ox * t.dx[i] + oy * t.dy[i]);
-      }
-    }
-    const VF inv_area2 = hn::Set(d, t.inv_area2);
-    const VF z0 = hn::Set(d, t.z[0]), z1 = hn::Set(d, t.z[1]), z2 = hn::Set(d, t.z[2]);
-    const VI minus_one = hn::Set(di, -1);
-    for (int qy = qy0; qy <= y1; qy += kQuadHeight) {
-      for (int qx = qx0; qx <= x1; qx += kQuadWidth) {
-        if (a.occlusion && fb.block_depth(qx / kDepthBlockSize, qy / kDepthBlockSize) <= near) {
-          ++counts.occluded_quads;
-          continue;
-        }
-        if (qx + kQuadWidth - 1 > a.tx1 || qy + kQuadHeight - 1 > a.ty1) {  // at the image's edge
-          scalar(qx, qy, std::min(qx + kQuadWidth - 1, a.tx1), std::min(qy + kQuadHeight - 1, a.ty1));
-          continue;
-        }
-        VI e[3];
-        for (std::size_t i = 0; i < 3; ++i)
-          e[i] = hn::Add(hn::Set(di, static_cast<std::int32_t>(t.c[i] + qx * t.step_x[i] + qy * t.step_y[i])),
-                         lane_e[i]);
-        VI es[Samples][3];
-        MF cover[Samples];
-        MF any = hn::RebindMask(d, hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), minus_one));
-        if constexpr (Samples == 1) {
-          cover[0] = any;
-        } else {
-          any = hn::FirstN(d, 0);
-          for (int s = 0; s < Samples; ++s) {
-            for (std::size_t i = 0; i < 3; ++i) es[s][i] = hn::Add(e[i], hn::Set(di, sample_e[i][s]));
-            cover[s] = hn::RebindMask(d, hn::Gt(hn::Or(hn::Or(es[s][0], es[s][1]), es[s][2]), minus_one));
-            any = hn::Or(any, cover[s]);
-          }
-        }
-        if (hn::AllFalse(d, any)) continue;
-        const VF l0 = hn::Mul(hn::ConvertTo(d, e[0]), inv_area2),
-                 l1 = hn::Mul(hn::ConvertTo(d, e[1]), inv_area2),
-                 l2 = hn::Mul(hn::ConvertTo(d, e[2]), inv_area2);
-        const VF z = hn::Add(hn::Add(hn::Mul(l0, z0), hn::Mul(l1, z1)), hn::Mul(l2, z2));
-        float* dp0 = fb.depth_at(qx, qy);
-        float* dp1 = fb.depth_at(qx, qy + 1);
-        auto* cp0 = reinterpret_cast<std::uint32_t*>(fb.colour_at(qx, qy));
-        auto* cp1 = reinterpret_cast<std::uint32_t*>(fb.colour_at(qx, qy + 1));
-        if constexpr (Samples == 1) {
-          const VF old = hn::Combine(d, hn::LoadU(d4, dp1), hn::LoadU(d4, dp0));
-          const MF pass = hn::And(cover[0], hn::Lt(z, old));
-          if (hn::AllFalse(d, pass)) continue;
-          const VU c = shade_quad(a.shader, t, l0, l1, l2, pass);
-          const VF nd = hn::IfThenElse(pass, z, old);
-          hn::StoreU(hn::LowerHalf(d4, nd), d4, dp0);
-          hn::StoreU(hn::UpperHalf(d4, nd), d4, dp1);
-          const VU oc = hn::Combine(du, hn::LoadU(du4, cp1), hn::LoadU(du4, cp0));
-          const VU nc = hn::IfThenElse(hn::RebindMask(du, pass), c, oc);
-          hn::StoreU(hn::LowerHalf(du4, nc), du4, cp0);
-          hn::StoreU(hn::UpperHalf(du4, nc), du4, cp1);
-          counts.fragments += hn::CountTrue(d, pass);
-        } else {
-          hn::Vec<DF4> a0, a1, a2, a3, b0, b1, b2, b3;
-          hn::LoadInterleaved4(d4, dp0, a0, a1, a2, a3);
-          hn::LoadInterleaved4(d4, dp1, b0, b1, b2, b3);
-          const VF old[4] = {hn::Combine(d, b0, a0), hn::Combine(d, b1, a1), hn::Combine(d, b2, a2),
-                             hn::Combine(d, b3, a3)};
-          VF nd[4];
-          MF pass[4];
-          MF passed = hn::FirstN(d, 0);
-          const VF dzdx = hn::Set(d, dp.dzdx), dzdy = hn::Set(d, dp.dzdy);
-          for (int s = 0; s < 4; ++s) {
-            const VF zs = hn::Add(hn::Add(z, hn::Mul(dzdx, hn::Set(d, sample_offset_x<Samples>(s)))),
-                                  hn::Mul(dzdy, hn::Set(d, sample_offset_y<Samples>(s))));
-            pass[s] = hn::And(cover[s], hn::Lt(zs, old[s]));
-            passed = hn::Or(passed, pass[s]);
-            nd[s] = hn::IfThenElse(pass[s], zs, old[s]);
-          }
-          if (hn::AllFalse(d, passed)) continue;
-          const VU c = shade_quad(a.shader, t, l0, l1, l2, passed);
-          hn::StoreInterleaved4(hn::LowerHalf(d4, nd[0]), hn::LowerHalf(d4, nd[1]), hn::LowerHalf(d4, nd[2]),
-                                hn::LowerHalf(d4, nd[3]), d4, dp0);
-          hn::StoreInterleaved4(hn::UpperHalf(d4, nd[0]), hn::UpperHalf(d4, nd[1]), hn::UpperHalf(d4, nd[2]),
-                                hn::UpperHalf(d4, nd[3]), d4, dp1);
-          hn::Vec<DU4> c0, c1, c2, c3, c4, c5, c6, c7;
-          hn::LoadInterleaved4(du4, cp0, c0, c1, c2, c3);
-          hn::LoadInterleaved4(du4, cp1, c4, c5, c6, c7);
-          VU nc[4] = {hn::Combine(du, c4, c0), hn::Combine(du, c5, c1), hn::Combine(du, c6, c2),
-                      hn::Combine(du, c7, c3)};
-          for (int s = 0; s < 4; ++s) nc[s] = hn::IfThenElse(hn::RebindMask(du, pass[s]), c, nc[s]);
-          hn::StoreInterleaved4(hn::LowerHalf(du4, nc[0]), hn::LowerHalf(du4, nc[1]),
-                                hn::LowerHalf(du4, nc[2]), hn::LowerHalf(du4, nc[3]), du4, cp0);
-          hn::StoreInterleaved4(hn::UpperHalf(du4, nc[0]), hn::UpperHalf(du4, nc[1]),
-                                hn::UpperHalf(du4, nc[2]), hn::UpperHalf(du4, nc[3]), du4, cp1);
-          counts.fragments += hn::CountTrue(d, passed);
-        }
-        blocks.mark(qx, qy);
-      }
-    }
   }
   if (a.refresh) blocks.refresh(fb);
 }

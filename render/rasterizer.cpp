@@ -212,10 +212,17 @@ void bin_range(const SetupTriangle* triangles, std::size_t n, TileBins& bins) {
   for (auto& bin : bins.triangles) bin.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const SetupTriangle& t = triangles[i];
-    for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
-      for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
+    const int tx0 = t.x0 / kTileSize, tx1 = t.x1 / kTileSize, ty0 = t.y0 / kTileSize, ty1 = t.y1 / kTileSize;
+    const bool one_tile = tx0 == tx1 && ty0 == ty1;  // its bounds are inside the tile: nothing to reject
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) {
+        if (!one_tile && rect_outside(t, std::max(t.x0, tx * kTileSize), std::max(t.y0, ty * kTileSize),
+                                      std::min(t.x1, tx * kTileSize + kTileSize - 1),
+                                      std::min(t.y1, ty * kTileSize + kTileSize - 1)))
+          continue;
         bins.triangles[static_cast<std::size_t>(ty) * bins.columns + tx].push_back(
             static_cast<std::uint32_t>(i));
+      }
   }
 }
 

@@ -7,8 +7,12 @@
 //   setup     setup_triangle: viewport transform, snapping to kSubpixelBits of sub-pixel precision,
 //             back-face culling, zero-area rejection, integer edge functions with the top-left fill
 //             rule (Giesen, "Triangle rasterization in practice", 2013; Pineda 1988);
-//   bin       bin_triangles: each triangle into the kTileSize × kTileSize tiles its bounds touch;
-//   traverse  traverse: the pixels of one tile, edge functions stepped incrementally, 1 or 4 samples;
+//   bin       bin_triangles: each triangle into the kTileSize × kTileSize tiles its bounds touch, less
+//             the tiles it trivially rejects (rect_outside: an edge negative at all four corners, widened
+//             by half a pixel for the samples, so a large or thin triangle is not binned where it has
+//             no pixel);
+//   traverse  traverse: the pixels of one tile, edge functions stepped incrementally, 1 or 4 samples
+//             (the SIMD path also rejects whole kDepthBlockSize² blocks with rect_outside);
 //   shade     per fragment: perspective-correct barycentric interpolation (LaValle eq. 7.13: value/w
 //             and 1/w interpolated, then divided) of world position, normal and uv, then shading.h.
 //             Per-vertex (Gouraud) shading evaluates eq. 7.6 at the vertices, without textures or maps,
@@ -135,6 +139,21 @@ enum class SetupResult { drawn, culled, zero_area, no_pixels };
 SetupResult setup_triangle(const std::array<const ClipVertex*, 3>& v,
                            const std::array<std::uint32_t, 3>& index, int width, int height, CullMode cull,
                            SetupTriangle& out);
+
+// Whether no sample of the pixels [x0, x1] × [y0, y1] (inclusive) can be covered by t: some edge is
+// negative over the whole rectangle. Edges are linear, so an edge's largest value is at the corner its
+// steps point to; kSampleMargin widens that by the most any sample offset (half a pixel in x and in y)
+// adds. Conservative: a rectangle it rejects has no covered sample, for 1 or 4 samples per pixel.
+inline bool rect_outside(const SetupTriangle& t, int x0, int y0, int x1, int y1) {
+  constexpr std::int64_t kSampleMargin = kSubpixelScale / 2;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::int64_t x = t.step_x[i] > 0 ? x1 : x0, y = t.step_y[i] > 0 ? y1 : y0;
+    const std::int64_t margin =
+        ((t.dx[i] < 0 ? -t.dx[i] : t.dx[i]) + (t.dy[i] < 0 ? -t.dy[i] : t.dy[i])) * kSampleMargin;
+    if (t.c[i] + x * t.step_x[i] + y * t.step_y[i] + margin < 0) return true;
+  }
+  return false;
+}
 
 // --- bin stage
 struct TileBins {

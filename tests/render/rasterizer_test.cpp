@@ -7,6 +7,7 @@
 #include "render/image.h"
 #include "render/raster_tile.h"
 #include "render/rasterizer.h"
+#include "render/texture.h"
 #include "render_test_support.h"
 #include "sim/core/random.h"
 #include "test_support.h"
@@ -451,6 +452,46 @@ std::pair<std::size_t, ColorImage> draw_nearer_each(const std::vector<ClipVertex
 }
 
 }  // namespace
+
+TEST_CASE("Squares far larger than the viewport draw every pixel once, the SIMD path as the scalar one",
+          "[render]") {
+  // Two triangles whose edge values overflow int32 over a tile (hundreds of pixels wide: the SIMD path's
+  // double lanes), or that reach past the guard band (clipped): every pixel centre is covered by exactly
+  // one, so W·H fragments with one sample (with 4, a pixel on a shared edge is shaded once by each
+  // triangle); tiles and blocks a triangle misses are rejected whole, which must not lose any.
+  const double scale = GENERATE(3.0, 1e4);
+  const int samples = GENERATE(1, 4);
+  const bool textured = GENERATE(false, true);
+  Material m;
+  m.diffuse = glm::vec3(0.6f, 0.5f, 0.4f);
+  m.specular = glm::vec3(0.3f);
+  if (textured) {
+    m.texture = std::make_shared<const Texture>(benchmark_texture());
+    m.uv_scale = glm::vec2(8.0f, 4.0f);
+  }
+  Scene scene = facing_square(m);
+  scene.objects[0].model = glm::scale(glm::dmat4(1.0), glm::dvec3(scale, scale, 1.0));
+  scene.lighting.directional.push_back({glm::normalize(glm::vec3(0.3f, 0.4f, 1.0f)), glm::vec3(0.7f)});
+  const int W = 157 * 2, H = 131 * 2;  // not multiples of the tiles nor the quads
+  const Camera camera = square_camera(W, H);
+  RasterOptions scalar, simd;
+  scalar.simd = false;
+  Framebuffer a(W, H, samples), b(W, H, samples);
+  a.clear(scene.clear_color, 1.0f);
+  b.clear(scene.clear_color, 1.0f);
+  const RasterStats sa = draw(scene, camera, a, scalar), sb = draw(scene, camera, b, simd);
+  INFO("scale " << scale << ", " << samples << " samples, textured " << textured << ": " << sa.fragments
+                << " and " << sb.fragments << " fragments, " << sa.clipped << " clipped");
+  CHECK((sa.clipped > 0) == (scale > 100));
+  CHECK(sa.fragments == sb.fragments);
+  if (samples == 1)
+    CHECK(sa.fragments == std::size_t(W) * H);
+  else
+    CHECK(sa.fragments >= std::size_t(W) * H);
+  const ColorImage ia = a.resolve(), ib = b.resolve();
+  CHECK(count_differing(ia, ib, 0) == 0);
+  CHECK(std::count(ia.pixels.begin(), ia.pixels.end(), scene.clear_color) == 0);
+}
 
 TEST_CASE("Random meshes with shared edges are drawn once per pixel by both the scalar and the SIMD path",
           "[render]") {

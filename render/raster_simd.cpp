@@ -2,10 +2,12 @@
 // this one source and chosen at run time (HWY_DYNAMIC_DISPATCH). A 4×2 pixel quad fills 8 float lanes;
 // targets with fewer lanes return false and the caller takes the scalar path. Edge values are the
 // scalar path's int64 values, held in int32 lanes where a triangle's values over the quads it touches
-// fit (checked per triangle and tile; otherwise that triangle takes the scalar path), so coverage is
-// bit-exact; barycentrics, depth and shading repeat the scalar path's float operations in its order.
+// fit (checked per triangle and tile), else in double lanes (exact below 2^53: a triangle hundreds of
+// pixels wide, or reaching into the guard band), so coverage is bit-exact; barycentrics, depth and
+// shading repeat the scalar path's float operations in its order.
 // Textures are sampled in lanes (gathers) where a quad's lanes share their two mip levels and the
-// levels are powers of two; other quads sample lane by lane with the scalar code.
+// levels are powers of two; other quads sample lane by lane with the scalar code. The level of detail is
+// per 2×2 quad, from lane differences (Shader::quad_lod).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/raster_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -99,21 +101,6 @@ HWY_INLINE void add_light(const Material& m, const V3& n, const V3& v, const V3&
   out.z = hn::IfThenElse(lit, hn::Add(out.z, hn::Mul(hn::Mul(s.z, I.z), p)), out.z);
 }
 
-// Shader::uv_at: ((q0·uv0 + q1·uv1) + q2·uv2) / (q0 + q1 + q2), per component.
-HWY_INLINE void uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, VF l0, VF l1, VF l2,
-                      VF& u, VF& w) {
-  const DF d;
-  const VF q0 = hn::Mul(l0, hn::Set(d, t.inv_w[0])), q1 = hn::Mul(l1, hn::Set(d, t.inv_w[1])),
-           q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
-  const VF sum = hn::Add(hn::Add(q0, q1), q2);
-  const auto one = [&](float a, float b, float c) {
-    return hn::Add(hn::Add(hn::Mul(q0, hn::Set(d, a)), hn::Mul(q1, hn::Set(d, b))),
-                   hn::Mul(q2, hn::Set(d, c)));
-  };
-  u = hn::Div(one(v[0]->uv.x, v[1]->uv.x, v[2]->uv.x), sum);
-  w = hn::Div(one(v[0]->uv.y, v[1]->uv.y, v[2]->uv.y), sum);
-}
-
 // Texture::bilinear of one level at (u, v) in all lanes, RGB; false where a coordinate is beyond the
 // range the integer wrap handles (the caller then samples lane by lane).
 HWY_INLINE bool bilinear(const MipLevel& lv, VF u, VF v, V3& out) {
@@ -176,14 +163,15 @@ HWY_INLINE VF lod_log2(VF x) {
   return hn::IfThenElse(hn::Eq(x, x), y, x);  // NaN stays NaN
 }
 
-// Shader::texture_rgb for the quad's lanes, the same operations lane by lane; false (nothing computed)
-// where the lanes' trilinear levels differ or a level is not a power of two wide and high.
-HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1, VF l2, V3& out) {
+// Shader::texture_rgb at Shader::quad_lod for the quad's lanes, the same operations lane by lane: uv
+// (u, w) and λ of every lane, and the texture's RGB in out, or false (out not computed) where the lanes'
+// trilinear levels differ or a level is not a power of two wide and high.
+HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1, VF l2, V3& out, VF& u,
+                             VF& w, VF& lambda) {
   const DF d;
   const Material& m = sh.material;
   const Texture& tex = *m.texture;
   const auto v = sh.varyings(t);
-  VF u, w;
   {
     const VF q0 = hn::Mul(l0, hn::Set(d, t.inv_w[0])), q1 = hn::Mul(l1, hn::Set(d, t.inv_w[1])),
              q2 = hn::Mul(l2, hn::Set(d, t.inv_w[2]));
@@ -195,24 +183,28 @@ HWY_INLINE bool texture_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF
     u = hn::Mul(one(v[0]->uv.x, v[1]->uv.x, v[2]->uv.x), s);
     w = hn::Mul(one(v[0]->uv.y, v[1]->uv.y, v[2]->uv.y), s);
   }
-  // Derivatives one pixel right and one up, then Texture::lod's ρ (its log2 lane by lane).
+  // The 4×2 quad is two 2×2 quads, lanes {0, 1, 4, 5} and {2, 3, 6, 7}: each lane takes the uv of its
+  // 2×2 quad's corner, of the corner's right neighbour and of its upper one, then Texture::lod's ρ.
+  HWY_ALIGN static constexpr std::int32_t kCorner[kLanes] = {0, 0, 2, 2, 0, 0, 2, 2};
+  HWY_ALIGN static constexpr std::int32_t kRight[kLanes] = {1, 1, 3, 3, 1, 1, 3, 3};
+  HWY_ALIGN static constexpr std::int32_t kUp[kLanes] = {4, 4, 6, 6, 4, 4, 6, 6};
+  const auto corner = hn::SetTableIndices(d, kCorner);
+  const VF uc = hn::TableLookupLanes(u, corner), wc = hn::TableLookupLanes(w, corner);
   const VF ks = hn::Set(d, m.uv_scale.x), kt = hn::Set(d, m.uv_scale.y);
   VF rho[2];
   for (int axis = 0; axis < 2; ++axis) {
-    const auto& step = axis == 0 ? t.step_x : t.step_y;
-    VF u1, w1;
-    uv_at(v, t, hn::Add(l0, hn::Set(d, float(step[0]) * t.inv_area2)),
-          hn::Add(l1, hn::Set(d, float(step[1]) * t.inv_area2)),
-          hn::Add(l2, hn::Set(d, float(step[2]) * t.inv_area2)), u1, w1);
-    const VF a = hn::Mul(hn::Mul(hn::Sub(u1, u), ks), hn::Set(d, float(tex.level(0).width)));
-    const VF b = hn::Mul(hn::Mul(hn::Sub(w1, w), kt), hn::Set(d, float(tex.level(0).height)));
+    const auto next = hn::SetTableIndices(d, axis == 0 ? kRight : kUp);
+    const VF a = hn::Mul(hn::Mul(hn::Sub(hn::TableLookupLanes(u, next), uc), ks),
+                         hn::Set(d, float(tex.level(0).width)));
+    const VF b = hn::Mul(hn::Mul(hn::Sub(hn::TableLookupLanes(w, next), wc), kt),
+                         hn::Set(d, float(tex.level(0).height)));
     rho[axis] = hn::Sqrt(hn::Add(hn::Mul(a, a), hn::Mul(b, b)));
   }
   // std::max(rx, ry) = rx < ry ? ry : rx.
   const VF r = hn::IfThenElse(hn::Lt(rho[0], rho[1]), rho[1], rho[0]);
   // Texture::trilinear's cases as levels (a, b) and weight f, a·(1 - f) + b·f (with f = 0 that is a
   // exactly): !(λ > 0): level 0; λ >= the last level: the last; else floor(λ), floor(λ) + 1.
-  const VF lambda = lod_log2(r);
+  lambda = lod_log2(r);
   const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f), last = hn::Set(d, float(tex.level_count() - 1));
   const MF magnified = hn::Not(hn::Gt(lambda, zero));
   const MF smallest = hn::AndNot(magnified, hn::Ge(lambda, last));
@@ -257,12 +249,13 @@ HWY_INLINE VU shade_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1,
     const V3 p{hn::Mul(w.x, s), hn::Mul(w.y, s), hn::Mul(w.z, s)};
     const V3 n = normalize(combine(q0, q1, q2, v[0]->normal, v[1]->normal, v[2]->normal));
     V3 tex = splat(glm::vec3(1.0f));
-    if (m.texture && !texture_quad(sh, t, l0, l1, l2, tex)) {
+    VF tu, tw, lambda;
+    if (m.texture && !texture_quad(sh, t, l0, l1, l2, tex, tu, tw, lambda)) {
       // Lanes sampling different mip levels, or texels beyond int range: one lane at a time.
       HWY_ALIGN float a0[kLanes], a1[kLanes], a2[kLanes], r[kLanes], g[kLanes], b[kLanes];
-      hn::Store(l0, d, a0);
-      hn::Store(l1, d, a1);
-      hn::Store(l2, d, a2);
+      hn::Store(tu, d, a0);
+      hn::Store(tw, d, a1);
+      hn::Store(lambda, d, a2);
       const std::uint64_t bits = [&] {
         HWY_ALIGN std::uint8_t packed[8] = {};
         hn::StoreMaskBits(d, want, packed);
@@ -270,7 +263,7 @@ HWY_INLINE VU shade_quad(const Shader& sh, const SetupTriangle& t, VF l0, VF l1,
       }();
       for (int k = 0; k < kLanes; ++k) {
         glm::vec3 c(1.0f);
-        if (bits >> k & 1u) c = sh.texture_rgb(t, glm::vec3(a0[k], a1[k], a2[k]));
+        if (bits >> k & 1u) c = sh.texture_rgb(glm::vec2(a0[k], a1[k]), a2[k]);
         r[k] = c.x;
         g[k] = c.y;
         b[k] = c.z;

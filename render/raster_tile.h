@@ -4,9 +4,10 @@
 // Models: one tile's triangles in submission order: the occlusion test of a triangle against the
 // hierarchical depth of the blocks it touches (its nearest vertex depth, less kOcclusionDepthMargin for
 // interpolation rounding, behind each block's farthest depth: none of its samples can pass LESS), then
-// coverage, early depth test (before shading), shading once per pixel at its centre, and depth and
-// colour writes of the samples that passed. The scalar path walks pixels (traverse()); the SIMD path
-// (Google Highway, the best target of the CPU) walks 4×2 pixel quads in 8 lanes with the same integer
+// coverage, early depth test (before shading), shading once per pixel at its centre (the texture's level
+// of detail per 2×2 quad: Shader::quad_lod), and depth and colour writes of the samples that passed. The
+// scalar path walks pixels (traverse()); the SIMD path (Google Highway, the best target of the CPU) walks
+// 4×2 pixel quads in 8 lanes, skipping 8×8 blocks a triangle misses (rect_outside), with the same integer
 // edge values and the same float operations in the same order, so both give the same image bit for
 // bit. Occlusion between objects: a block's bound is refreshed after a tile of an object is drawn when
 // more objects follow in the draw, so the occluders are the objects drawn before (and what earlier
@@ -52,31 +53,41 @@ struct Shader {
     return {&vertices[t.vertex[0]].v, &vertices[t.vertex[1]].v, &vertices[t.vertex[2]].v};
   }
 
+  // Barycentrics from the edge values: e · (1 / twice the area).
+  static glm::vec3 barycentrics(const SetupTriangle& t, const std::array<std::int64_t, 3>& e) {
+    return glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])) *
+           t.inv_area2;
+  }
+  // uv at barycentrics l, perspective-correct: (q0·uv0 + q1·uv1 + q2·uv2) · (1 / (q0 + q1 + q2)).
   static glm::vec2 uv_at(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, glm::vec3 l) {
     const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
-    return (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) / (q.x + q.y + q.z);
-  }
-
-  // The texture's RGB at barycentrics l (the material has a texture).
-  glm::vec3 texture_rgb(const SetupTriangle& t, glm::vec3 l) const {
-    const auto v = varyings(t);
-    const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
     const float s = 1.0f / (q.x + q.y + q.z);
-    const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
-    return texture_rgb(v, t, l, uv);
-  }
-  glm::vec3 texture_rgb(const std::array<const Varyings*, 3>& v, const SetupTriangle& t, glm::vec3 l,
-                        glm::vec2 uv) const {
-    // LOD from the screen-space derivatives: uv one pixel to the right and one pixel up.
-    const glm::vec3 ldx = glm::vec3(float(t.step_x[0]), float(t.step_x[1]), float(t.step_x[2])) * t.inv_area2;
-    const glm::vec3 ldy = glm::vec3(float(t.step_y[0]), float(t.step_y[1]), float(t.step_y[2])) * t.inv_area2;
-    const glm::vec2 du_dx = (uv_at(v, t, l + ldx) - uv) * material.uv_scale;
-    const glm::vec2 du_dy = (uv_at(v, t, l + ldy) - uv) * material.uv_scale;
-    return glm::vec3(
-        material.texture->trilinear(uv * material.uv_scale, material.texture->lod(du_dx, du_dy)));
+    return (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
   }
 
-  glm::vec3 operator()(const SetupTriangle& t, glm::vec3 l) const {
+  // The level of detail of the 2×2 pixel quad holding pixel (x, y), e its edge values, as GPUs take it:
+  // from the uv differences between the quad's pixel centres, its corner (even x, even y) to the right
+  // and up (Texture::lod), the same for the quad's four pixels, covered or not.
+  float quad_lod(const std::array<const Varyings*, 3>& v, const SetupTriangle& t,
+                 const std::array<std::int64_t, 3>& e, int x, int y) const {
+    std::array<std::int64_t, 3> corner, right, up;
+    for (std::size_t i = 0; i < 3; ++i) {
+      corner[i] = e[i] - (x & 1) * t.step_x[i] - (y & 1) * t.step_y[i];
+      right[i] = corner[i] + t.step_x[i];
+      up[i] = corner[i] + t.step_y[i];
+    }
+    const glm::vec2 uv = uv_at(v, t, barycentrics(t, corner));
+    return material.texture->lod((uv_at(v, t, barycentrics(t, right)) - uv) * material.uv_scale,
+                                 (uv_at(v, t, barycentrics(t, up)) - uv) * material.uv_scale);
+  }
+  // The texture's RGB at uv (before uv_scale) and level of detail lod (the material has a texture).
+  glm::vec3 texture_rgb(glm::vec2 uv, float lod) const {
+    return glm::vec3(material.texture->trilinear(uv * material.uv_scale, lod));
+  }
+
+  // The shaded colour of pixel (x, y), e its edge values and l = barycentrics(t, e).
+  glm::vec3 operator()(const SetupTriangle& t, glm::vec3 l, const std::array<std::int64_t, 3>& e, int x,
+                       int y) const {
     const auto v = varyings(t);
     const glm::vec3 q = l * glm::vec3(t.inv_w[0], t.inv_w[1], t.inv_w[2]);
     const float s = 1.0f / (q.x + q.y + q.z);
@@ -88,7 +99,7 @@ struct Shader {
     if (!material.texture && !material.normal_map && !material.bump_map)
       return shade(material, lighting, world, normal, eye, tex);
     const glm::vec2 uv = (q.x * v[0]->uv + q.y * v[1]->uv + q.z * v[2]->uv) * s;
-    if (material.texture) tex = texture_rgb(v, t, l, uv);
+    if (material.texture) tex = texture_rgb(uv, quad_lod(v, t, e, x, y));
     if (material.normal_map || material.bump_map) {
       const glm::vec2 k = material.uv_scale;
       normal = surface_normal(material, normal, uv,
@@ -123,8 +134,7 @@ constexpr float sample_offset_y(int s) {
 template <int Samples>
 bool shade_fragment(const SetupTriangle& t, DepthPlane dp, int x, int y, const std::array<std::int64_t, 3>& e,
                     unsigned mask, const Shader& shader, Framebuffer& fb) {
-  const glm::vec3 l =
-      glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])) * t.inv_area2;
+  const glm::vec3 l = Shader::barycentrics(t, e);
   const float z = l.x * t.z[0] + l.y * t.z[1] + l.z * t.z[2];
   float* depth = fb.depth_at(x, y);
   unsigned pass = 0;
@@ -136,7 +146,7 @@ bool shade_fragment(const SetupTriangle& t, DepthPlane dp, int x, int y, const s
     if ((mask >> s & 1u) && zs[su] < depth[s]) pass |= 1u << s;
   }
   if (!pass) return false;
-  const Rgba8 c = to_rgba8(shader(t, l));
+  const Rgba8 c = to_rgba8(shader(t, l, e, x, y));
   Rgba8* colour = fb.colour_at(x, y);
   for (int s = 0; s < Samples; ++s)
     if (pass >> s & 1u) {

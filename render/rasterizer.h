@@ -15,8 +15,10 @@
 //             (the SIMD path also rejects whole kDepthBlockSize² blocks with rect_outside);
 //   shade     per fragment: perspective-correct barycentric interpolation (LaValle eq. 7.13: value/w
 //             and 1/w interpolated, then divided) of world position, normal and uv, then shading.h.
-//             Per-vertex (Gouraud) shading evaluates eq. 7.6 at the vertices, without textures or maps,
-//             and interpolates the colour.
+//             Textures take their level of detail per 2×2 pixel quad (even x and y at its corner), from
+//             the uv differences between the quad's pixel centres, as GPUs do. Per-vertex (Gouraud)
+//             shading evaluates eq. 7.6 at the vertices, without textures or maps, and interpolates the
+//             colour.
 // Pixel (x, y) has its centre at (x + 0.5, y + 0.5), y up; depth is NDC z mapped to [0, 1], tested
 // LESS and written. Counter-clockwise triangles are front faces. Tiles are independent after binning,
 // so they can later be drawn by several threads. With 4× MSAA, coverage and depth are per sample and a

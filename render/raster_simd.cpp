@@ -330,6 +330,7 @@ struct QuadEdges {
 template <int Samples>
 class NarrowEdges {
  public:
+  static constexpr bool kRejectBlocks = false;
   NarrowEdges(const SetupTriangle& t, VI lx, VI ly) : t_(t) {
     const DI di;
     for (std::size_t i = 0; i < 3; ++i) {
@@ -378,6 +379,7 @@ class NarrowEdges {
 template <int Samples>
 class WideEdges {
  public:
+  static constexpr bool kRejectBlocks = true;
   using DD = hn::FixedTag<double, kLanes / 2>;  // one row of the quad
   using VD = hn::Vec<DD>;
   explicit WideEdges(const SetupTriangle& t) : t_(t) {
@@ -452,16 +454,18 @@ void draw_quads(const TileArgs& a, const SetupTriangle& t, const Edges& edges, i
   const DepthPlane dp = depth_plane(t);
   const VF inv_area2 = hn::Set(d, t.inv_area2);
   const VF z0 = hn::Set(d, t.z[0]), z1 = hn::Set(d, t.z[1]), z2 = hn::Set(d, t.z[2]);
-  // Blocks aligned to the tile (whose sides are multiples of the block's, which are of the quad's).
-  const int bx_first = a.tx0 + ((x0 - a.tx0) & ~(kDepthBlockSize - 1));
-  const int by_first = a.ty0 + ((y0 - a.ty0) & ~(kDepthBlockSize - 1));
-  for (int by = by_first; by <= y1; by += kDepthBlockSize)
-    for (int bx = bx_first; bx <= x1; bx += kDepthBlockSize) {
-      if (rect_outside(t, std::max(bx, x0), std::max(by, y0), std::min(bx + kDepthBlockSize - 1, x1),
-                       std::min(by + kDepthBlockSize - 1, y1)))
+  // Blocks aligned to the tile (whose sides are multiples of the block's, which are of the quad's). A
+  // triangle on int32 lanes is small: its quads' coverage costs less than rejecting its blocks, so its
+  // one block is the tile.
+  constexpr int kStep = Edges::kRejectBlocks ? kDepthBlockSize : kTileSize;
+  const int bx_first = a.tx0 + ((x0 - a.tx0) & ~(kStep - 1));
+  const int by_first = a.ty0 + ((y0 - a.ty0) & ~(kStep - 1));
+  for (int by = by_first; by <= y1; by += kStep)
+    for (int bx = bx_first; bx <= x1; bx += kStep) {
+      if (Edges::kRejectBlocks && rect_outside(t, std::max(bx, x0), std::max(by, y0),
+                                               std::min(bx + kStep - 1, x1), std::min(by + kStep - 1, y1)))
         continue;
-      const int qy_end = std::min(by + kDepthBlockSize - 1, y1),
-                qx_end = std::min(bx + kDepthBlockSize - 1, x1);
+      const int qy_end = std::min(by + kStep - 1, y1), qx_end = std::min(bx + kStep - 1, x1);
       for (int qy = std::max(by, qy0); qy <= qy_end; qy += kQuadHeight) {
         for (int qx = std::max(bx, qx0); qx <= qx_end; qx += kQuadWidth) {
           if (a.occlusion && fb.block_depth(qx / kDepthBlockSize, qy / kDepthBlockSize) <= near) {

@@ -7,8 +7,8 @@
 // coverage, early depth test (before shading), shading once per pixel at its centre (the texture's level
 // of detail per 2×2 quad: Shader::quad_lod), and depth and colour writes of the samples that passed. The
 // scalar path walks pixels (traverse()); the SIMD path (Google Highway, the best target of the CPU) walks
-// 4×2 pixel quads in 8 lanes, skipping 8×8 blocks a triangle misses (rect_outside), with the same integer
-// edge values and the same float operations in the same order, so both give the same image bit for
+// 4×2 pixel quads in 8 lanes, skipping the 8×8 blocks a large triangle misses (rect_outside), with the same
+// integer edge values and the same float operations in the same order, so both give the same image bit for
 // bit. Occlusion between objects: a block's bound is refreshed after a tile of an object is drawn when
 // more objects follow in the draw, so the occluders are the objects drawn before (and what earlier
 // draws left, as far as their bounds were refreshed). Ignores: occlusion within one object.

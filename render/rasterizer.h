@@ -12,7 +12,8 @@
 //             by half a pixel for the samples, so a large or thin triangle is not binned where it has
 //             no pixel);
 //   traverse  traverse: the pixels of one tile, edge functions stepped incrementally, 1 or 4 samples
-//             (the SIMD path also rejects whole kDepthBlockSize² blocks with rect_outside);
+//             (the SIMD path also rejects whole kDepthBlockSize² blocks with rect_outside for triangles
+//             whose edge values need its double lanes: the large ones);
 //   shade     per fragment: perspective-correct barycentric interpolation (LaValle eq. 7.13: value/w
 //             and 1/w interpolated, then divided) of world position, normal and uv, then shading.h.
 //             Textures take their level of detail per 2×2 pixel quad (even x and y at its corner), from

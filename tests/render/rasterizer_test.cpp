@@ -49,9 +49,9 @@ TEST_CASE("The rasterizer's 100k frames match llvmpipe's reference images pixel 
                << " by more than 1, " << interior_over1
                << " of them away from silhouettes; max difference there "
                << max_difference(ours, ref, &interior));
-  // Measured: untextured 417 differ, 1 by more than 1 (on a silhouette); textured 100,739 differ, 3,342
-  // by more than 1, at most by 4 away from silhouettes: llvmpipe's LOD is per 2×2 quad with 8-bit
-  // trilinear weights, ours per pixel in float, so texels blend slightly differently.
+  // Measured: untextured 417 differ, 1 by more than 1 (on a silhouette); textured 99,951 differ, 1,816
+  // by more than 1, at most by 4 away from silhouettes: both take the LOD per 2×2 quad, but llvmpipe
+  // blends with 8-bit trilinear weights and ours in float, so texels blend slightly differently.
   if (!textured) {
     CHECK(over0 < 1000);  // of 1,296,000 pixels
     CHECK(over1 <= 10);

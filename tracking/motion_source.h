@@ -5,6 +5,7 @@
 // relation history does. Ignores: how the source was built (see synthetic_motion.h, trace readers).
 #pragma once
 
+#include <span>
 #include <string>
 
 #include "sim/core/pose.h"
@@ -33,6 +34,13 @@ class MotionSource {
   // The position alone (pose_at(t).pose.position): a source that only rotates answers without
   // evaluating its orientation (the IMU model differentiates positions twice per sample).
   virtual Vec3 position_at(TimePoint t) const { return pose_at(t).pose.position; }
+  // The poses at several times at once: out[i] = pose_at(t[i]).pose (to rounding), the times asked
+  // in their order; out.size() >= t.size(). For a metric asking for many close times per refresh: a
+  // source with a cheaper batched form overrides it (a constant turn: one sine and cosine for t[0],
+  // and the small angles from there).
+  virtual void poses_at(std::span<const TimePoint> t, std::span<Pose> out) const {
+    for (std::size_t i = 0; i < t.size(); ++i) out[i] = pose_at(t[i]).pose;
+  }
   // The span over which the source has data (synthetic sources: all of time).
   virtual TimePoint begin() const { return TimePoint::min(); }
   virtual TimePoint end() const { return TimePoint::max(); }

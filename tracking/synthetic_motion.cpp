@@ -31,6 +31,59 @@ PoseSample ConstantTurn::pose_at(TimePoint t) const {
   return {Pose{quat_from_axis_angle(axis_, angle), {}}, axis_ * speed_rad_s_, PoseQuality::exact};
 }
 
+namespace {
+// sin x and cos x for |x| <= kSmallAngle, from their Taylor series to x^17 and x^18 (the first term
+// left out is below 2e-23 there, far under an ulp): no range reduction, so a loop of them vectorises.
+constexpr double kSmallAngle = 0.5;
+// 1/n! for the odd (sine) and even (cosine) terms, computed once in double.
+constexpr double inv_factorial(int n) { return n <= 1 ? 1.0 : inv_factorial(n - 1) / n; }
+void sincos_small(double x, double& s, double& c) {
+  const double x2 = x * x;
+  constexpr double s3 = -inv_factorial(3), s5 = inv_factorial(5), s7 = -inv_factorial(7), s9 = inv_factorial(9),
+                   s11 = -inv_factorial(11), s13 = inv_factorial(13), s15 = -inv_factorial(15),
+                   s17 = inv_factorial(17);
+  constexpr double c2 = -inv_factorial(2), c4 = inv_factorial(4), c6 = -inv_factorial(6), c8 = inv_factorial(8),
+                   c10 = -inv_factorial(10), c12 = inv_factorial(12), c14 = -inv_factorial(14),
+                   c16 = inv_factorial(16), c18 = -inv_factorial(18);
+  s = x + x * x2 * (s3 + x2 * (s5 + x2 * (s7 + x2 * (s9 + x2 * (s11 + x2 * (s13 + x2 * (s15 + x2 * s17)))))));
+  c = 1 + x2 * (c2 + x2 * (c4 + x2 * (c6 + x2 * (c8 + x2 * (c10 + x2 * (c12 + x2 * (c14 + x2 * (c16 + x2 * c18))))))));
+}
+
+// The same to x^7 and x^8 for |x| <= kTinyAngle (the first term left out is below 1e-20 there): a
+// refresh's lines span a few milliseconds of a turn, half angles of a hundredth of a radian.
+constexpr double kTinyAngle = 1.0 / 64;
+void sincos_tiny(double x, double& s, double& c) {
+  const double x2 = x * x;
+  constexpr double s3 = -inv_factorial(3), s5 = inv_factorial(5), s7 = -inv_factorial(7);
+  constexpr double c2 = -inv_factorial(2), c4 = inv_factorial(4), c6 = -inv_factorial(6), c8 = inv_factorial(8);
+  s = x + x * x2 * (s3 + x2 * (s5 + x2 * s7));
+  c = 1 + x2 * (c2 + x2 * (c4 + x2 * (c6 + x2 * c8)));
+}
+
+template <void (*SinCos)(double, double&, double&)>
+void add_angles(std::span<const TimePoint> t, std::span<Pose> out, double half_speed, double s0, double c0,
+                const Vec3& axis) {
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    double s, c;
+    SinCos(half_speed * (t[i] - t[0]).seconds(), s, c);
+    const double sh = s0 * c + c0 * s;  // sin(h0 + d)
+    out[i] = Pose{Quat(c0 * c - s0 * s, axis.x * sh, axis.y * sh, axis.z * sh), {}};
+  }
+}
+}  // namespace
+
+void ConstantTurn::poses_at(std::span<const TimePoint> t, std::span<Pose> out) const {
+  if (t.empty()) return;
+  const double half_speed = 0.5 * speed_rad_s_;
+  const double h0 = half_speed * (t[0] - t0_).seconds();
+  const double s0 = std::sin(h0), c0 = std::cos(h0);
+  double widest = 0;  // the largest half angle from t[0]
+  for (const TimePoint& ti : t) widest = std::max(widest, std::abs(half_speed * (ti - t[0]).seconds()));
+  if (widest <= kTinyAngle) return add_angles<sincos_tiny>(t, out, half_speed, s0, c0, axis_);
+  if (widest <= kSmallAngle) return add_angles<sincos_small>(t, out, half_speed, s0, c0, axis_);
+  for (std::size_t i = 0; i < t.size(); ++i) out[i] = pose_at(t[i]).pose;
+}
+
 std::string ConstantTurn::describe() const {
   char buf[96];
   std::snprintf(buf, sizeof buf, "constant turn at %g deg/s", rad_to_deg(speed_rad_s_));

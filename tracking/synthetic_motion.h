@@ -38,6 +38,9 @@ class ConstantTurn final : public MotionSource {
  public:
   ConstantTurn(double speed_deg_s, Vec3 axis = {0, 1, 0}, TimePoint t0 = TimePoint::origin());
   PoseSample pose_at(TimePoint t) const override;
+  // The half angle at t[i] as the half angle at t[0] plus a small one (angle addition): one sine and
+  // cosine per batch, polynomials for the rest; within a few ulps of pose_at.
+  void poses_at(std::span<const TimePoint> t, std::span<Pose> out) const override;
   Vec3 position_at(TimePoint) const override { return {0, 0, 0}; }  // rotation only
   std::string describe() const override;
 

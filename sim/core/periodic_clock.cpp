@@ -6,11 +6,22 @@ namespace mtp {
 
 PeriodicClock::PeriodicClock(TimePoint t0, Rational period) : t0_(t0), period_(period) {
   if (period_.num <= 0 || period_.den <= 0) throw std::invalid_argument("mtpsim: a clock period must be positive");
+  q_ = period_.num / period_.den;
+  r_ = period_.num % period_.den;
 }
 
 PeriodicClock PeriodicClock::at_hz(double hz, TimePoint t0) { return PeriodicClock(t0, Rational::period_of_hz(hz)); }
 
-TimePoint PeriodicClock::tick(std::int64_t n) const { return t0_ + Duration::ns(period_.times_rounded(n)); }
+TimePoint PeriodicClock::tick(std::int64_t n) const {
+  // n >= 0 without overflow: n·r = pq·den + pr, and round half up of pr/den is 1 where 2·pr >= den,
+  // exactly Rational::times_rounded's floor((2·n·num + den) / (2·den)).
+  std::int64_t whole = 0, part = 0, sum = 0;
+  if (n >= 0 && !__builtin_mul_overflow(n, q_, &whole) && !__builtin_mul_overflow(n, r_, &part)) {
+    const std::int64_t pq = part / period_.den, pr = part % period_.den;
+    if (!__builtin_add_overflow(whole, pq + (pr >= period_.den - pr ? 1 : 0), &sum)) return t0_ + Duration::ns(sum);
+  }
+  return t0_ + Duration::ns(period_.times_rounded(n));
+}
 
 std::int64_t PeriodicClock::index_at_or_before(TimePoint t) const {
   // Estimate with exact floor division, then step over the at most one-off effect of rounding.

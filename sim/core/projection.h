@@ -47,6 +47,11 @@ class Projection {
   glm::dvec2 pixel_of_tangents(double tx, double ty) const {
     return glm::dvec2((tx - tl_) * x_per_tan_, (ty - td_) * y_per_tan_);
   }
+  // pixel_of_tangents's constants, for code that repeats it on many points at once.
+  double tan_left() const { return tl_; }
+  double tan_down() const { return td_; }
+  double pixels_per_tan_x() const { return x_per_tan_; }
+  double pixels_per_tan_y() const { return y_per_tan_; }
   // The unit view-space direction through pixel coordinates (x, y) (y up): to_pixel's inverse.
   glm::dvec3 direction(const glm::dvec2& pixel) const;
   // The GL-style clip matrix (column-major GLM, acting on column vectors) for near/far distances

@@ -6,11 +6,6 @@
 
 namespace mtp::metrics {
 
-namespace {
-// Points more than 89° off the true eye's view axis: the tangent explodes (at 90° it is infinite).
-const double kMinAxisCosine = std::cos(deg_to_rad(89.0));
-}  // namespace
-
 ErrorModel::ErrorModel(std::vector<EyeGeometry> eyes, double depth_m) : eyes_(std::move(eyes)), depth_(depth_m) {
   if (eyes_.empty()) throw std::invalid_argument("error model: no eye");
   for (const EyeGeometry& e : eyes_)

@@ -19,6 +19,7 @@
 // head, vergence, chromatic aberration (one polynomial, the green channel's, for geometry).
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -30,6 +31,9 @@
 #include "sim/core/projection.h"
 
 namespace mtp::metrics {
+
+// Points more than 89° off the true eye's view axis take the angle fallback (the tangent explodes).
+inline const double kMinAxisCosine = std::cos(deg_to_rad(89.0));
 
 struct EyeGeometry {
   Projection projection;

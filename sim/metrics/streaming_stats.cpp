@@ -14,6 +14,7 @@ StreamingStats::StreamingStats(double relative_error, double zero_below)
   gamma_ = (1 + alpha_) / (1 - alpha_);
   log_gamma_ = std::log(gamma_);
   inv_log_gamma_ = 1.0 / log_gamma_;
+  bucket_margin_ = 1e-12 * inv_log_gamma_;
 }
 
 void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
@@ -43,38 +44,27 @@ void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
   counts[static_cast<std::size_t>(index - offset)] += n;
 }
 
-std::int64_t StreamingStats::index_of(double m) const {
-  return static_cast<std::int64_t>(std::ceil(std::log(m) * inv_log_gamma_));
-}
-
 double StreamingStats::value_of(std::int64_t i) const {
   return 2.0 * std::exp(static_cast<double>(i) * log_gamma_) / (gamma_ + 1.0);
 }
 
-void StreamingStats::add(double x) {
-  if (!std::isfinite(x))
-    throw std::invalid_argument("StreamingStats: a non-finite value (" + std::to_string(x) + ")");
-  ++n_;
-  // Neumaier-compensated sum.
-  const double t = sum_ + x;
-  sum_c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
-  sum_ = t;
-  // Welford.
-  const double d = x - w_mean_;
-  w_mean_ += d / static_cast<double>(n_);
-  w_m2_ += d * (x - w_mean_);
-  if (n_ == 1) {
-    min_ = max_ = x;
-  } else {
-    min_ = std::min(min_, x);
-    max_ = std::max(max_, x);
+namespace detail {
+LogTable::LogTable() {
+  constexpr int n = 1 << kLogTableBits;
+  for (int j = 0; j < n; ++j) {
+    const double c = 1.0 + (j + 0.5) / n;
+    e[j] = {std::log(c), 1.0 / c};
   }
-  const double m = std::abs(x);
-  if (m < zero_below_) {
-    ++zeros_;
-  } else {
-    (x > 0 ? pos_ : neg_).add(index_of(m));
-  }
+}
+const LogTable kLogTable;
+}  // namespace detail
+
+std::int64_t StreamingStats::exact_bucket_of(double m) const {
+  return static_cast<std::int64_t>(std::ceil(std::log(m) * inv_log_gamma_));
+}
+
+void StreamingStats::reject(double x) {
+  throw std::invalid_argument("StreamingStats: a non-finite value (" + std::to_string(x) + ")");
 }
 
 void StreamingStats::merge(const StreamingStats& o) {

@@ -18,12 +18,17 @@
 // Ignores: merging sketches of different α; NaN (rejected).
 #pragma once
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "sim/metrics/distribution.h"
 
 namespace mtp::sim {
+
+class StreamingStatsBlock;
 
 class StreamingStats {
  public:
@@ -33,8 +38,9 @@ class StreamingStats {
 
   explicit StreamingStats(double relative_error = kDefaultRelativeError, double zero_below = kZeroBelow);
 
-  // Adds one value; throws std::invalid_argument for NaN or infinity.
-  void add(double x);
+  // Adds one value; throws std::invalid_argument for NaN or infinity. Inline: a metric adds a value
+  // per measured line per refresh, and the common case (a bucket already held) is a few operations.
+  [[gnu::always_inline]] inline void add(double x);
   // Adds every value another accumulator (of the same α) has seen.
   void merge(const StreamingStats& other);
 
@@ -47,26 +53,107 @@ class StreamingStats {
   double quantile(double q) const;
   Distribution summary() const;
   double relative_error() const { return alpha_; }
+  // The bucket a magnitude m > 0 falls in: ceil(log(m) / log γ) as std::log computes it. Evaluated
+  // from the exponent bits, a 1024-entry table and a short series, with std::log taken only where that
+  // estimate lies near a bucket boundary, so the answer is std::log's (tested).
+  std::int64_t bucket_of(double m) const;
   // Counters held (the memory the histogram takes, in buckets).
   std::size_t buckets() const { return pos_.counts.size() + neg_.counts.size(); }
 
  private:
+  friend class StreamingStatsBlock;  // keeps the moments of many accumulators side by side
   struct Side {  // buckets of one sign: counts[i] is bucket (offset + i)
     std::int64_t offset = 0;
     std::vector<std::uint64_t> counts;
-    void add(std::int64_t index, std::uint64_t n = 1);
+    void add(std::int64_t index, std::uint64_t n = 1);  // grows or collapses the store as needed
+    void add_one(std::int64_t index) {
+      const auto k = static_cast<std::uint64_t>(index - offset);
+      if (k < counts.size()) ++counts[k];
+      else add(index);
+    }
   };
-  std::int64_t index_of(double magnitude) const;
+  [[noreturn]] static void reject(double x);
+  std::int64_t exact_bucket_of(double magnitude) const;
   double value_of(std::int64_t index) const;
   double order_statistic(std::uint64_t rank) const;  // 0-based rank, estimated
 
   double alpha_, gamma_, log_gamma_, zero_below_;
   double inv_log_gamma_;  // 1 / log γ: an index is a logarithm and a multiply
+  double bucket_margin_;  // 1e-12 / log γ: bucket_of's distance from a boundary that needs std::log
   std::uint64_t n_ = 0, zeros_ = 0;
   double sum_ = 0, sum_c_ = 0;    // Neumaier
   double w_mean_ = 0, w_m2_ = 0;  // Welford
   double min_ = 0, max_ = 0;
   Side pos_, neg_;
 };
+
+inline void StreamingStats::add(double x) {
+  if (!std::isfinite(x)) reject(x);
+  ++n_;
+  // Neumaier-compensated sum.
+  const double t = sum_ + x;
+  sum_c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
+  sum_ = t;
+  // Welford.
+  const double d = x - w_mean_;
+  w_mean_ += d / static_cast<double>(n_);
+  w_m2_ += d * (x - w_mean_);
+  if (n_ == 1) {
+    min_ = max_ = x;
+  } else {
+    min_ = std::min(min_, x);
+    max_ = std::max(max_, x);
+  }
+  const double m = std::abs(x);
+  if (m < zero_below_) {
+    ++zeros_;
+  } else {
+    (x > 0 ? pos_ : neg_).add_one(bucket_of(m));
+  }
+}
+
+namespace detail {
+// log(c_j) and 1/c_j at the centres c_j = 1 + (j + 1/2)/1024 of the mantissa's 1024 top-bit
+// intervals (16 KiB).
+constexpr int kLogTableBits = 10;
+struct LogTable {
+  struct Entry {
+    double log_c, inv_c;
+  } e[1 << kLogTableBits];
+  LogTable();
+};
+extern const LogTable kLogTable;
+constexpr double kLn2 = 0.69314718055994530942;
+
+// ceil(log(m)·inv_log_gamma) for m > 0 from the exponent bits, the table and log(1 + r) to r³;
+// `exact` is set where that estimate is within `margin` of an integer (or m is subnormal or not
+// finite), where the caller must take std::log.
+inline std::int64_t bucket_estimate(double m, double inv_log_gamma, double margin, bool& exact) {
+  const auto bits = std::bit_cast<std::uint64_t>(m);
+  const auto biased = static_cast<std::int64_t>(bits >> 52);  // m > 0: no sign bit
+  exact = biased == 0 || biased == 0x7ff;
+  if (exact) return 0;
+  const auto j = static_cast<std::size_t>((bits >> (52 - kLogTableBits)) & ((1 << kLogTableBits) - 1));
+  const double f = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);  // [1, 2)
+  const LogTable::Entry& c = kLogTable.e[j];
+  const double r = f * c.inv_c - 1.0;  // |r| < 1/2048
+  // log(1 + r) to r^3 (the rest is below 2e-14), plus log c_j and the exponent's ln 2.
+  const double log1p_r = r * (1.0 + r * (-0.5 + r * (1.0 / 3)));
+  const double y = (static_cast<double>(biased - 1023) * kLn2 + c.log_c + log1p_r) * inv_log_gamma;
+  // Both this estimate and std::log's are within 1e-13 of log m (|log m| < 745 for a double), so
+  // where y is further than 1e-12/log γ from an integer, they have the same ceiling.
+  auto fl = static_cast<std::int64_t>(y);
+  if (static_cast<double>(fl) > y) --fl;  // floor
+  const double frac = y - static_cast<double>(fl);
+  exact = frac < margin || frac > 1.0 - margin;
+  return fl + 1;
+}
+}  // namespace detail
+
+inline std::int64_t StreamingStats::bucket_of(double m) const {
+  bool exact = false;
+  const std::int64_t b = detail::bucket_estimate(m, inv_log_gamma_, bucket_margin_, exact);
+  return exact ? exact_bucket_of(m) : b;
+}
 
 }  // namespace mtp::sim

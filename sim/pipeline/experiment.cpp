@@ -7,7 +7,9 @@
 
 #include <charconv>
 
+#include "sim/metrics/error_batch.h"
 #include "sim/metrics/streaming_stats.h"
+#include "sim/metrics/streaming_stats_block.h"
 
 namespace mtp::sim {
 
@@ -75,8 +77,18 @@ class Measurer final : public RefreshSink {
         lines_.push_back(points_of(
             panel, spec.metric, static_cast<int>((2 * std::int64_t{i} + 1) * n_lines / (2 * std::int64_t{want}))));
     }
-    line_err_.assign(lines_.size(), pixel_stats());
-    line_lat_.assign(lines_.size(), ms_stats());
+    line_err_ = StreamingStatsBlock(lines_.size(), pixel_stats());
+    line_lat_ = StreamingStatsBlock(lines_.size(), ms_stats());
+    line_band_.assign(lines_.size(), nullptr);
+    line_shown_.assign(lines_.size(), Pose{});
+    batched_ = metrics::ErrorBatch::applies(*spec.metric.model);
+    item_begin_.push_back(0);
+    for (const LinePoints& l : lines_) {
+      if (batched_)
+        for (const LinePoint& q : l.points) batch_.add_point(*spec.metric.model, q.eye, q.pixel, q.direction);
+      item_begin_.push_back(item_begin_.back() + l.points.size());
+      max_points_ = std::max(max_points_, l.points.size());
+    }
   }
 
   void refresh(const RefreshRecord& rr) override {
@@ -88,14 +100,19 @@ class Measurer final : public RefreshSink {
     if (ref.frame_id < 0 || !ref.shown.use.tracked) return;
     const metrics::ErrorModel& model = *spec_.metric.model;
     const int lines = panel_.lines();
+    const display::Panel::RefreshTimes times = panel_.refresh_times(rr.refresh);
+    // The photon times of the reference line and the measured lines, and the truth at all of them in
+    // one call (a source may answer a batch of close times for less than one at a time).
+    update_photon_offsets(times);
+    for (std::size_t k = 0; k < photon_offset_.size(); ++k) photon_[k] = times.scanout_start + photon_offset_[k];
+    truth_.poses_at(photon_, truth_at_);
     DisplayedFrame d;
     d.refresh = rr.refresh;
     d.frame_id = ref.frame_id;
     d.repeat = rr.repeat;
     d.vblank = rr.vblank;
     d.pose_time = ref.pose_time;
-    const display::Panel::RefreshTimes times = panel_.refresh_times(rr.refresh);
-    d.photon_time = panel_.photon_time(times, ref_.line);
+    d.photon_time = photon_[0];
     d.bands = static_cast<int>(rr.bands.size());
     d.tear_lines = static_cast<int>(rr.tear_lines.size());
     d.warped = ref.warped;
@@ -112,47 +129,62 @@ class Measurer final : public RefreshSink {
     d.wait_ms = (written - app_end).millis();
     d.display_ms = (d.photon_time - written).millis();
     d.horizon_ms = u.horizon.millis();
-    const Pose true_pose = truth_.pose_at(d.photon_time).pose;
+    const Pose& true_pose = truth_at_[0];
     const Pose shown = ref.shown.at(ref_.line, lines);
     d.error_deg = rad_to_deg(angle_between(shown.orientation, true_pose.orientation));
     d.error_angle_px = model.angle_px(shown, true_pose);
     for (const LinePoint& q : ref_.points)
       d.error_px = std::max(d.error_px, model.error_px(shown, true_pose, q.eye, q.pixel, q.direction));
-    all_err_.add(d.error_px);
-    all_angle_.add(d.error_angle_px);
-    all_lat_.add(d.latency_ms);
-    tracking_.add(d.tracking_ms);
-    staleness_.add(d.staleness_ms);
-    app_.add(d.app_ms);
-    wait_.add(d.wait_ms);
-    display_.add(d.display_ms);
-    horizon_.add(d.horizon_ms);
+    {
+      std::size_t k = 0;
+      for (double v : {d.error_px, d.error_angle_px, d.latency_ms, d.tracking_ms, d.staleness_ms, d.app_ms,
+                       d.wait_ms, d.display_ms, d.horizon_ms})
+        frame_.put(k++, v);
+      frame_.add_round();
+    }
     ++r_.measured;
     out_.frame(d);
+    // The measured lines: the pose each shows, then every point's error in one batch where the model
+    // allows it (metrics/error_batch.h: bit for bit error_px), then the statistics in line order.
+    const bool one_band = rr.bands.size() == 1;
     for (std::size_t i = 0; i < lines_.size(); ++i) {
-      const ShownBand& b = band_of(rr, lines_[i].line);
-      if (b.frame_id < 0 || !b.shown.use.tracked) continue;
-      const TimePoint photon = panel_.photon_time(times, lines_[i].line);
-      const Pose truth = truth_.pose_at(photon).pose;
-      const Pose p = b.shown.at(lines_[i].line, lines);
-      for (const LinePoint& q : lines_[i].points) line_err_[i].add(model.error_px(p, truth, q.eye, q.pixel, q.direction));
-      line_lat_[i].add((photon - b.shown.use.sensor).millis());
+      const ShownBand& b = one_band ? rr.bands.front() : band_of(rr, lines_[i].line);
+      line_band_[i] = b.frame_id >= 0 && b.shown.use.tracked ? &b : nullptr;
+      if (!line_band_[i]) continue;
+      line_shown_[i] = b.shown.at(lines_[i].line, lines);
+      if (batched_)
+        for (std::size_t k = item_begin_[i]; k < item_begin_[i + 1]; ++k) {
+          batch_.set_shown(k, line_shown_[i].orientation);
+          batch_.set_truth(k, truth_at_[i + 1].orientation);
+        }
     }
+    if (batched_) metrics::errors_px(batch_);  // an unmeasured line's points are computed and ignored
+    // One round per column (and eye): each line's j-th point.
+    for (std::size_t j = 0; j < max_points_; ++j) {
+      for (std::size_t i = 0; i < lines_.size(); ++i) {
+        const std::vector<LinePoint>& points = lines_[i].points;
+        if (!line_band_[i] || j >= points.size()) continue;
+        const std::size_t k = item_begin_[i] + j;
+        const LinePoint& q = points[j];
+        line_err_.put(i, batched_ && batch_.ok[k]
+                             ? batch_.err[k]
+                             : model.error_px(line_shown_[i], truth_at_[i + 1], q.eye, q.pixel, q.direction));
+      }
+      line_err_.add_round();
+    }
+    for (std::size_t i = 0; i < lines_.size(); ++i)
+      if (line_band_[i]) line_lat_.put(i, (photon_[i + 1] - line_band_[i]->shown.use.sensor).millis());
+    line_lat_.add_round();
   }
+
   void finish() {
-    r_.error_px = all_err_.summary();
-    r_.error_angle_px = all_angle_.summary();
-    r_.latency_ms = all_lat_.summary();
-    r_.tracking_ms = tracking_.summary();
-    r_.staleness_ms = staleness_.summary();
-    r_.app_ms = app_.summary();
-    r_.wait_ms = wait_.summary();
-    r_.display_ms = display_.summary();
-    r_.horizon_ms = horizon_.summary();
+    Distribution* frame_stats[] = {&r_.error_px, &r_.error_angle_px, &r_.latency_ms, &r_.tracking_ms,
+                                   &r_.staleness_ms, &r_.app_ms, &r_.wait_ms, &r_.display_ms, &r_.horizon_ms};
+    for (std::size_t k = 0; k < std::size(frame_stats); ++k) *frame_stats[k] = frame_.stats(k).summary();
     for (std::size_t i = 0; i < lines_.size(); ++i) {
       const int l = lines_[i].line;
       r_.lines.push_back({l, panel_.physical_index(l), display::to_string(panel_.eye_of_line(l)),
-                          line_err_[i].summary(), line_lat_[i].summary()});
+                          line_err_.stats(i).summary(), line_lat_.stats(i).summary()});
     }
   }
 
@@ -165,6 +197,23 @@ class Measurer final : public RefreshSink {
     return it != rr.bands.end() ? *it : rr.bands.back();
   }
 
+
+  // A line's photon time less its refresh's scanout start depends only on the refresh's timing (its
+  // active scanout, the next one's, and the time between their starts), so it is computed once for
+  // each timing seen: for a fixed-rate panel, once per run.
+  void update_photon_offsets(const display::Panel::RefreshTimes& t) {
+    const Duration period = t.next_scanout_start - t.scanout_start;
+    if (!photon_offset_.empty() && t.active == offsets_active_ && t.next_active == offsets_next_active_ &&
+        period == offsets_period_)
+      return;
+    offsets_active_ = t.active, offsets_next_active_ = t.next_active, offsets_period_ = period;
+    photon_offset_.clear();
+    photon_offset_.push_back(panel_.photon_time(t, ref_.line) - t.scanout_start);
+    for (const LinePoints& l : lines_) photon_offset_.push_back(panel_.photon_time(t, l.line) - t.scanout_start);
+    photon_.resize(photon_offset_.size());
+    truth_at_.resize(photon_offset_.size());
+  }
+
   const ExperimentSpec& spec_;
   const display::Panel& panel_;
   const tracking::MotionSource& truth_;
@@ -173,7 +222,21 @@ class Measurer final : public RefreshSink {
   TimePoint measure_from_;
   LinePoints ref_;
   std::vector<LinePoints> lines_;
-  std::vector<StreamingStats> line_err_, line_lat_;
+  // Per measured line, side by side (metrics/streaming_stats_block.h).
+  StreamingStatsBlock line_err_{0, pixel_stats()}, line_lat_{0, ms_stats()};
+  // [0] the reference line, [1 + i] measured line i.
+  std::vector<Duration> photon_offset_;
+  std::vector<TimePoint> photon_;
+  std::vector<Pose> truth_at_;
+  // Per measured line, this refresh: the band showing it (null: not measured) and the pose shown.
+  std::vector<const ShownBand*> line_band_;
+  std::vector<Pose> line_shown_;
+  // Every measured point in line order (line i's are [item_begin_[i], item_begin_[i + 1])).
+  bool batched_ = false;
+  metrics::ErrorBatch batch_;
+  std::vector<std::size_t> item_begin_;
+  std::size_t max_points_ = 0;  // the most points on one line
+  Duration offsets_active_, offsets_next_active_, offsets_period_;
   // Errors resolved to a thousandth of a pixel and times to a nanosecond (1e-6 ms, the clock's own
   // resolution); smaller magnitudes count as zero, so that rare near-zero values (a drifting fused yaw
   // carries the error through zero now and then) do not spread the histograms over ever more decades
@@ -182,9 +245,9 @@ class Measurer final : public RefreshSink {
     return StreamingStats(StreamingStats::kDefaultRelativeError, kPixelResolution);
   }
   static StreamingStats ms_stats() { return StreamingStats(StreamingStats::kDefaultRelativeError, kMsResolution); }
-  StreamingStats all_err_ = pixel_stats(), all_angle_ = pixel_stats(), all_lat_ = ms_stats(),
-                 tracking_ = ms_stats(), staleness_ = ms_stats(), app_ = ms_stats(), wait_ = ms_stats(),
-                 display_ = ms_stats(), horizon_ = ms_stats();
+  // Per displayed frame, in finish()'s order: error, small-angle error, latency and its spans, horizon.
+  StreamingStatsBlock frame_{{pixel_stats(), pixel_stats(), ms_stats(), ms_stats(), ms_stats(), ms_stats(),
+                              ms_stats(), ms_stats(), ms_stats()}};
 };
 
 // Keeps what it is given.

@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <random>
+#include <stdexcept>
+
 #include "sim/core/int128.h"
 #include "sim/core/periodic_clock.h"
 #include "sim/core/random.h"
@@ -121,6 +124,27 @@ TEST_CASE("n times a period rounds half up exactly, in 64 bits where it fits and
       if (rng.below(4) == 0) n = -n;
       INFO(n << " x " << r.num << "/" << r.den);
       REQUIRE(r.times_rounded(n) == reference(n, r));
+    }
+  }
+}
+
+TEST_CASE("A periodic clock's tick is its period times n rounded half up, on both of its paths", "[core]") {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 2000; ++k) {
+    const std::int64_t den = static_cast<std::int64_t>(rng() % 1'000'000) + 1;
+    const std::int64_t num = static_cast<std::int64_t>(rng() % 4'000'000'000'000ULL) + 1;
+    const Rational period = Rational::make(num, den);
+    const PeriodicClock clock(TimePoint::from_ns(-12345), period);
+    for (std::int64_t n : {std::int64_t{0}, std::int64_t{1}, std::int64_t{7'776'000},
+                           static_cast<std::int64_t>(rng() % 1'000'000'000), std::int64_t{-3}}) {
+      std::int64_t expected = 0;
+      try {
+        expected = period.times_rounded(n);
+      } catch (const std::overflow_error&) {
+        CHECK_THROWS_AS(clock.tick(n), std::overflow_error);
+        continue;
+      }
+      REQUIRE(clock.tick(n) == TimePoint::from_ns(-12345) + Duration::ns(expected));
     }
   }
 }

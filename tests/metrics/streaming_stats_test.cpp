@@ -125,3 +125,31 @@ TEST_CASE("Rare tiny values collapse into the lowest bucket kept, so memory is b
   CHECK(s.min() == all.front());  // exact min and max are kept whatever collapses
   CHECK(s.quantile(0.001) >= s.min());
 }
+
+TEST_CASE("A magnitude's bucket is the one std::log's ceiling gives, at bucket boundaries too", "[metrics]") {
+  const double alpha = GENERATE(1e-3, 1e-2, 1e-4, 0.2);
+  const StreamingStats s(alpha);
+  const double gamma = (1 + alpha) / (1 - alpha), inv_log_gamma = 1.0 / std::log(gamma);
+  auto exact = [&](double m) { return static_cast<std::int64_t>(std::ceil(std::log(m) * inv_log_gamma)); };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> decade(-300.0, 300.0);
+  std::size_t checked = 0;
+  for (int k = 0; k < 200000; ++k) {  // spread over the whole double range
+    const double m = std::pow(10.0, decade(rng));
+    REQUIRE(s.bucket_of(m) == exact(m));
+    ++checked;
+  }
+  // At and around the boundaries γ^i, where an estimate of the logarithm could fall either way.
+  for (int i = -2000; i <= 2000; i += 7) {
+    double m = std::pow(gamma, i);
+    for (int step = 0; step < 8; ++step) m = std::nextafter(m, 0.0);
+    for (int step = 0; step < 16; ++step, m = std::nextafter(m, INFINITY)) {
+      INFO("m = " << m);
+      REQUIRE(s.bucket_of(m) == exact(m));
+      ++checked;
+    }
+  }
+  // Subnormal and the largest magnitudes.
+  for (double m : {4.9e-324, 1e-310, 2.2250738585072014e-308, 1.7976931348623157e308}) CHECK(s.bucket_of(m) == exact(m));
+  CHECK(checked > 200000);
+}

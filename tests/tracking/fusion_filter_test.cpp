@@ -203,3 +203,30 @@ TEST_CASE("The fusion tracker survives dropped samples and jittered timestamps",
   CHECK(rad_to_deg(tr.max_yaw_error()) < 5.0);
   CHECK(rad_to_deg(tr.max_yaw_error()) > 0.01);
 }
+
+TEST_CASE("The fusion tracker's diagnostics are the worst and the latest errors of its reports", "[tracking]") {
+  const bool jitter = GENERATE(false, true);
+  ImuModelConfig c;  // the default noisy IMU
+  if (jitter) c.jitter = Duration::us(50);
+  const Sinusoid motion(30.0, 0.7, 0.0, glm::normalize(Vec3(0.3, 1, 0.2)));
+  FusionConfig fc;  // complementary: tilt corrected, yaw drifting
+  FusionTracker tr(motion, c, fc, 9, TimePoint::origin());
+  struct Recorder final : ReportObserver {
+    std::vector<TrackerReport> reports;
+    void observe(const TrackerReport& r) override { reports.push_back(r); }
+  } rec;
+  tr.deliver(TimePoint::from_seconds(20), rec);
+  REQUIRE(rec.reports.size() > 19000);
+  double tilt = 0, yaw = 0, last_yaw = 0;
+  for (const TrackerReport& r : rec.reports) {
+    const Quat truth = motion.pose_at(r.sensor_time).pose.orientation;
+    tilt = std::max(tilt, tilt_error(r.pose.orientation, truth));
+    last_yaw = yaw_error(r.pose.orientation, truth);
+    yaw = std::max(yaw, std::abs(last_yaw));
+  }
+  CHECK(tilt > 1e-6);
+  CHECK(yaw > 1e-6);
+  CHECK_THAT(tr.max_tilt_error(), WithinRel(tilt, 1e-12));
+  CHECK_THAT(tr.max_yaw_error(), WithinRel(yaw, 1e-12));
+  CHECK(tr.final_yaw_error() == last_yaw);
+}

@@ -140,3 +140,29 @@ TEST_CASE("Standing still with tremor: small angles, speed dominated by the 8-12
   CHECK_THAT(rad_to_deg(std::sqrt(sa)), WithinRel(std::hypot(0.3, 0.05), 0.08));
   CHECK(worst < 3.0);  // standing still: a few tenths of a degree per axis, never a turn
 }
+
+TEST_CASE("A constant turn's batched poses match its poses one at a time to a few ulps", "[tracking]") {
+  const double speed = GENERATE(1.0, 100.0, 300.0, -250.0, 5000.0);
+  const double hours = GENERATE(0.0, 1.0, 24.0);
+  const ConstantTurn turn(speed, glm::normalize(Vec3(0.2, 1.0, -0.3)));
+  // The photon times of a refresh's measured lines (11 ms apart at most), and a batch spanning more
+  // than the small-angle range (the direct path).
+  const TimePoint t0 = TimePoint::origin() + Duration::ns(static_cast<std::int64_t>(hours * 3.6e12)) + Duration::ns(777);
+  for (std::int64_t spread_ns : {std::int64_t{11'000'000}, std::int64_t{2'000'000'000}}) {
+    std::vector<TimePoint> t;
+    for (int i = 0; i < 33; ++i) t.push_back(t0 + Duration::ns(spread_ns * ((i * 17) % 33) / 33));
+    std::vector<Pose> out(t.size());
+    turn.poses_at(t, out);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const Quat a = out[i].orientation, b = turn.pose_at(t[i]).pose.orientation;
+      INFO(speed << " deg/s at " << hours << " h, spread " << spread_ns << " ns, sample " << i);
+      // The angle itself is rounded to an ulp of ω·t (about 1e-12 rad after a day at 300 deg/s).
+      const double tol = 4e-16 * (1.0 + std::abs(deg_to_rad(speed)) * (t[i] - TimePoint::origin()).seconds());
+      CHECK_THAT(a.w, WithinAbs(b.w, tol));
+      CHECK_THAT(a.x, WithinAbs(b.x, tol));
+      CHECK_THAT(a.y, WithinAbs(b.y, tol));
+      CHECK_THAT(a.z, WithinAbs(b.z, tol));
+      CHECK(out[i].position == Vec3(0, 0, 0));
+    }
+  }
+}

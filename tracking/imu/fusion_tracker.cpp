@@ -28,8 +28,19 @@ FusionTracker::FusionTracker(const MotionSource& truth, const ImuModelConfig& im
   newest_.pose = truth.pose_at(begin).pose;
   newest_.pose.orientation = initial;
   newest_.angular_velocity_rad_s = Vec3(0, 0, 0);
-  pending_ = model_.next();
+  fetch_next();
+  final_estimate_ = final_truth_ = initial;
 }
+
+void FusionTracker::fetch_next() {
+  pending_ = model_.next();
+  pending_truth_ = pending_.sample_time == model_.tick_of_last() ? model_.truth_of_last()
+                                                                  : truth_.pose_at(pending_.sample_time).pose;
+}
+
+double FusionTracker::max_tilt_error() const { return std::atan2(worst_tilt_sin_, worst_tilt_cos_); }
+double FusionTracker::max_yaw_error() const { return std::abs(yaw_error(worst_yaw_, Quat(1, 0, 0, 0))); }
+double FusionTracker::final_yaw_error() const { return yaw_error(final_estimate_, final_truth_); }
 
 void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
   if (t < asked_) throw std::logic_error("fusion tracker: asked for an earlier time than before");
@@ -39,15 +50,22 @@ void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
     filter_.update(s);
     // FIFO: never before the previous one.
     TrackerReport r = fused_report(filter_, s, std::max(s.arrival_time, newest_.arrival), reports_++);
-    const Pose truth = truth_.pose_at(s.sample_time).pose;
+    const Pose& truth = pending_truth_;
     r.pose.position = truth.position;
     newest_ = r;
     const Quat& qt = truth.orientation;
-    max_tilt_ = std::max(max_tilt_, tilt_error(filter_.orientation(), qt));
-    final_yaw_ = yaw_error(filter_.orientation(), qt);
-    max_yaw_ = std::max(max_yaw_, std::abs(final_yaw_));
+    const Quat& qe = filter_.orientation();
+    // Tilt: the angle between the two up vectors, atan2(|a×b|, a·b); a larger angle has the larger
+    // sin(θ − θ_worst) = |a×b|·cos_worst − a·b·sin_worst (both angles in [0, π]).
+    const Vec3 a = glm::conjugate(qe) * Vec3(0, 1, 0), b = glm::conjugate(qt) * Vec3(0, 1, 0);
+    const double ts = glm::length(glm::cross(a, b)), tc = glm::dot(a, b);
+    if (ts * worst_tilt_cos_ - tc * worst_tilt_sin_ > 0) worst_tilt_sin_ = ts, worst_tilt_cos_ = tc;
+    // Yaw: |2·atan2(e.y, e.w)| wrapped is 2·atan2(|e.y|, |e.w|); compared the same way.
+    const Quat e = qe * glm::conjugate(qt);
+    if (std::abs(e.y) * std::abs(worst_yaw_.w) > std::abs(worst_yaw_.y) * std::abs(e.w)) worst_yaw_ = e;
+    final_estimate_ = qe, final_truth_ = qt;
     if (to) to->observe(r);
-    pending_ = model_.next();
+    fetch_next();
   }
 }
 

@@ -33,13 +33,15 @@ class FusionTracker final : public Tracker {
   const FusionStats& fusion_stats() const { return filter_.stats(); }
   // Largest tilt and yaw errors against the truth at the sample times so far (rad), and the latest yaw
   // error: diagnostics of the filter, never seen by the application.
-  double max_tilt_error() const { return max_tilt_; }
-  double max_yaw_error() const { return max_yaw_; }
-  double final_yaw_error() const { return final_yaw_; }
+  double max_tilt_error() const;
+  double max_yaw_error() const;
+  double final_yaw_error() const;
 
  private:
   // Steps every sample that arrived by t through the filter; `to` (if any) observes each report.
   void step_to(TimePoint t, ReportObserver* to);
+  // The next sample from the model, and the truth at its sample time.
+  void fetch_next();
 
   const MotionSource& truth_;
   ImuModelConfig imu_cfg_;
@@ -47,10 +49,16 @@ class FusionTracker final : public Tracker {
   ImuModel model_;
   OrientationFilter filter_;
   ImuSample pending_;  // the next sample, not yet arrived
+  Pose pending_truth_;  // the truth at its sample time
   TrackerReport newest_;
   std::uint64_t reports_ = 1;  // the calibrated start counts as the first report
   TimePoint asked_ = TimePoint::min();
-  double max_tilt_ = 0, max_yaw_ = 0, final_yaw_ = 0;
+  // The diagnostics without a trigonometric call per sample: the worst sample's tilt as the (|a×b|, a·b)
+  // pair of the two up vectors (compared by cross-multiplication, as the angles order), the worst yaw
+  // as its error quaternion, the latest as the estimate and truth; the angles are taken when asked.
+  double worst_tilt_sin_ = 0, worst_tilt_cos_ = 1;
+  Quat worst_yaw_{1, 0, 0, 0};
+  Quat final_estimate_{1, 0, 0, 0}, final_truth_{1, 0, 0, 0};
 };
 
 }  // namespace mtp::tracking

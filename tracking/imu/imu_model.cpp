@@ -69,7 +69,7 @@ ImuSample ImuModel::next() {
 
 ImuSample ImuModel::sample(bool& dropped) {
   {
-    const TimePoint t_prev = clock_.tick(n_ - 1), t = clock_.tick(n_);
+    const TimePoint t_prev = last_tick_ != TimePoint::min() ? last_tick_ : clock_.tick(n_ - 1), t = clock_.tick(n_);
     const double dt = (t - t_prev).seconds();
     const PoseSample truth_now = truth_.pose_at(t);
     const Quat q = truth_now.pose.orientation;
@@ -88,16 +88,23 @@ ImuSample ImuModel::sample(bool& dropped) {
     }
     Vec3 rate = delta / dt;
     prev_q_ = q;
+    last_truth_ = truth_now.pose;
+    last_tick_ = t;
     // Bias random walk over the interval, then white noise.
     // (A walk of zero density adds exact zeros: its stream, used by nothing else, is not drawn.)
     if (cfg_.gyro_bias_walk_deg_s_rt_s != 0)
       gyro_bias_ += normal3(gyro_walk_, deg_to_rad(cfg_.gyro_bias_walk_deg_s_rt_s) * std::sqrt(dt));
     if (cfg_.accel_bias_walk_m_s2_rt_s != 0)
       accel_bias_ += normal3(accel_walk_, cfg_.accel_bias_walk_m_s2_rt_s * std::sqrt(dt));
-    const double rt_rate = std::sqrt(1.0 / dt);
-    rate += gyro_bias_ + normal3(gyro_noise_, deg_to_rad(cfg_.gyro_noise_deg_s_rt_hz) * rt_rate);
-    Vec3 f = specific_force_body(t, truth_now.pose) + accel_bias_ +
-             normal3(accel_noise_, cfg_.accel_noise_m_s2_rt_hz * rt_rate);
+    // The white noise's sigmas depend on the interval alone (a periodic clock's take two values at most).
+    if ((t - t_prev) != noise_interval_) {
+      noise_interval_ = t - t_prev;
+      const double rt_rate = std::sqrt(1.0 / dt);
+      gyro_sigma_ = deg_to_rad(cfg_.gyro_noise_deg_s_rt_hz) * rt_rate;
+      accel_sigma_ = cfg_.accel_noise_m_s2_rt_hz * rt_rate;
+    }
+    rate += gyro_bias_ + normal3(gyro_noise_, gyro_sigma_);
+    Vec3 f = specific_force_body(t, truth_now.pose) + accel_bias_ + normal3(accel_noise_, accel_sigma_);
 
     ImuSample s;
     const double gfs = deg_to_rad(cfg_.gyro_full_scale_deg_s),

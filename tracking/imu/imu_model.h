@@ -60,6 +60,10 @@ class ImuModel {
   // Every delivered sample with t_n in [t0, end].
   std::vector<ImuSample> generate_until(TimePoint end);
   const ImuModelStats& stats() const { return stats_; }
+  // The truth the last sample was generated from (at its tick, before timing jitter): a consumer
+  // that also wants the truth at the sample's time reuses it where the two times agree.
+  const Pose& truth_of_last() const { return last_truth_; }
+  TimePoint tick_of_last() const { return last_tick_; }
   const PeriodicClock& clock() const { return clock_; }
   // The true (noise-free) bias now, for tests.
   Vec3 gyro_bias_rad_s() const { return gyro_bias_; }
@@ -76,6 +80,10 @@ class ImuModel {
   Vec3 gyro_bias_{0, 0, 0}, accel_bias_{0, 0, 0};
   std::int64_t n_ = 1;
   Quat prev_q_;
+  Pose last_truth_;
+  Duration noise_interval_ = Duration::zero();  // the interval the sigmas are for (zero: none yet)
+  double gyro_sigma_ = 0, accel_sigma_ = 0;
+  TimePoint last_tick_ = TimePoint::min();
   ImuModelStats stats_;
 };
 

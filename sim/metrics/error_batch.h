@@ -1,0 +1,48 @@
+// error_batch.h: the projected MTP error of many measured points at once, equal bit for bit to
+// ErrorModel::error_px on each, for the common case of points infinitely far seen without a lens.
+//
+// Models: a refresh's measured points (a line's columns, for every measured line) each pair the pose
+// shown there with the true pose at the line's photon time; their errors are independent, so they are
+// computed in structure-of-arrays form, several points per vector (Google Highway, the CPU's widest
+// target chosen at run time: 4 doubles on AVX2, 8 on AVX-512). Each lane repeats error_px's operations
+// in its order (glm's quaternion product and rotation, the squared 89° cone test, the projection's
+// affine map, the distance), with no fused multiply-add, so the SIMD and scalar results are the same
+// doubles (tested). A point outside the cone, or whose error is not finite, is marked for error_px
+// (its angle fallback). Ignores: finite depth and lenses, which need the eyes' offsets and Newton's
+// inverse (ErrorBatch::applies says so; the caller takes error_px for them).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sim/metrics/mtp_error.h"
+
+namespace mtp::metrics {
+
+struct ErrorBatch {
+  // Fixed per point: the pixel's view direction and coordinates, and its eye's projection constants.
+  std::vector<double> dx, dy, dz, px, py, tan_left, tan_down, x_per_tan, y_per_tan;
+  // Per evaluation: the shown and the true orientation at each point (w, x, y, z).
+  std::vector<double> sw, sx, sy, sz, tw, tx, ty, tz;
+  // Out: the error where ok[i] is 1; where it is 0, error_px must answer (outside the cone).
+  std::vector<double> err;
+  std::vector<std::uint8_t> ok;
+
+  // Whether a model's points can be batched (infinite depth, no lens on any eye).
+  static bool applies(const ErrorModel& model);
+  // Appends a point of eye `eye` at `pixel`, looking along `dir` (ErrorModel::view_direction).
+  void add_point(const ErrorModel& model, std::size_t eye, const glm::dvec2& pixel, const Vec3& dir);
+  std::size_t size() const { return dx.size(); }
+  void set_shown(std::size_t i, const Quat& q) { sw[i] = q.w, sx[i] = q.x, sy[i] = q.y, sz[i] = q.z; }
+  void set_truth(std::size_t i, const Quat& q) { tw[i] = q.w, tx[i] = q.x, ty[i] = q.y, tz[i] = q.z; }
+};
+
+// Fills b.err and b.ok for every point: SIMD where the CPU has AVX2 or better, else the scalar loop.
+void errors_px(ErrorBatch& b);
+// The scalar loop over points [begin, end), the reference the SIMD path is tested against.
+void errors_px_scalar(ErrorBatch& b, std::size_t begin, std::size_t end);
+// The Highway target errors_px runs on ("AVX2", "AVX3", ... or "scalar").
+const char* error_batch_target();
+
+}  // namespace mtp::metrics

@@ -11,8 +11,12 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace mtp::bench {
@@ -56,6 +60,42 @@ inline void print_load(const char* when) {
   double load[3] = {};
   if (getloadavg(load, 3) == 3)
     std::printf("load average %s: %.2f %.2f %.2f (1, 5, 15 min)\n", when, load[0], load[1], load[2]);
+}
+
+// The arguments of the benches that sweep frames into an output file: [--force] [--with-1m]
+// [--min-seconds S] [out]. nullopt (after a message on stderr) for a usage error or an existing output
+// without --force: a bench never overwrites a file it did not write.
+struct SweepArgs {
+  bool with_1m = false;
+  double min_seconds = 0;
+  std::filesystem::path out;
+};
+inline std::optional<SweepArgs> parse_sweep_args(int argc, char** argv, const char* bench, const char* default_out,
+                                                 double default_min_seconds, int& exit_code) {
+  SweepArgs a{false, default_min_seconds, default_out};
+  bool force = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--force") == 0) {
+      force = true;
+    } else if (std::strcmp(argv[i], "--with-1m") == 0) {
+      a.with_1m = true;
+    } else if (std::strcmp(argv[i], "--min-seconds") == 0 && i + 1 < argc) {
+      a.min_seconds = std::atof(argv[++i]);
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "usage: %s [--force] [--with-1m] [--min-seconds S] [%s]\n", bench, default_out);
+      exit_code = 2;
+      return std::nullopt;
+    } else {
+      a.out = argv[i];
+    }
+  }
+  if (std::filesystem::exists(a.out) && !force) {
+    std::fprintf(stderr, "%s: %s exists; refusing to overwrite it (--force to replace it)\n", bench,
+                 a.out.string().c_str());
+    exit_code = 1;
+    return std::nullopt;
+  }
+  return a;
 }
 
 }  // namespace mtp::bench

@@ -72,28 +72,12 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool force = false, with_1m = false;
-  double min_seconds = kDefaultMinSeconds;
-  std::filesystem::path out = "render_cost_model.json";
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--force") == 0) {
-      force = true;
-    } else if (std::strcmp(argv[i], "--with-1m") == 0) {
-      with_1m = true;
-    } else if (std::strcmp(argv[i], "--min-seconds") == 0 && i + 1 < argc) {
-      min_seconds = std::atof(argv[++i]);
-    } else if (argv[i][0] == '-') {
-      std::fprintf(stderr, "usage: render_cost_bench [--force] [--with-1m] [--min-seconds S] [model.json]\n");
-      return 2;
-    } else {
-      out = argv[i];
-    }
-  }
-  if (std::filesystem::exists(out) && !force) {
-    std::fprintf(stderr, "render_cost_bench: %s exists; refusing to overwrite it (--force to replace it)\n",
-                 out.string().c_str());
-    return 1;
-  }
+  int exit_code = 0;
+  const auto args = mtp::bench::parse_sweep_args(argc, argv, "render_cost_bench", "render_cost_model.json", kDefaultMinSeconds, exit_code);
+  if (!args) return exit_code;
+  const bool with_1m = args->with_1m;
+  const double min_seconds = args->min_seconds;
+  const std::filesystem::path& out = args->out;
 
   std::printf("render_cost_bench: frame times of the spec scene and the cost model fitted to them\n");
   mtp::bench::print_load("at the start");

@@ -29,28 +29,12 @@ constexpr int kWidth = 1080, kHeight = 1200;
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool force = false, with_1m = false;
-  double min_seconds = 0.5;
-  std::filesystem::path out = "simplify_curve.csv";
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--force") == 0) {
-      force = true;
-    } else if (std::strcmp(argv[i], "--with-1m") == 0) {
-      with_1m = true;
-    } else if (std::strcmp(argv[i], "--min-seconds") == 0 && i + 1 < argc) {
-      min_seconds = std::atof(argv[++i]);
-    } else if (argv[i][0] == '-') {
-      std::fprintf(stderr, "usage: simplify_bench [--force] [--with-1m] [--min-seconds S] [curve.csv]\n");
-      return 2;
-    } else {
-      out = argv[i];
-    }
-  }
-  if (std::filesystem::exists(out) && !force) {
-    std::fprintf(stderr, "simplify_bench: %s exists; refusing to overwrite it (--force to replace it)\n",
-                 out.string().c_str());
-    return 1;
-  }
+  int exit_code = 0;
+  const auto args = mtp::bench::parse_sweep_args(argc, argv, "simplify_bench", "simplify_curve.csv", 0.5, exit_code);
+  if (!args) return exit_code;
+  const bool with_1m = args->with_1m;
+  const double min_seconds = args->min_seconds;
+  const std::filesystem::path& out = args->out;
   std::ofstream csv(out);
   csv << "mesh,fraction,triangles,error,ms,cpu_ms,mean_abs_diff,share_differing,set_up,fragments\n";
   std::printf("simplify_bench: %dx%d, untextured, no MSAA, 1 thread; differing = any channel by > %d\n",

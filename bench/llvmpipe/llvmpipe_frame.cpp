@@ -9,6 +9,8 @@
 #include <GL/glext.h>
 #include <GL/osmesa.h>
 
+#include "llvmpipe/llvmpipe_gl.h"
+
 #include <glm/mat4x4.hpp>
 
 #include "render/texture.h"
@@ -62,19 +64,6 @@ void main() {
 }
 )";
 
-GLuint compile(GLenum kind, const char* source) {
-  const GLuint s = glCreateShader(kind);
-  glShaderSource(s, 1, &source, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("llvmpipe: shader does not compile: ") + log);
-  }
-  return s;
-}
 
 void uniform(GLuint program, const char* name, const glm::vec3& v) {
   glUniform3f(glGetUniformLocation(program, name), v.x, v.y, v.z);
@@ -117,8 +106,8 @@ LlvmpipeFrame::LlvmpipeFrame(const render::Scene& scene, const render::Camera& c
     throw std::runtime_error("llvmpipe: OSMesaMakeCurrent failed");
 
   const render::Object& object = scene.objects.front();
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader),
-               fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  const GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader, "a shader"),
+               fs = compile_shader(GL_FRAGMENT_SHADER, kFragmentShader, "a shader");
   s_->program = glCreateProgram();
   glAttachShader(s_->program, vs);
   glAttachShader(s_->program, fs);

@@ -11,6 +11,8 @@
 #include <GL/glext.h>
 #include <GL/osmesa.h>
 
+#include "llvmpipe/llvmpipe_gl.h"
+
 namespace mtp::bench {
 namespace {
 
@@ -57,20 +59,6 @@ const char* const kFused = R"(void main() {
 }
 )";
 
-GLuint compile(GLenum kind, const std::string& source) {
-  const GLuint s = glCreateShader(kind);
-  const char* text = source.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("llvmpipe: a pass shader does not compile: ") + log);
-  }
-  return s;
-}
 
 }  // namespace
 
@@ -108,14 +96,14 @@ LlvmpipePasses::LlvmpipePasses(const render::ColorImage& source, const glm::dmat
   const float border[4] = {0.0f, 0.0f, 0.0f, 1.0f};
   glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, border);
 
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
+  const GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader, "a pass shader");
   const char* const bodies[4] = {kCopy, kTimewarp, kDistortion, kFused};
   // GLSL's mat3 is column-major, as glm's.
   float h[9];
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) h[c * 3 + r] = static_cast<float>(H[c][r]);
   for (std::size_t i = 0; i < 4; ++i) {
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, std::string(kCommon) + bodies[i]);
+    const GLuint fs = compile_shader(GL_FRAGMENT_SHADER, (std::string(kCommon) + bodies[i]).c_str(), "a pass shader");
     const GLuint p = glCreateProgram();
     glAttachShader(p, vs);
     glAttachShader(p, fs);

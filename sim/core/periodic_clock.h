@@ -32,9 +32,11 @@ class PeriodicClock {
  private:
   TimePoint t0_;
   Rational period_;
-  // period = q + r/den, for tick's 64-bit path: round(n·period) = n·q + round(n·r/den) with one
-  // division (Rational::times_rounded takes three, and 128 bits where a product overflows).
+  // period = q + r/den, for tick's 64-bit path: round(n·period) = n·q + round(n·r/den), the last
+  // division by den estimated in double and corrected (Rational::times_rounded divides three times,
+  // and in 128 bits where a product overflows).
   std::int64_t q_ = 0, r_ = 0;
+  double inv_den_ = 1.0;
 };
 
 }  // namespace mtp

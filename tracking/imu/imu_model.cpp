@@ -10,6 +10,14 @@ namespace {
 Vec3 normal3(RandomStream& r, double sigma) {
   return {r.normal(0, sigma), r.normal(0, sigma), r.normal(0, sigma)};
 }
+// std::nearbyint in the default rounding mode (to nearest, ties to even), inline: adding and taking
+// away 2^52 rounds |x| < 2^52 to an integer in that mode; larger magnitudes are integers already.
+double round_to_nearest(double x) {
+  constexpr double k = 4503599627370496.0;  // 2^52
+  const double a = std::abs(x);
+  if (!(a < k)) return x;
+  return std::copysign((a + k) - k, x);
+}
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("IMU model: ") + what);
 }
@@ -53,7 +61,7 @@ Vec3 ImuModel::specific_force_body(TimePoint t, const Pose& now) const {
 double ImuModel::quantize(double v, double full_scale, bool& saturated) const {
   if (!cfg_.quantize) return v;
   const double lsb = full_scale / 32768.0;
-  double c = std::nearbyint(v / lsb);
+  double c = round_to_nearest(v / lsb);
   if (c >= 32767) c = 32767, saturated = true;
   if (c <= -32768) c = -32768, saturated = true;
   return c * lsb;
@@ -114,9 +122,11 @@ ImuSample ImuModel::sample(bool& dropped) {
       s.accel_m_s2[k] = quantize(f[k], afs, s.accel_saturated);
     }
     s.sequence = static_cast<std::uint64_t>(n_);
-    const double jitter_ns =
-        cfg_.jitter > Duration::zero() ? timing_.normal(0, static_cast<double>(cfg_.jitter.count_ns())) : 0;
-    s.sample_time = t + Duration::ns(static_cast<std::int64_t>(std::llround(jitter_ns)));
+    const std::int64_t jitter_ns =
+        cfg_.jitter > Duration::zero()
+            ? static_cast<std::int64_t>(std::llround(timing_.normal(0, static_cast<double>(cfg_.jitter.count_ns()))))
+            : 0;
+    s.sample_time = t + Duration::ns(jitter_ns);
     s.arrival_time = t + cfg_.latency;
     ++n_;
     ++stats_.generated;

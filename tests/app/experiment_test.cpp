@@ -358,3 +358,37 @@ TEST_CASE("Tweening shows every refresh at the warp's latency whatever the rende
   CHECK(none_r.latency_ms.mean > 100.0);
   CHECK(none_r.error_px.mean > 10 * slow_r.error_px.mean);
 }
+
+TEST_CASE("The batched measurement of many points per line in both eyes equals the per-point one", "[app]") {
+  // Infinitely far points take the SIMD batch (metrics/error_batch.h); points a million kilometres away
+  // take error_px point by point and differ from them by rounding only. A roll error varies along the
+  // line and between the asymmetric eyes, so a point counted against the wrong line, column or eye
+  // would show.
+  test::ScratchDir dir("mtp_batched");
+  const std::string base =
+      "[experiment]\nduration_s = 1\nwarmup_s = 0.1\n[motion]\nkind = \"constant_turn\"\nspeed_deg_s = 120\n"
+      "axis = \"roll\"\n[display]\nrefresh_hz = 90\nvblank_ms = 1\nrows = 1200\ncolumns = 1080\n"
+      "scanout = \"rolling\"\n[app]\nrender_time_ms = 6\n[metrics]\nfov_left_deg = -50\nfov_right_deg = 40\n"
+      "fov_up_deg = 45\nfov_down_deg = -48\nlines = 9\ncolumns = 3\n";
+  const ExperimentResult batched = run_experiment(load_experiment(write_file(dir.path() / "inf.toml", base)));
+  const ExperimentResult single =
+      run_experiment(load_experiment(write_file(dir.path() / "far.toml", base + "depth_m = 1e9\n")));
+  REQUIRE(batched.measured > 50);
+  REQUIRE(batched.lines.size() == 9);
+  REQUIRE(single.lines.size() == 9);
+  for (std::size_t i = 0; i < batched.lines.size(); ++i) {
+    const LineStats& a = batched.lines[i];
+    const LineStats& b = single.lines[i];
+    INFO("line " << a.line);
+    // Three columns in each eye per refresh.
+    CHECK(a.error_px.count == 6 * static_cast<std::size_t>(batched.measured));
+    CHECK(a.error_px.count == b.error_px.count);
+    CHECK_THAT(a.error_px.mean, WithinRel(b.error_px.mean, 1e-9));
+    CHECK_THAT(a.error_px.min, WithinRel(b.error_px.min, 1e-9));
+    CHECK_THAT(a.error_px.max, WithinRel(b.error_px.max, 1e-9));
+    CHECK_THAT(a.error_px.stddev, WithinRel(b.error_px.stddev, 1e-6));
+    CHECK_THAT(a.error_px.p50, WithinRel(b.error_px.p50, 3e-3));
+    // The columns differ: a roll error is smallest near the principal point.
+    CHECK(a.error_px.max > 1.1 * a.error_px.min);
+  }
+}

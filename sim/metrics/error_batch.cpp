@@ -24,7 +24,8 @@ void ErrorBatch::add_point(const ErrorModel& model, std::size_t eye, const glm::
 void errors_px_scalar(ErrorBatch& b, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     // error_px at infinite depth, spelled out: (conj(truth) · shown) · dir, glm's formulas in glm's order.
-    const Quat rel = glm::conjugate(Quat(b.tw[i], b.tx[i], b.ty[i], b.tz[i])) * Quat(b.sw[i], b.sx[i], b.sy[i], b.sz[i]);
+    const Quat shown = b.shown_uniform ? b.shown : Quat(b.sw[i], b.sx[i], b.sy[i], b.sz[i]);
+    const Quat rel = glm::conjugate(Quat(b.tw[i], b.tx[i], b.ty[i], b.tz[i])) * shown;
     const Vec3 v = rel * Vec3(b.dx[i], b.dy[i], b.dz[i]);
     const double len2 = glm::dot(v, v);
     b.ok[i] = 0;

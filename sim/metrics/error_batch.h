@@ -23,8 +23,11 @@ namespace mtp::metrics {
 struct ErrorBatch {
   // Fixed per point: the pixel's view direction and coordinates, and its eye's projection constants.
   std::vector<double> dx, dy, dz, px, py, tan_left, tan_down, x_per_tan, y_per_tan;
-  // Per evaluation: the shown and the true orientation at each point (w, x, y, z).
+  // Per evaluation: the shown and the true orientation at each point (w, x, y, z); where
+  // shown_uniform is set, every point shows `shown` instead (a refresh showing one pose on every line).
   std::vector<double> sw, sx, sy, sz, tw, tx, ty, tz;
+  bool shown_uniform = false;
+  Quat shown{1, 0, 0, 0};
   // Out: the error where ok[i] is 1; where it is 0, error_px must answer (outside the cone).
   std::vector<double> err;
   std::vector<std::uint8_t> ok;

@@ -33,8 +33,10 @@ void ErrorsSimd(ErrorBatch& b) {
     // p = conj(truth), s = shown; r = p · s (glm's operator*=).
     const V pw = hn::LoadU(d, &b.tw[i]), px = hn::Neg(hn::LoadU(d, &b.tx[i])), py = hn::Neg(hn::LoadU(d, &b.ty[i])),
             pz = hn::Neg(hn::LoadU(d, &b.tz[i]));
-    const V sw = hn::LoadU(d, &b.sw[i]), sx = hn::LoadU(d, &b.sx[i]), sy = hn::LoadU(d, &b.sy[i]),
-            sz = hn::LoadU(d, &b.sz[i]);
+    const V sw = b.shown_uniform ? hn::Set(d, b.shown.w) : hn::LoadU(d, &b.sw[i]),
+            sx = b.shown_uniform ? hn::Set(d, b.shown.x) : hn::LoadU(d, &b.sx[i]),
+            sy = b.shown_uniform ? hn::Set(d, b.shown.y) : hn::LoadU(d, &b.sy[i]),
+            sz = b.shown_uniform ? hn::Set(d, b.shown.z) : hn::LoadU(d, &b.sz[i]);
     const V rw = hn::Sub(hn::Sub(hn::Sub(hn::Mul(pw, sw), hn::Mul(px, sx)), hn::Mul(py, sy)), hn::Mul(pz, sz));
     const V rx = hn::Sub(hn::Add(hn::Add(hn::Mul(pw, sx), hn::Mul(px, sw)), hn::Mul(py, sz)), hn::Mul(pz, sy));
     const V ry = hn::Sub(hn::Add(hn::Add(hn::Mul(pw, sy), hn::Mul(py, sw)), hn::Mul(pz, sx)), hn::Mul(px, sz));

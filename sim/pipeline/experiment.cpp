@@ -132,7 +132,7 @@ class Measurer final : public RefreshSink {
     const Pose& true_pose = truth_at_[0];
     const Pose shown = ref.shown.at(ref_.line, lines);
     d.error_deg = rad_to_deg(angle_between(shown.orientation, true_pose.orientation));
-    d.error_angle_px = model.angle_px(shown, true_pose);
+    d.error_angle_px = d.error_deg * model.centre_pixels_per_degree();  // ErrorModel::angle_px
     for (const LinePoint& q : ref_.points)
       d.error_px = std::max(d.error_px, model.error_px(shown, true_pose, q.eye, q.pixel, q.direction));
     {
@@ -146,6 +146,42 @@ class Measurer final : public RefreshSink {
     out_.frame(d);
     // The measured lines: the pose each shows, then every point's error in one batch where the model
     // allows it (metrics/error_batch.h: bit for bit error_px), then the statistics in line order.
+    if (rr.bands.size() == 1 && !rr.bands.front().shown.per_line) measure_one_pose(rr.bands.front());
+    else measure_bands(rr);
+  }
+
+  // Every line shows one band's one pose (the common case): the band is the reference line's, so every
+  // line is measured.
+  void measure_one_pose(const ShownBand& b) {
+    const metrics::ErrorModel& model = *spec_.metric.model;
+    const Pose& shown = b.shown.first;  // ShownPose::at without a per-line blend
+    if (batched_) {
+      batch_.shown_uniform = true;
+      batch_.shown = shown.orientation;
+      for (std::size_t i = 0; i < lines_.size(); ++i)
+        for (std::size_t k = item_begin_[i]; k < item_begin_[i + 1]; ++k) batch_.set_truth(k, truth_at_[i + 1].orientation);
+      metrics::errors_px(batch_);
+    }
+    for (std::size_t j = 0; j < max_points_; ++j) {
+      for (std::size_t i = 0; i < lines_.size(); ++i) {
+        const std::vector<LinePoint>& points = lines_[i].points;
+        if (j >= points.size()) continue;
+        const std::size_t k = item_begin_[i] + j;
+        const LinePoint& q = points[j];
+        line_err_.put(i, batched_ && batch_.ok[k] ? batch_.err[k]
+                                                  : model.error_px(shown, truth_at_[i + 1], q.eye, q.pixel, q.direction));
+      }
+      line_err_.add_round();
+    }
+    const TimePoint sensor = b.shown.use.sensor;
+    for (std::size_t i = 0; i < lines_.size(); ++i) line_lat_.put(i, (photon_[i + 1] - sensor).millis());
+    line_lat_.add_round();
+  }
+
+  // Lines in bands (tears, beam racing's slices) or with a pose blended per line (scanout_blend).
+  void measure_bands(const RefreshRecord& rr) {
+    const metrics::ErrorModel& model = *spec_.metric.model;
+    const int lines = panel_.lines();
     const bool one_band = rr.bands.size() == 1;
     for (std::size_t i = 0; i < lines_.size(); ++i) {
       const ShownBand& b = one_band ? rr.bands.front() : band_of(rr, lines_[i].line);
@@ -158,7 +194,10 @@ class Measurer final : public RefreshSink {
           batch_.set_truth(k, truth_at_[i + 1].orientation);
         }
     }
-    if (batched_) metrics::errors_px(batch_);  // an unmeasured line's points are computed and ignored
+    if (batched_) {
+      batch_.shown_uniform = false;
+      metrics::errors_px(batch_);  // an unmeasured line's points are computed and ignored
+    }
     // One round per column (and eye): each line's j-th point.
     for (std::size_t j = 0; j < max_points_; ++j) {
       for (std::size_t i = 0; i < lines_.size(); ++i) {

@@ -67,6 +67,19 @@ TEST_CASE("Batched errors are error_px's bit for bit, and points outside the con
   // Small errors never leave the cone; errors up to 179° often do.
   if (max_error_deg < 10) CHECK(handed_back == 0);
   if (max_error_deg > 170 && n >= 33) CHECK(handed_back > 0);
+
+  // One pose shown at every point (a refresh showing one frame on every line).
+  b.shown_uniform = scalar.shown_uniform = true;
+  b.shown = scalar.shown = shown.front();
+  mtp::metrics::errors_px(b);
+  mtp::metrics::errors_px_scalar(scalar, 0, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    REQUIRE(b.ok[i] == scalar.ok[i]);
+    if (!b.ok[i]) continue;
+    REQUIRE(b.err[i] == scalar.err[i]);
+    REQUIRE(b.err[i] == model.error_px(Pose{shown.front(), {}}, Pose{truth[i], {}}, i % 2, glm::dvec2(b.px[i], b.py[i]),
+                                       Vec3(b.dx[i], b.dy[i], b.dz[i])));
+  }
 }
 
 TEST_CASE("A model with finite depth or a lens is not batched", "[metrics]") {

@@ -70,8 +70,9 @@ struct SweepArgs {
   double min_seconds = 0;
   std::filesystem::path out;
 };
-inline std::optional<SweepArgs> parse_sweep_args(int argc, char** argv, const char* bench, const char* default_out,
-                                                 double default_min_seconds, int& exit_code) {
+inline std::optional<SweepArgs> parse_sweep_args(int argc, char** argv, const char* bench,
+                                                 const char* default_out, double default_min_seconds,
+                                                 int& exit_code) {
   SweepArgs a{false, default_min_seconds, default_out};
   bool force = false;
   for (int i = 1; i < argc; ++i) {

@@ -73,7 +73,8 @@ struct Row {
 
 int main(int argc, char** argv) {
   int exit_code = 0;
-  const auto args = mtp::bench::parse_sweep_args(argc, argv, "render_cost_bench", "render_cost_model.json", kDefaultMinSeconds, exit_code);
+  const auto args = mtp::bench::parse_sweep_args(argc, argv, "render_cost_bench", "render_cost_model.json",
+                                                 kDefaultMinSeconds, exit_code);
   if (!args) return exit_code;
   const bool with_1m = args->with_1m;
   const double min_seconds = args->min_seconds;

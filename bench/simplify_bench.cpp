@@ -30,7 +30,8 @@ constexpr int kWidth = 1080, kHeight = 1200;
 
 int main(int argc, char** argv) {
   int exit_code = 0;
-  const auto args = mtp::bench::parse_sweep_args(argc, argv, "simplify_bench", "simplify_curve.csv", 0.5, exit_code);
+  const auto args =
+      mtp::bench::parse_sweep_args(argc, argv, "simplify_bench", "simplify_curve.csv", 0.5, exit_code);
   if (!args) return exit_code;
   const bool with_1m = args->with_1m;
   const double min_seconds = args->min_seconds;

@@ -64,7 +64,6 @@ void main() {
 }
 )";
 
-
 void uniform(GLuint program, const char* name, const glm::vec3& v) {
   glUniform3f(glGetUniformLocation(program, name), v.x, v.y, v.z);
 }

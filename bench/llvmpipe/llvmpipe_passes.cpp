@@ -59,7 +59,6 @@ const char* const kFused = R"(void main() {
 }
 )";
 
-
 }  // namespace
 
 struct LlvmpipePasses::State {
@@ -103,7 +102,8 @@ LlvmpipePasses::LlvmpipePasses(const render::ColorImage& source, const glm::dmat
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) h[c * 3 + r] = static_cast<float>(H[c][r]);
   for (std::size_t i = 0; i < 4; ++i) {
-    const GLuint fs = compile_shader(GL_FRAGMENT_SHADER, (std::string(kCommon) + bodies[i]).c_str(), "a pass shader");
+    const GLuint fs =
+        compile_shader(GL_FRAGMENT_SHADER, (std::string(kCommon) + bodies[i]).c_str(), "a pass shader");
     const GLuint p = glCreateProgram();
     glAttachShader(p, vs);
     glAttachShader(p, fs);

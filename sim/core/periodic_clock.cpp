@@ -25,8 +25,10 @@ TimePoint PeriodicClock::tick(std::int64_t n) const {
         // A double's quotient is off by at most one here; the remainder corrects it (no 64-bit divide).
         pq = static_cast<std::int64_t>(static_cast<double>(part) * inv_den_);
         pr = part - pq * den;
-        if (pr < 0) --pq, pr += den;
-        else if (pr >= den) ++pq, pr -= den;
+        if (pr < 0)
+          --pq, pr += den;
+        else if (pr >= den)
+          ++pq, pr -= den;
       } else {
         pq = part / den, pr = part % den;
       }

@@ -11,7 +11,8 @@ bool ErrorBatch::applies(const ErrorModel& model) {
   return true;
 }
 
-void ErrorBatch::add_point(const ErrorModel& model, std::size_t eye, const glm::dvec2& pixel, const Vec3& dir) {
+void ErrorBatch::add_point(const ErrorModel& model, std::size_t eye, const glm::dvec2& pixel,
+                           const Vec3& dir) {
   const Projection& p = model.eyes()[eye].projection;
   dx.push_back(dir.x), dy.push_back(dir.y), dz.push_back(dir.z);
   px.push_back(pixel.x), py.push_back(pixel.y);

@@ -68,8 +68,10 @@ class StreamingStats {
     void add(std::int64_t index, std::uint64_t n = 1);  // grows or collapses the store as needed
     void add_one(std::int64_t index) {
       const auto k = static_cast<std::uint64_t>(index - offset);
-      if (k < counts.size()) ++counts[k];
-      else add(index);
+      if (k < counts.size())
+        ++counts[k];
+      else
+        add(index);
     }
   };
   [[noreturn]] static void reject(double x);

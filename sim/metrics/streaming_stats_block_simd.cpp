@@ -69,7 +69,8 @@ void AddRoundSimd(StreamingStatsBlock::Lanes& l, double inv_log_gamma, double ma
     // The bucket estimate (detail::bucket_estimate).
     const VU bits = hn::BitCast(du, hn::Abs(x));
     const VI biased = hn::BitCast(di, hn::ShiftRight<52>(bits));
-    const VI j2 = hn::BitCast(di, hn::ShiftLeft<1>(hn::And(hn::ShiftRight<52 - kLogTableBits>(bits), table_mask)));
+    const VI j2 =
+        hn::BitCast(di, hn::ShiftLeft<1>(hn::And(hn::ShiftRight<52 - kLogTableBits>(bits), table_mask)));
     const V f = hn::BitCast(d, hn::Or(hn::And(bits, mantissa), exponent_one));
     const V log_c = hn::GatherIndex(d, table, j2);
     const V inv_c = hn::GatherIndex(d, table, hn::Add(j2, hn::Set(di, 1)));
@@ -84,7 +85,8 @@ void AddRoundSimd(StreamingStatsBlock::Lanes& l, double inv_log_gamma, double ma
     hn::StoreU(hn::Add(hn::ConvertTo(di, fl), hn::Set(di, 1)), di, &l.bucket[i]);
     std::uint8_t mask_bits[8] = {};
     hn::StoreMaskBits(d, exact, mask_bits);
-    for (std::size_t k = 0; k < lanes; ++k) l.exact[i + k] = static_cast<std::uint8_t>((mask_bits[k / 8] >> (k % 8)) & 1);
+    for (std::size_t k = 0; k < lanes; ++k)
+      l.exact[i + k] = static_cast<std::uint8_t>((mask_bits[k / 8] >> (k % 8)) & 1);
   }
 }
 

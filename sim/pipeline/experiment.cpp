@@ -104,7 +104,8 @@ class Measurer final : public RefreshSink {
     // The photon times of the reference line and the measured lines, and the truth at all of them in
     // one call (a source may answer a batch of close times for less than one at a time).
     update_photon_offsets(times);
-    for (std::size_t k = 0; k < photon_offset_.size(); ++k) photon_[k] = times.scanout_start + photon_offset_[k];
+    for (std::size_t k = 0; k < photon_offset_.size(); ++k)
+      photon_[k] = times.scanout_start + photon_offset_[k];
     truth_.poses_at(photon_, truth_at_);
     DisplayedFrame d;
     d.refresh = rr.refresh;
@@ -146,8 +147,10 @@ class Measurer final : public RefreshSink {
     out_.frame(d);
     // The measured lines: the pose each shows, then every point's error in one batch where the model
     // allows it (metrics/error_batch.h: bit for bit error_px), then the statistics in line order.
-    if (rr.bands.size() == 1 && !rr.bands.front().shown.per_line) measure_one_pose(rr.bands.front());
-    else measure_bands(rr);
+    if (rr.bands.size() == 1 && !rr.bands.front().shown.per_line)
+      measure_one_pose(rr.bands.front());
+    else
+      measure_bands(rr);
   }
 
   // Every line shows one band's one pose (the common case): the band is the reference line's, so every
@@ -159,7 +162,8 @@ class Measurer final : public RefreshSink {
       batch_.shown_uniform = true;
       batch_.shown = shown.orientation;
       for (std::size_t i = 0; i < lines_.size(); ++i)
-        for (std::size_t k = item_begin_[i]; k < item_begin_[i + 1]; ++k) batch_.set_truth(k, truth_at_[i + 1].orientation);
+        for (std::size_t k = item_begin_[i]; k < item_begin_[i + 1]; ++k)
+          batch_.set_truth(k, truth_at_[i + 1].orientation);
       metrics::errors_px(batch_);
     }
     for (std::size_t j = 0; j < max_points_; ++j) {
@@ -168,8 +172,9 @@ class Measurer final : public RefreshSink {
         if (j >= points.size()) continue;
         const std::size_t k = item_begin_[i] + j;
         const LinePoint& q = points[j];
-        line_err_.put(i, batched_ && batch_.ok[k] ? batch_.err[k]
-                                                  : model.error_px(shown, truth_at_[i + 1], q.eye, q.pixel, q.direction));
+        line_err_.put(i, batched_ && batch_.ok[k]
+                             ? batch_.err[k]
+                             : model.error_px(shown, truth_at_[i + 1], q.eye, q.pixel, q.direction));
       }
       line_err_.add_round();
     }
@@ -217,8 +222,9 @@ class Measurer final : public RefreshSink {
   }
 
   void finish() {
-    Distribution* frame_stats[] = {&r_.error_px, &r_.error_angle_px, &r_.latency_ms, &r_.tracking_ms,
-                                   &r_.staleness_ms, &r_.app_ms, &r_.wait_ms, &r_.display_ms, &r_.horizon_ms};
+    Distribution* frame_stats[] = {&r_.error_px,    &r_.error_angle_px, &r_.latency_ms,
+                                   &r_.tracking_ms, &r_.staleness_ms,   &r_.app_ms,
+                                   &r_.wait_ms,     &r_.display_ms,     &r_.horizon_ms};
     for (std::size_t k = 0; k < std::size(frame_stats); ++k) *frame_stats[k] = frame_.stats(k).summary();
     for (std::size_t i = 0; i < lines_.size(); ++i) {
       const int l = lines_[i].line;
@@ -236,7 +242,6 @@ class Measurer final : public RefreshSink {
     return it != rr.bands.end() ? *it : rr.bands.back();
   }
 
-
   // A line's photon time less its refresh's scanout start depends only on the refresh's timing (its
   // active scanout, the next one's, and the time between their starts), so it is computed once for
   // each timing seen: for a fixed-rate panel, once per run.
@@ -248,7 +253,8 @@ class Measurer final : public RefreshSink {
     offsets_active_ = t.active, offsets_next_active_ = t.next_active, offsets_period_ = period;
     photon_offset_.clear();
     photon_offset_.push_back(panel_.photon_time(t, ref_.line) - t.scanout_start);
-    for (const LinePoints& l : lines_) photon_offset_.push_back(panel_.photon_time(t, l.line) - t.scanout_start);
+    for (const LinePoints& l : lines_)
+      photon_offset_.push_back(panel_.photon_time(t, l.line) - t.scanout_start);
     photon_.resize(photon_offset_.size());
     truth_at_.resize(photon_offset_.size());
   }

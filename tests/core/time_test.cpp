@@ -137,9 +137,10 @@ TEST_CASE("A periodic clock's tick is its period times n rounded half up, on bot
     const PeriodicClock clock(TimePoint::from_ns(-12345), period);
     // Small and large n: the double-estimated quotient (n·r < 2^52), the 64-bit divide above it, and
     // the 128-bit path where a product overflows.
-    for (std::int64_t n : {std::int64_t{0}, std::int64_t{1}, std::int64_t{7'776'000},
-                           static_cast<std::int64_t>(rng() % 1'000'000'000), std::int64_t{-3}, std::int64_t{1} << 33,
-                           std::int64_t{1} << 45, static_cast<std::int64_t>(rng() >> 20)}) {
+    for (std::int64_t n :
+         {std::int64_t{0}, std::int64_t{1}, std::int64_t{7'776'000},
+          static_cast<std::int64_t>(rng() % 1'000'000'000), std::int64_t{-3}, std::int64_t{1} << 33,
+          std::int64_t{1} << 45, static_cast<std::int64_t>(rng() >> 20)}) {
       std::int64_t expected = 0;
       try {
         expected = period.times_rounded(n);

@@ -77,8 +77,8 @@ TEST_CASE("Batched errors are error_px's bit for bit, and points outside the con
     REQUIRE(b.ok[i] == scalar.ok[i]);
     if (!b.ok[i]) continue;
     REQUIRE(b.err[i] == scalar.err[i]);
-    REQUIRE(b.err[i] == model.error_px(Pose{shown.front(), {}}, Pose{truth[i], {}}, i % 2, glm::dvec2(b.px[i], b.py[i]),
-                                       Vec3(b.dx[i], b.dy[i], b.dz[i])));
+    REQUIRE(b.err[i] == model.error_px(Pose{shown.front(), {}}, Pose{truth[i], {}}, i % 2,
+                                       glm::dvec2(b.px[i], b.py[i]), Vec3(b.dx[i], b.dy[i], b.dz[i])));
   }
 }
 

@@ -39,11 +39,16 @@ TEST_CASE("Accumulators side by side equal StreamingStats fed the same values, b
       const double p = u(rng);
       if (p < 0.1) continue;  // this accumulator skips the round
       double x;
-      if (p < 0.15) x = 0.0;
-      else if (p < 0.2) x = 1e-7 * u(rng);                                        // below the resolution
-      else if (p < 0.3) x = std::pow(gamma, static_cast<int>(u(rng) * 200) - 100);  // a bucket boundary
-      else if (p < 0.6) x = 30.0 + u(rng);
-      else x = (u(rng) < 0.3 ? -1 : 1) * ln(rng);
+      if (p < 0.15)
+        x = 0.0;
+      else if (p < 0.2)
+        x = 1e-7 * u(rng);  // below the resolution
+      else if (p < 0.3)
+        x = std::pow(gamma, static_cast<int>(u(rng) * 200) - 100);  // a bucket boundary
+      else if (p < 0.6)
+        x = 30.0 + u(rng);
+      else
+        x = (u(rng) < 0.3 ? -1 : 1) * ln(rng);
       block.put(i, x);
       reference[i].add(x);
     }
@@ -99,10 +104,11 @@ TEST_CASE("A non-finite value is refused and changes no accumulator", "[metrics]
   CHECK(block.stats(0).count() == 1);
   CHECK(block.stats(0).mean() == 1.0);
   CHECK(block.stats(1).count() == 0);
-  CHECK_THROWS_AS(StreamingStatsBlock(2, [] {
-                    StreamingStats s;
-                    s.add(1.0);
-                    return s;
-                  }()),
+  CHECK_THROWS_AS(StreamingStatsBlock(2,
+                                      [] {
+                                        StreamingStats s;
+                                        s.add(1.0);
+                                        return s;
+                                      }()),
                   std::invalid_argument);
 }

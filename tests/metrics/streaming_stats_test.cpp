@@ -150,6 +150,7 @@ TEST_CASE("A magnitude's bucket is the one std::log's ceiling gives, at bucket b
     }
   }
   // Subnormal and the largest magnitudes.
-  for (double m : {4.9e-324, 1e-310, 2.2250738585072014e-308, 1.7976931348623157e308}) CHECK(s.bucket_of(m) == exact(m));
+  for (double m : {4.9e-324, 1e-310, 2.2250738585072014e-308, 1.7976931348623157e308})
+    CHECK(s.bucket_of(m) == exact(m));
   CHECK(checked > 200000);
 }

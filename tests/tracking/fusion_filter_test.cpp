@@ -204,7 +204,8 @@ TEST_CASE("The fusion tracker survives dropped samples and jittered timestamps",
   CHECK(rad_to_deg(tr.max_yaw_error()) > 0.01);
 }
 
-TEST_CASE("The fusion tracker's diagnostics are the worst and the latest errors of its reports", "[tracking]") {
+TEST_CASE("The fusion tracker's diagnostics are the worst and the latest errors of its reports",
+          "[tracking]") {
   const bool jitter = GENERATE(false, true);
   ImuModelConfig c;  // the default noisy IMU
   if (jitter) c.jitter = Duration::us(50);

@@ -147,7 +147,8 @@ TEST_CASE("A constant turn's batched poses match its poses one at a time to a fe
   const ConstantTurn turn(speed, glm::normalize(Vec3(0.2, 1.0, -0.3)));
   // The photon times of a refresh's measured lines (11 ms apart at most), and a batch spanning more
   // than the small-angle range (the direct path).
-  const TimePoint t0 = TimePoint::origin() + Duration::ns(static_cast<std::int64_t>(hours * 3.6e12)) + Duration::ns(777);
+  const TimePoint t0 =
+      TimePoint::origin() + Duration::ns(static_cast<std::int64_t>(hours * 3.6e12)) + Duration::ns(777);
   for (std::int64_t spread_ns : {std::int64_t{11'000'000}, std::int64_t{2'000'000'000}}) {
     std::vector<TimePoint> t;
     for (int i = 0; i < 33; ++i) t.push_back(t0 + Duration::ns(spread_ns * ((i * 17) % 33) / 33));

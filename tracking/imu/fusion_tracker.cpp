@@ -35,12 +35,18 @@ FusionTracker::FusionTracker(const MotionSource& truth, const ImuModelConfig& im
 void FusionTracker::fetch_next() {
   pending_ = model_.next();
   pending_truth_ = pending_.sample_time == model_.tick_of_last() ? model_.truth_of_last()
-                                                                  : truth_.pose_at(pending_.sample_time).pose;
+                                                                 : truth_.pose_at(pending_.sample_time).pose;
 }
 
-double FusionTracker::max_tilt_error() const { return std::atan2(worst_tilt_sin_, worst_tilt_cos_); }
-double FusionTracker::max_yaw_error() const { return std::abs(yaw_error(worst_yaw_, Quat(1, 0, 0, 0))); }
-double FusionTracker::final_yaw_error() const { return yaw_error(final_estimate_, final_truth_); }
+double FusionTracker::max_tilt_error() const {
+  return std::atan2(worst_tilt_sin_, worst_tilt_cos_);
+}
+double FusionTracker::max_yaw_error() const {
+  return std::abs(yaw_error(worst_yaw_, Quat(1, 0, 0, 0)));
+}
+double FusionTracker::final_yaw_error() const {
+  return yaw_error(final_estimate_, final_truth_);
+}
 
 void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
   if (t < asked_) throw std::logic_error("fusion tracker: asked for an earlier time than before");

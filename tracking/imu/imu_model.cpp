@@ -77,7 +77,8 @@ ImuSample ImuModel::next() {
 
 ImuSample ImuModel::sample(bool& dropped) {
   {
-    const TimePoint t_prev = last_tick_ != TimePoint::min() ? last_tick_ : clock_.tick(n_ - 1), t = clock_.tick(n_);
+    const TimePoint t_prev = last_tick_ != TimePoint::min() ? last_tick_ : clock_.tick(n_ - 1),
+                    t = clock_.tick(n_);
     const double dt = (t - t_prev).seconds();
     const PoseSample truth_now = truth_.pose_at(t);
     const Quat q = truth_now.pose.orientation;
@@ -122,10 +123,10 @@ ImuSample ImuModel::sample(bool& dropped) {
       s.accel_m_s2[k] = quantize(f[k], afs, s.accel_saturated);
     }
     s.sequence = static_cast<std::uint64_t>(n_);
-    const std::int64_t jitter_ns =
-        cfg_.jitter > Duration::zero()
-            ? static_cast<std::int64_t>(std::llround(timing_.normal(0, static_cast<double>(cfg_.jitter.count_ns()))))
-            : 0;
+    const std::int64_t jitter_ns = cfg_.jitter > Duration::zero()
+                                       ? static_cast<std::int64_t>(std::llround(
+                                             timing_.normal(0, static_cast<double>(cfg_.jitter.count_ns()))))
+                                       : 0;
     s.sample_time = t + Duration::ns(jitter_ns);
     s.arrival_time = t + cfg_.latency;
     ++n_;

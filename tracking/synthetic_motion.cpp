@@ -1,5 +1,6 @@
 #include "tracking/synthetic_motion.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -32,37 +33,44 @@ PoseSample ConstantTurn::pose_at(TimePoint t) const {
 }
 
 namespace {
-// sin x and cos x for |x| <= kSmallAngle, from their Taylor series to x^17 and x^18 (the first term
-// left out is below 2e-23 there, far under an ulp): a few multiplies, no range reduction.
-constexpr double kSmallAngle = 0.5;
-// 1/n! for the odd (sine) and even (cosine) terms, computed once in double.
+// 1/n!, computed once in double.
 constexpr double inv_factorial(int n) {
   return n <= 1 ? 1.0 : inv_factorial(n - 1) / n;
 }
-void sincos_small(double x, double& s, double& c) {
+// sin x and cos x from their Taylor series to x^(2N+1) and x^(2N+2), in Horner form in x²: a few
+// multiplies, no range reduction. The coefficients are (−1)^k/(2k+1)! and (−1)^k/(2k)!.
+template <int N>
+struct SinCosSeries {
+  static constexpr std::array<double, N> sin = [] {
+    std::array<double, N> c{};
+    for (int k = 1; k <= N; ++k) c[k - 1] = (k % 2 ? -1 : 1) * inv_factorial(2 * k + 1);
+    return c;
+  }();
+  static constexpr std::array<double, N + 1> cos = [] {
+    std::array<double, N + 1> c{};
+    for (int k = 1; k <= N + 1; ++k) c[k - 1] = (k % 2 ? -1 : 1) * inv_factorial(2 * k);
+    return c;
+  }();
+};
+template <int N>
+void sincos_series(double x, double& s, double& c) {
+  using S = SinCosSeries<N>;
   const double x2 = x * x;
-  constexpr double s3 = -inv_factorial(3), s5 = inv_factorial(5), s7 = -inv_factorial(7),
-                   s9 = inv_factorial(9), s11 = -inv_factorial(11), s13 = inv_factorial(13),
-                   s15 = -inv_factorial(15), s17 = inv_factorial(17);
-  constexpr double c2 = -inv_factorial(2), c4 = inv_factorial(4), c6 = -inv_factorial(6),
-                   c8 = inv_factorial(8), c10 = -inv_factorial(10), c12 = inv_factorial(12),
-                   c14 = -inv_factorial(14), c16 = inv_factorial(16), c18 = -inv_factorial(18);
-  s = x + x * x2 * (s3 + x2 * (s5 + x2 * (s7 + x2 * (s9 + x2 * (s11 + x2 * (s13 + x2 * (s15 + x2 * s17)))))));
-  c = 1 +
-      x2 * (c2 +
-            x2 * (c4 + x2 * (c6 + x2 * (c8 + x2 * (c10 + x2 * (c12 + x2 * (c14 + x2 * (c16 + x2 * c18))))))));
+  double ps = S::sin[N - 1], pc = S::cos[N];
+  for (int k = N - 2; k >= 0; --k) ps = S::sin[k] + x2 * ps;
+  for (int k = N - 1; k >= 0; --k) pc = S::cos[k] + x2 * pc;
+  s = x + x * x2 * ps;
+  c = 1 + x2 * pc;
 }
-
-// The same to x^7 and x^8 for |x| <= kTinyAngle (the first term left out is below 1e-20 there): a
-// refresh's lines span a few milliseconds of a turn, half angles of a hundredth of a radian.
-constexpr double kTinyAngle = 1.0 / 64;
+// To x^17 and x^18 for |x| <= kSmallAngle, to x^7 and x^8 for |x| <= kTinyAngle (a refresh's lines
+// span a few milliseconds of a turn, half angles of a hundredth of a radian): the first term left out
+// is below 2e-23 and 1e-20 there, far under an ulp.
+constexpr double kSmallAngle = 0.5, kTinyAngle = 1.0 / 64;
+void sincos_small(double x, double& s, double& c) {
+  sincos_series<8>(x, s, c);
+}
 void sincos_tiny(double x, double& s, double& c) {
-  const double x2 = x * x;
-  constexpr double s3 = -inv_factorial(3), s5 = inv_factorial(5), s7 = -inv_factorial(7);
-  constexpr double c2 = -inv_factorial(2), c4 = inv_factorial(4), c6 = -inv_factorial(6),
-                   c8 = inv_factorial(8);
-  s = x + x * x2 * (s3 + x2 * (s5 + x2 * s7));
-  c = 1 + x2 * (c2 + x2 * (c4 + x2 * (c6 + x2 * c8)));
+  sincos_series<3>(x, s, c);
 }
 
 template <void (*SinCos)(double, double&, double&)>

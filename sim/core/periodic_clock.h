@@ -32,9 +32,7 @@ class PeriodicClock {
  private:
   TimePoint t0_;
   Rational period_;
-  // period = q + r/den, for tick's 64-bit path: round(n·period) = n·q + round(n·r/den), the last
-  // division by den estimated in double and corrected (Rational::times_rounded divides three times,
-  // and in 128 bits where a product overflows).
+  // period = q + r/den and 1/den, kept for tick's 64-bit path (times_rounded_64 in rational.h).
   std::int64_t q_ = 0, r_ = 0;
   double inv_den_ = 1.0;
 };

@@ -33,17 +33,10 @@ Rational Rational::period_of_hz(double hz) {
 }
 
 std::int64_t Rational::times_rounded(std::int64_t n) const {
-  // The common case in 64 bits (a tick of a periodic clock: n, num >= 0): n·num/den = n·q + n·r/den
-  // with q, r = num divmod den, so round(n·num/den) = n·q + floor((2·n·r + den) / (2·den)), exactly
-  // the 128-bit result below whenever no step overflows.
-  if (n >= 0 && num >= 0) {
-    const std::int64_t q = num / den, r = num % den;
-    std::int64_t whole = 0, part = 0, twice = 0, sum = 0;
-    if (!__builtin_mul_overflow(n, q, &whole) && !__builtin_mul_overflow(n, r, &part) &&
-        !__builtin_mul_overflow(part, std::int64_t{2}, &twice) && !__builtin_add_overflow(twice, den, &twice) &&
-        den <= INT64_MAX / 2 && !__builtin_add_overflow(whole, twice / (2 * den), &sum))
-      return sum;
-  }
+  // The common case in 64 bits (n, num >= 0): n·num/den = n·q + n·r/den with q, r = num divmod den.
+  if (num >= 0)
+    if (const auto v = times_rounded_64(n, num / den, num % den, den, 1.0 / static_cast<double>(den)))
+      return *v;
   // round(n*num/den) half up: floor((2*n*num + den) / (2*den)).
   const int128 p = static_cast<int128>(n) * num * 2 + den;
   const int128 q = static_cast<int128>(den) * 2;

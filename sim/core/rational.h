@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -34,5 +35,32 @@ struct Rational {
 };
 
 std::string to_string(const Rational& r);
+
+// round(n·(q + r/den)) half up in 64 bits for n >= 0, 0 <= r < den, where no step overflows (nullopt
+// otherwise: the caller takes the 128-bit path): n·q + pq + (1 where 2·pr >= den), with n·r = pq·den + pr.
+// inv_den is 1/den: where n·r < 2^52 its double quotient is off by at most one and the remainder
+// corrects it, so no 64-bit divide is needed. Rational::times_rounded's and PeriodicClock::tick's
+// common path (the clock keeps q, r and 1/den of its period).
+inline std::optional<std::int64_t> times_rounded_64(std::int64_t n, std::int64_t q, std::int64_t r,
+                                                    std::int64_t den, double inv_den) {
+  std::int64_t whole = 0, part = 0, sum = 0;
+  if (n < 0 || __builtin_mul_overflow(n, q, &whole) || __builtin_mul_overflow(n, r, &part))
+    return std::nullopt;
+  std::int64_t pq = 0, pr = part;  // part = pq·den + pr, 0 <= pr < den
+  if (part >= den) {
+    if (part < (std::int64_t{1} << 52)) {
+      pq = static_cast<std::int64_t>(static_cast<double>(part) * inv_den);
+      pr = part - pq * den;
+      if (pr < 0)
+        --pq, pr += den;
+      else if (pr >= den)
+        ++pq, pr -= den;
+    } else {
+      pq = part / den, pr = part % den;
+    }
+  }
+  if (__builtin_add_overflow(whole, pq + (pr >= den - pr ? 1 : 0), &sum)) return std::nullopt;
+  return sum;
+}
 
 }  // namespace mtp

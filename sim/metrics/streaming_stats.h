@@ -75,6 +75,9 @@ class StreamingStats {
     }
   };
   [[noreturn]] static void reject(double x);
+  // The histogram step of add: a zero, or a count in |x|'s bucket (`estimate` where the caller has
+  // detail::bucket_estimate's unflagged answer, else bucket_of).
+  void add_to_histogram(double x, const std::int64_t* estimate);
   std::int64_t exact_bucket_of(double magnitude) const;
   double value_of(std::int64_t index) const;
   double order_statistic(std::uint64_t rank) const;  // 0-based rank, estimated
@@ -89,31 +92,6 @@ class StreamingStats {
   Side pos_, neg_;
 };
 
-inline void StreamingStats::add(double x) {
-  if (!std::isfinite(x)) reject(x);
-  ++n_;
-  // Neumaier-compensated sum.
-  const double t = sum_ + x;
-  sum_c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
-  sum_ = t;
-  // Welford.
-  const double d = x - w_mean_;
-  w_mean_ += d / static_cast<double>(n_);
-  w_m2_ += d * (x - w_mean_);
-  if (n_ == 1) {
-    min_ = max_ = x;
-  } else {
-    min_ = std::min(min_, x);
-    max_ = std::max(max_, x);
-  }
-  const double m = std::abs(x);
-  if (m < zero_below_) {
-    ++zeros_;
-  } else {
-    (x > 0 ? pos_ : neg_).add_one(bucket_of(m));
-  }
-}
-
 namespace detail {
 // log(c_j) and 1/c_j at the centres c_j = 1 + (j + 1/2)/1024 of the mantissa's 1024 top-bit
 // intervals (16 KiB).
@@ -126,6 +104,24 @@ struct LogTable {
 };
 extern const LogTable kLogTable;
 constexpr double kLn2 = 0.69314718055994530942;
+
+// The moments' step of StreamingStats::add for a value x that is the n-th: Neumaier's compensated sum,
+// Welford's mean and M2, min and max (x itself for the first).
+inline void add_moments(double x, double n, double& sum, double& sum_c, double& mean, double& m2, double& min,
+                        double& max) {
+  const double t = sum + x;
+  sum_c += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
+  sum = t;
+  const double d = x - mean;
+  mean += d / n;
+  m2 += d * (x - mean);
+  if (n == 1.0) {
+    min = max = x;
+  } else {
+    min = std::min(min, x);
+    max = std::max(max, x);
+  }
+}
 
 // ceil(log(m)·inv_log_gamma) for m > 0 from the exponent bits, the table and log(1 + r) to r³;
 // `exact` is set where that estimate is within `margin` of an integer (or m is subnormal or not
@@ -151,6 +147,22 @@ inline std::int64_t bucket_estimate(double m, double inv_log_gamma, double margi
   return fl + 1;
 }
 }  // namespace detail
+
+inline void StreamingStats::add(double x) {
+  if (!std::isfinite(x)) reject(x);
+  ++n_;
+  detail::add_moments(x, static_cast<double>(n_), sum_, sum_c_, w_mean_, w_m2_, min_, max_);
+  add_to_histogram(x, nullptr);
+}
+
+inline void StreamingStats::add_to_histogram(double x, const std::int64_t* estimate) {
+  const double m = std::abs(x);
+  if (m < zero_below_) {
+    ++zeros_;
+  } else {
+    (x > 0 ? pos_ : neg_).add_one(estimate ? *estimate : bucket_of(m));
+  }
+}
 
 inline std::int64_t StreamingStats::bucket_of(double m) const {
   bool exact = false;

@@ -39,13 +39,7 @@ void StreamingStatsBlock::add_round() {
 void StreamingStatsBlock::add_histograms() {
   for (std::size_t i = 0; i < acc_.size(); ++i) {
     if (lanes_.use[i] == 0) continue;
-    StreamingStats& a = acc_[i];
-    const double x = lanes_.x[i], m = std::abs(x);
-    if (m < a.zero_below_) {
-      ++a.zeros_;
-    } else {
-      (x > 0 ? a.pos_ : a.neg_).add_one(lanes_.exact[i] ? a.exact_bucket_of(m) : lanes_.bucket[i]);
-    }
+    acc_[i].add_to_histogram(lanes_.x[i], lanes_.exact[i] ? nullptr : &lanes_.bucket[i]);
   }
 }
 
@@ -63,21 +57,9 @@ namespace detail {
 void add_round_lanes_scalar(StreamingStatsBlock::Lanes& l, double inv_log_gamma, double margin) {
   for (std::size_t i = 0; i < l.x.size(); ++i) {
     if (l.use[i] == 0) continue;
-    // StreamingStats::add, step by step.
-    const double x = l.x[i], n = l.n[i] + 1.0;
-    const double t = l.sum[i] + x;
-    l.sum_c[i] += std::abs(l.sum[i]) >= std::abs(x) ? (l.sum[i] - t) + x : (x - t) + l.sum[i];
-    l.sum[i] = t;
-    const double d = x - l.mean[i];
-    l.mean[i] += d / n;
-    l.m2[i] += d * (x - l.mean[i]);
-    if (n == 1.0) {
-      l.min[i] = l.max[i] = x;
-    } else {
-      l.min[i] = std::min(l.min[i], x);
-      l.max[i] = std::max(l.max[i], x);
-    }
-    l.n[i] = n;
+    const double x = l.x[i];
+    l.n[i] += 1.0;
+    add_moments(x, l.n[i], l.sum[i], l.sum_c[i], l.mean[i], l.m2[i], l.min[i], l.max[i]);
     bool exact = false;
     l.bucket[i] = bucket_estimate(std::abs(x), inv_log_gamma, margin, exact);
     l.exact[i] = exact;

@@ -145,79 +145,54 @@ class Measurer final : public RefreshSink {
     }
     ++r_.measured;
     out_.frame(d);
-    // The measured lines: the pose each shows, then every point's error in one batch where the model
-    // allows it (metrics/error_batch.h: bit for bit error_px), then the statistics in line order.
-    if (rr.bands.size() == 1 && !rr.bands.front().shown.per_line)
-      measure_one_pose(rr.bands.front());
-    else
-      measure_bands(rr);
+    measure_lines(rr);
   }
 
-  // Every line shows one band's one pose (the common case): the band is the reference line's, so every
-  // line is measured.
-  void measure_one_pose(const ShownBand& b) {
+  // The measured lines: the band and pose each shows, then every point's error in one batch where the
+  // model allows it (metrics/error_batch.h: bit for bit error_px), then the statistics in line order.
+  // A refresh of one band showing one pose (the common case) is the reference line's band on every
+  // line: nothing per line is looked up or copied.
+  void measure_lines(const RefreshRecord& rr) {
     const metrics::ErrorModel& model = *spec_.metric.model;
-    const Pose& shown = b.shown.first;  // ShownPose::at without a per-line blend
-    if (batched_) {
-      batch_.shown_uniform = true;
-      batch_.shown = shown.orientation;
-      for (std::size_t i = 0; i < lines_.size(); ++i)
-        for (std::size_t k = item_begin_[i]; k < item_begin_[i + 1]; ++k)
-          batch_.set_truth(k, truth_at_[i + 1].orientation);
-      metrics::errors_px(batch_);
-    }
-    for (std::size_t j = 0; j < max_points_; ++j) {
+    const ShownBand& front = rr.bands.front();
+    const bool one_pose = rr.bands.size() == 1 && !front.shown.per_line;
+    if (!one_pose)
       for (std::size_t i = 0; i < lines_.size(); ++i) {
-        const std::vector<LinePoint>& points = lines_[i].points;
-        if (j >= points.size()) continue;
-        const std::size_t k = item_begin_[i] + j;
-        const LinePoint& q = points[j];
-        line_err_.put(i, batched_ && batch_.ok[k]
-                             ? batch_.err[k]
-                             : model.error_px(shown, truth_at_[i + 1], q.eye, q.pixel, q.direction));
+        const ShownBand& b = rr.bands.size() == 1 ? front : band_of(rr, lines_[i].line);
+        line_band_[i] = b.frame_id >= 0 && b.shown.use.tracked ? &b : nullptr;
+        if (line_band_[i]) line_shown_[i] = b.shown.at(lines_[i].line, panel_.lines());
       }
-      line_err_.add_round();
-    }
-    const TimePoint sensor = b.shown.use.sensor;
-    for (std::size_t i = 0; i < lines_.size(); ++i) line_lat_.put(i, (photon_[i + 1] - sensor).millis());
-    line_lat_.add_round();
-  }
-
-  // Lines in bands (tears, beam racing's slices) or with a pose blended per line (scanout_blend).
-  void measure_bands(const RefreshRecord& rr) {
-    const metrics::ErrorModel& model = *spec_.metric.model;
-    const int lines = panel_.lines();
-    const bool one_band = rr.bands.size() == 1;
-    for (std::size_t i = 0; i < lines_.size(); ++i) {
-      const ShownBand& b = one_band ? rr.bands.front() : band_of(rr, lines_[i].line);
-      line_band_[i] = b.frame_id >= 0 && b.shown.use.tracked ? &b : nullptr;
-      if (!line_band_[i]) continue;
-      line_shown_[i] = b.shown.at(lines_[i].line, lines);
-      if (batched_)
+    const auto band = [&](std::size_t i) { return one_pose ? &front : line_band_[i]; };
+    const auto shown = [&](std::size_t i) -> const Pose& {
+      return one_pose ? front.shown.first : line_shown_[i];
+    };
+    if (batched_) {
+      batch_.shown_uniform = one_pose;
+      batch_.shown = front.shown.first.orientation;
+      for (std::size_t i = 0; i < lines_.size(); ++i) {
+        if (!band(i)) continue;  // its points are computed and ignored
         for (std::size_t k = item_begin_[i]; k < item_begin_[i + 1]; ++k) {
-          batch_.set_shown(k, line_shown_[i].orientation);
+          if (!one_pose) batch_.set_shown(k, line_shown_[i].orientation);
           batch_.set_truth(k, truth_at_[i + 1].orientation);
         }
-    }
-    if (batched_) {
-      batch_.shown_uniform = false;
-      metrics::errors_px(batch_);  // an unmeasured line's points are computed and ignored
+      }
+      metrics::errors_px(batch_);
     }
     // One round per column (and eye): each line's j-th point.
     for (std::size_t j = 0; j < max_points_; ++j) {
       for (std::size_t i = 0; i < lines_.size(); ++i) {
         const std::vector<LinePoint>& points = lines_[i].points;
-        if (!line_band_[i] || j >= points.size()) continue;
+        if (!band(i) || j >= points.size()) continue;
         const std::size_t k = item_begin_[i] + j;
         const LinePoint& q = points[j];
         line_err_.put(i, batched_ && batch_.ok[k]
                              ? batch_.err[k]
-                             : model.error_px(line_shown_[i], truth_at_[i + 1], q.eye, q.pixel, q.direction));
+                             : model.error_px(shown(i), truth_at_[i + 1], q.eye, q.pixel, q.direction));
       }
       line_err_.add_round();
     }
     for (std::size_t i = 0; i < lines_.size(); ++i)
-      if (line_band_[i]) line_lat_.put(i, (photon_[i + 1] - line_band_[i]->shown.use.sensor).millis());
+      if (band(i)) line_lat_.put(i, (photon_[i + 1] - band(i)->shown.use.sensor).millis());
     line_lat_.add_round();
   }
 

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -101,13 +102,19 @@ TEST_CASE("A clock tick beyond the 64-bit range is refused, not wrapped", "[core
   CHECK_THROWS_AS(clock.tick(10'000), std::overflow_error);
 }
 
+namespace {
+// Reference for n times a period rounded half up: floor((2·n·num + den) / (2·den)) in 128-bit arithmetic.
+int128 rounded_product(std::int64_t n, const Rational& r) {
+  const int128 p = static_cast<int128>(n) * r.num * 2 + r.den, q = static_cast<int128>(r.den) * 2;
+  int128 v = p / q;
+  if (p % q != 0 && (p < 0) != (q < 0)) --v;
+  return v;
+}
+}  // namespace
+
 TEST_CASE("n times a period rounds half up exactly, in 64 bits where it fits and in 128 where it does not", "[core]") {
-  // Reference: floor((2·n·num + den) / (2·den)) in 128-bit arithmetic.
   auto reference = [](std::int64_t n, const Rational& r) {
-    const int128 p = static_cast<int128>(n) * r.num * 2 + r.den, q = static_cast<int128>(r.den) * 2;
-    int128 v = p / q;
-    if (p % q != 0 && (p < 0) != (q < 0)) --v;
-    return static_cast<std::int64_t>(v);
+    return static_cast<std::int64_t>(rounded_product(n, r));
   };
   RandomStream rng(99);
   const Rational periods[] = {Rational::period_of_hz(90.0), Rational::period_of_hz(59.94),
@@ -128,7 +135,7 @@ TEST_CASE("n times a period rounds half up exactly, in 64 bits where it fits and
   }
 }
 
-TEST_CASE("A periodic clock's tick is its period times n rounded half up, on both of its paths", "[core]") {
+TEST_CASE("A periodic clock's tick is its period times n rounded half up, on every path", "[core]") {
   std::mt19937_64 rng(11);
   for (int k = 0; k < 2000; ++k) {
     const std::int64_t den = static_cast<std::int64_t>(rng() % 1'000'000) + 1;
@@ -141,14 +148,14 @@ TEST_CASE("A periodic clock's tick is its period times n rounded half up, on bot
          {std::int64_t{0}, std::int64_t{1}, std::int64_t{7'776'000},
           static_cast<std::int64_t>(rng() % 1'000'000'000), std::int64_t{-3}, std::int64_t{1} << 33,
           std::int64_t{1} << 45, static_cast<std::int64_t>(rng() >> 20)}) {
-      std::int64_t expected = 0;
-      try {
-        expected = period.times_rounded(n);
-      } catch (const std::overflow_error&) {
+      const int128 expected = rounded_product(n, period);
+      if (expected > std::numeric_limits<std::int64_t>::max() ||
+          expected < std::numeric_limits<std::int64_t>::min()) {
         CHECK_THROWS_AS(clock.tick(n), std::overflow_error);
         continue;
       }
-      REQUIRE(clock.tick(n) == TimePoint::from_ns(-12345) + Duration::ns(expected));
+      REQUIRE(clock.tick(n) ==
+              TimePoint::from_ns(-12345) + Duration::ns(static_cast<std::int64_t>(expected)));
     }
   }
 }

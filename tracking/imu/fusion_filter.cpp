@@ -101,13 +101,21 @@ void OrientationFilter::update(const ImuSample& s) {
   }
 }
 
-double tilt_error(const Quat& estimate, const Quat& truth) {
+SinCos tilt_sin_cos(const Quat& estimate, const Quat& truth) {
   const Vec3 a = glm::conjugate(estimate) * Vec3(0, 1, 0), b = glm::conjugate(truth) * Vec3(0, 1, 0);
-  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+  return {glm::length(glm::cross(a, b)), glm::dot(a, b)};
+}
+
+double tilt_error(const Quat& estimate, const Quat& truth) {
+  const SinCos t = tilt_sin_cos(estimate, truth);
+  return std::atan2(t.sin, t.cos);
 }
 
 double yaw_error(const Quat& estimate, const Quat& truth) {
-  const Quat e = estimate * glm::conjugate(truth);
+  return yaw_of(estimate * glm::conjugate(truth));
+}
+
+double yaw_of(const Quat& e) {
   double yaw = 2.0 * std::atan2(e.y, e.w);
   if (yaw > kPi) yaw -= 2 * kPi;
   if (yaw <= -kPi) yaw += 2 * kPi;

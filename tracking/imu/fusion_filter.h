@@ -80,9 +80,17 @@ class OrientationFilter {
 // flag, arriving at `arrival` (the caller keeps the FIFO order) as number `sequence`. No position.
 TrackerReport fused_report(const OrientationFilter& f, const ImuSample& s, TimePoint arrival, std::uint64_t sequence);
 
-// Tilt error: the angle between the estimated and true up directions in the head frame (rad).
+// Tilt error: the angle between the estimated and true up directions in the head frame (rad), and
+// its sine and cosine as |a×b| and a·b of the two up vectors (tilt_error = atan2 of them), for a
+// caller that only compares tilts.
+struct SinCos {
+  double sin = 0, cos = 1;
+};
+SinCos tilt_sin_cos(const Quat& estimate, const Quat& truth);
 double tilt_error(const Quat& estimate, const Quat& truth);
-// Yaw error: the rotation about world +Y of estimate ⊗ truth⁻¹ (swing-twist), in (−π, π] rad.
+// Yaw error: the rotation about world +Y of estimate ⊗ truth⁻¹ (swing-twist), in (−π, π] rad;
+// yaw_of takes that product itself.
 double yaw_error(const Quat& estimate, const Quat& truth);
+double yaw_of(const Quat& error);
 
 }  // namespace mtp::tracking

@@ -39,10 +39,10 @@ void FusionTracker::fetch_next() {
 }
 
 double FusionTracker::max_tilt_error() const {
-  return std::atan2(worst_tilt_sin_, worst_tilt_cos_);
+  return std::atan2(worst_tilt_.sin, worst_tilt_.cos);
 }
 double FusionTracker::max_yaw_error() const {
-  return std::abs(yaw_error(worst_yaw_, Quat(1, 0, 0, 0)));
+  return std::abs(yaw_of(worst_yaw_));
 }
 double FusionTracker::final_yaw_error() const {
   return yaw_error(final_estimate_, final_truth_);
@@ -61,11 +61,10 @@ void FusionTracker::step_to(TimePoint t, ReportObserver* to) {
     newest_ = r;
     const Quat& qt = truth.orientation;
     const Quat& qe = filter_.orientation();
-    // Tilt: the angle between the two up vectors, atan2(|a×b|, a·b); a larger angle has the larger
-    // sin(θ − θ_worst) = |a×b|·cos_worst − a·b·sin_worst (both angles in [0, π]).
-    const Vec3 a = glm::conjugate(qe) * Vec3(0, 1, 0), b = glm::conjugate(qt) * Vec3(0, 1, 0);
-    const double ts = glm::length(glm::cross(a, b)), tc = glm::dot(a, b);
-    if (ts * worst_tilt_cos_ - tc * worst_tilt_sin_ > 0) worst_tilt_sin_ = ts, worst_tilt_cos_ = tc;
+    // Tilt: a larger angle has the larger sin(θ − θ_worst) = sin θ·cos θ_worst − cos θ·sin θ_worst
+    // (both angles in [0, π]).
+    const SinCos tilt = tilt_sin_cos(qe, qt);
+    if (tilt.sin * worst_tilt_.cos - tilt.cos * worst_tilt_.sin > 0) worst_tilt_ = tilt;
     // Yaw: |2·atan2(e.y, e.w)| wrapped is 2·atan2(|e.y|, |e.w|); compared the same way.
     const Quat e = qe * glm::conjugate(qt);
     if (std::abs(e.y) * std::abs(worst_yaw_.w) > std::abs(worst_yaw_.y) * std::abs(e.w)) worst_yaw_ = e;

@@ -56,7 +56,7 @@ class FusionTracker final : public Tracker {
   // The diagnostics without a trigonometric call per sample: the worst sample's tilt as the (|a×b|, a·b)
   // pair of the two up vectors (compared by cross-multiplication, as the angles order), the worst yaw
   // as its error quaternion, the latest as the estimate and truth; the angles are taken when asked.
-  double worst_tilt_sin_ = 0, worst_tilt_cos_ = 1;
+  SinCos worst_tilt_;
   Quat worst_yaw_{1, 0, 0, 0};
   Quat final_estimate_{1, 0, 0, 0}, final_truth_{1, 0, 0, 0};
 };

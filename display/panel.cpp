@@ -69,14 +69,11 @@ Eye Panel::eye_of_line(int line) const {
   return physical_index(line) < lines_ / 2 ? Eye::left : Eye::right;
 }
 
-Duration Panel::active(std::int64_t refresh) const {
-  return config_.active > Duration::zero() ? config_.active : period(refresh) - config_.vblank;
-}
-
 TimePoint Panel::line_scan_time(std::int64_t refresh, int line) const {
   // Line l is read during [l, l+1)·active/lines; its scan time is the middle of that slot. The product
   // needs 128 bits (a 1e-6 Hz panel's active scanout is 1e15 ns; lines go up to 2^31).
-  return scanout_start(refresh) + line_offset(active(refresh), line);
+  const TimePoint vblank = vblank_start(refresh);
+  return vblank + config_.vblank + line_offset(active_of(vblank_start(refresh + 1) - vblank), line);
 }
 
 Duration Panel::line_offset(Duration active, int line) const {
@@ -88,12 +85,14 @@ Duration Panel::line_offset(Duration active, int line) const {
 }
 
 Panel::RefreshTimes Panel::refresh_times(std::int64_t refresh) const {
+  // Three ticks: the vblanks of this refresh, the next and the one after.
+  const TimePoint v0 = vblank_start(refresh), v1 = vblank_start(refresh + 1), v2 = vblank_start(refresh + 2);
   RefreshTimes t;
   t.refresh = refresh;
-  t.scanout_start = scanout_start(refresh);
-  t.active = active(refresh);
-  t.next_scanout_start = scanout_start(refresh + 1);
-  t.next_active = active(refresh + 1);
+  t.scanout_start = v0 + config_.vblank;
+  t.active = active_of(v1 - v0);
+  t.next_scanout_start = v1 + config_.vblank;
+  t.next_active = active_of(v2 - v1);
   return t;
 }
 
@@ -130,9 +129,9 @@ TimePoint Panel::line_write_time(std::int64_t refresh, int line) const {
 }
 
 TimePoint Panel::photon_time(std::int64_t refresh, int line) const {
-  const TimePoint w = line_write_time(refresh, line);
-  if (low_persistence()) return w + config_.pixel_switch + config_.persistence / 2;
-  return w + (config_.pixel_switch + hold(refresh, line)) / 2;
+  if (low_persistence())
+    return line_write_time(refresh, line) + config_.pixel_switch + config_.persistence / 2;
+  return photon_time(refresh_times(refresh), line);
 }
 
 double Panel::light_level(std::int64_t refresh, int line, TimePoint t) const {

@@ -102,8 +102,11 @@ class Panel {
   TimePoint scanout_start(std::int64_t refresh) const { return vblank_start(refresh) + config_.vblank; }
   // Length of refresh n (tick n+1 - tick n; the rational period makes it vary by 1 ns).
   Duration period(std::int64_t refresh) const { return vblank_start(refresh + 1) - vblank_start(refresh); }
-  Duration active(std::int64_t refresh) const;
-  TimePoint scanout_end(std::int64_t refresh) const { return scanout_start(refresh) + active(refresh); }
+  Duration active(std::int64_t refresh) const { return active_of(period(refresh)); }
+  TimePoint scanout_end(std::int64_t refresh) const {
+    const TimePoint v = vblank_start(refresh);
+    return v + config_.vblank + active_of(vblank_start(refresh + 1) - v);
+  }
 
   // When the beam reads line `line` of refresh n from the front buffer (all orders; global included).
   TimePoint line_scan_time(std::int64_t refresh, int line) const;
@@ -143,6 +146,10 @@ class Panel {
 
  private:
   Duration line_offset(Duration active, int line) const;  // line's scan time after the scanout start
+  // The active scanout of a refresh period long (the configured one, or the period less the vblank).
+  Duration active_of(Duration period) const {
+    return config_.active > Duration::zero() ? config_.active : period - config_.vblank;
+  }
   Duration hold(std::int64_t refresh, int line) const {
     return line_write_time(refresh + 1, line) - line_write_time(refresh, line);
   }

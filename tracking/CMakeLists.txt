@@ -7,8 +7,13 @@
 file(GLOB tracking_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mtpsim_tracking STATIC ${tracking_sources})
 add_library(mtpsim::tracking ALIAS mtpsim_tracking)
-target_link_libraries(mtpsim_tracking PUBLIC mtpsim::core PRIVATE Eigen3::Eigen)
+# Google Highway (as in render/ and sim/metrics/) for a constant turn's batch of nearby times
+# (angle_addition.h): its lanes repeat the scalar loop's operations, so no FMA contraction there.
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
+target_link_libraries(mtpsim_tracking PUBLIC mtpsim::core PRIVATE Eigen3::Eigen PkgConfig::HWY)
 mtpsim_warnings(mtpsim_tracking)
+set_source_files_properties(angle_addition.cpp angle_addition_simd.cpp PROPERTIES COMPILE_OPTIONS
+                                                                                  "-ffp-contract=off")
 
 file(GLOB traces_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/traces/*.cpp)
 add_library(mtpsim_traces STATIC ${traces_sources})

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sim/core/random.h"
+#include "tracking/angle_addition.h"
 
 namespace mtp::tracking {
 
@@ -32,69 +33,29 @@ PoseSample ConstantTurn::pose_at(TimePoint t) const {
   return {Pose{quat_from_axis_angle(axis_, angle), {}}, axis_ * speed_rad_s_, PoseQuality::exact};
 }
 
-namespace {
-// 1/n!, computed once in double.
-constexpr double inv_factorial(int n) {
-  return n <= 1 ? 1.0 : inv_factorial(n - 1) / n;
-}
-// sin x and cos x from their Taylor series to x^(2N+1) and x^(2N+2), in Horner form in x²: a few
-// multiplies, no range reduction. The coefficients are (−1)^k/(2k+1)! and (−1)^k/(2k)!.
-template <int N>
-struct SinCosSeries {
-  static constexpr std::array<double, N> sin = [] {
-    std::array<double, N> c{};
-    for (int k = 1; k <= N; ++k) c[k - 1] = (k % 2 ? -1 : 1) * inv_factorial(2 * k + 1);
-    return c;
-  }();
-  static constexpr std::array<double, N + 1> cos = [] {
-    std::array<double, N + 1> c{};
-    for (int k = 1; k <= N + 1; ++k) c[k - 1] = (k % 2 ? -1 : 1) * inv_factorial(2 * k);
-    return c;
-  }();
-};
-template <int N>
-void sincos_series(double x, double& s, double& c) {
-  using S = SinCosSeries<N>;
-  const double x2 = x * x;
-  double ps = S::sin[N - 1], pc = S::cos[N];
-  for (int k = N - 2; k >= 0; --k) ps = S::sin[k] + x2 * ps;
-  for (int k = N - 1; k >= 0; --k) pc = S::cos[k] + x2 * pc;
-  s = x + x * x2 * ps;
-  c = 1 + x2 * pc;
-}
-// To x^17 and x^18 for |x| <= kSmallAngle, to x^7 and x^8 for |x| <= kTinyAngle (a refresh's lines
-// span a few milliseconds of a turn, half angles of a hundredth of a radian): the first term left out
-// is below 2e-23 and 1e-20 there, far under an ulp.
-constexpr double kSmallAngle = 0.5, kTinyAngle = 1.0 / 64;
-void sincos_small(double x, double& s, double& c) {
-  sincos_series<8>(x, s, c);
-}
-void sincos_tiny(double x, double& s, double& c) {
-  sincos_series<3>(x, s, c);
-}
-
-template <void (*SinCos)(double, double&, double&)>
-void add_angles(std::span<const TimePoint> t, std::span<Pose> out, double half_speed, double s0, double c0,
-                const Vec3& axis) {
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    double s, c;
-    SinCos(half_speed * (t[i] - t[0]).seconds(), s, c);
-    const double sh = s0 * c + c0 * s;  // sin(h0 + d)
-    out[i] = Pose{Quat(c0 * c - s0 * s, axis.x * sh, axis.y * sh, axis.z * sh), {}};
-  }
-}
-}  // namespace
-
 void ConstantTurn::poses_at(std::span<const TimePoint> t, std::span<Pose> out) const {
   if (t.empty()) return;
   const double half_speed = 0.5 * speed_rad_s_;
   const double h0 = half_speed * (t[0] - t0_).seconds();
-  const double s0 = std::sin(h0), c0 = std::cos(h0);
   double widest = 0;  // the largest half angle from t[0]
   for (const TimePoint& ti : t) widest = std::max(widest, std::abs(half_speed * (ti - t[0]).seconds()));
-  if (widest <= kTinyAngle) return add_angles<sincos_tiny>(t, out, half_speed, s0, c0, axis_);
-  if (widest <= kSmallAngle) return add_angles<sincos_small>(t, out, half_speed, s0, c0, axis_);
-  for (std::size_t i = 0; i < t.size(); ++i) out[i] = pose_at(t[i]).pose;
+  if (widest > detail::kSmallAngle) {
+    for (std::size_t i = 0; i < t.size(); ++i) out[i] = pose_at(t[i]).pose;
+    return;
+  }
+  // By angle addition from t[0] (angle_addition.h), a chunk of times at a time.
+  const int terms = widest <= detail::kTinyAngle ? detail::kTinyTerms : detail::kSmallTerms;
+  const double s0 = std::sin(h0), c0 = std::cos(h0);
+  constexpr std::size_t kChunk = 64;
+  std::int64_t dt[kChunk];
+  double sh[kChunk], ch[kChunk];
+  for (std::size_t begin = 0; begin < t.size(); begin += kChunk) {
+    const std::size_t n = std::min(kChunk, t.size() - begin);
+    for (std::size_t i = 0; i < n; ++i) dt[i] = (t[begin + i] - t[0]).count_ns();
+    detail::add_half_angles(terms, dt, n, half_speed, s0, c0, sh, ch);
+    for (std::size_t i = 0; i < n; ++i)
+      out[begin + i] = Pose{Quat(ch[i], axis_.x * sh[i], axis_.y * sh[i], axis_.z * sh[i]), {}};
+  }
 }
 
 std::string ConstantTurn::describe() const {

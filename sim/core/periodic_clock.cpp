@@ -13,8 +13,7 @@ PeriodicClock::PeriodicClock(TimePoint t0, Rational period) : t0_(t0), period_(p
 
 PeriodicClock PeriodicClock::at_hz(double hz, TimePoint t0) { return PeriodicClock(t0, Rational::period_of_hz(hz)); }
 
-TimePoint PeriodicClock::tick(std::int64_t n) const {
-  if (const auto v = times_rounded_64(n, q_, r_, period_.den, inv_den_)) return t0_ + Duration::ns(*v);
+TimePoint PeriodicClock::tick_wide(std::int64_t n) const {
   return t0_ + Duration::ns(period_.times_rounded(n));
 }
 

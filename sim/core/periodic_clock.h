@@ -17,7 +17,13 @@ class PeriodicClock {
   PeriodicClock(TimePoint t0, Rational period);
   static PeriodicClock at_hz(double hz, TimePoint t0 = TimePoint::origin());
 
-  TimePoint tick(std::int64_t n) const;
+  // Inline: a panel or an IMU asks for several ticks per refresh or sample; the 64-bit path is a few
+  // operations, the 128-bit one (far ticks, huge periods) is out of line.
+  TimePoint tick(std::int64_t n) const {
+    if (const auto v = times_rounded_64(n, q_, r_, period_.den, inv_den_)) [[likely]]
+      return t0_ + Duration::ns(*v);
+    return tick_wide(n);
+  }
   // The largest n with tick(n) <= t.
   std::int64_t index_at_or_before(TimePoint t) const;
   // The smallest n with tick(n) >= t.
@@ -30,6 +36,8 @@ class PeriodicClock {
   double period_seconds() const { return period_.value() * 1e-9; }
 
  private:
+  TimePoint tick_wide(std::int64_t n) const;
+
   TimePoint t0_;
   Rational period_;
   // period = q + r/den and 1/den, kept for tick's 64-bit path (times_rounded_64 in rational.h).

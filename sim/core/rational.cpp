@@ -46,6 +46,11 @@ std::int64_t Rational::times_rounded(std::int64_t n) const {
 }
 
 std::int64_t Rational::floor_div(std::int64_t x) const {
+  std::int64_t p64 = 0;
+  if (num > 0 && !__builtin_mul_overflow(x, den, &p64)) {  // the common case, without a 128-bit division
+    const std::int64_t q = p64 / num;
+    return p64 % num < 0 ? q - 1 : q;
+  }
   const int128 p = static_cast<int128>(x) * den;
   int128 r = p / num;
   if ((p % num != 0) && ((p < 0) != (num < 0))) --r;

@@ -1,6 +1,8 @@
 #include "sim/metrics/streaming_stats_block.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <stdexcept>
 
 namespace mtp::sim {
@@ -18,32 +20,75 @@ StreamingStatsBlock::StreamingStatsBlock(std::vector<StreamingStats> empties) : 
     if (a.relative_error() != acc_.front().relative_error())
       throw std::invalid_argument("StreamingStatsBlock: prototypes of different relative error");
   }
-  const std::size_t padded = (acc_.size() + kPad - 1) / kPad * kPad;
-  for (auto* v : {&lanes_.x, &lanes_.use, &lanes_.n, &lanes_.sum, &lanes_.sum_c, &lanes_.mean, &lanes_.m2,
-                  &lanes_.min, &lanes_.max})
-    v->assign(padded, 0.0);
-  lanes_.bucket.assign(padded, 0);
-  lanes_.exact.assign(padded, 0);
+  lanes_.width = (acc_.size() + kPad - 1) / kPad * kPad;
+  for (auto* v : {&lanes_.n, &lanes_.sum, &lanes_.sum_c, &lanes_.mean, &lanes_.m2, &lanes_.min, &lanes_.max})
+    v->assign(lanes_.width, 0.0);
+  const std::size_t buffered = kRounds * lanes_.width;
+  lanes_.x.assign(buffered, 0.0);
+  lanes_.use.assign(buffered, 0.0);
+  lanes_.bucket.assign(buffered, 0);
+  lanes_.exact.assign(buffered, 0);
 }
 
 void StreamingStatsBlock::add_round() {
   if (acc_.empty()) return;
-  for (std::size_t i = 0; i < acc_.size(); ++i)
-    if (lanes_.use[i] != 0 && !std::isfinite(lanes_.x[i])) StreamingStats::reject(lanes_.x[i]);
-  detail::add_round_lanes(lanes_, acc_.front().inv_log_gamma_, acc_.front().bucket_margin_);
-  add_histograms();
-  std::fill(lanes_.use.begin(), lanes_.use.end(), 0.0);
+  const double* x = &lanes_.x[rounds_ * lanes_.width];
+  const double* use = &lanes_.use[rounds_ * lanes_.width];
+  // An integer OR over the padded row's exponents, so that it vectorises: bit 11 of exponent + 1 is
+  // set for infinities and NaN only. A lane not in use may hold an old value: the exact loop decides.
+  std::uint64_t exponents = 0;
+  for (std::size_t i = 0; i < lanes_.width; ++i)
+    exponents |= ((std::bit_cast<std::uint64_t>(x[i]) >> 52) & 0x7ff) + 1;
+  if (exponents & 0x800) [[unlikely]] {
+    for (std::size_t i = 0; i < acc_.size(); ++i)
+      if (use[i] != 0 && !std::isfinite(x[i])) {
+        const double v = x[i];
+        std::fill_n(&lanes_.use[rounds_ * lanes_.width], lanes_.width, 0.0);  // the round is dropped
+        StreamingStats::reject(v);
+      }
+  }
+  if (++rounds_ == kRounds) flush();
 }
 
-// StreamingStats::add's histogram step, with the lanes' bucket estimates.
-void StreamingStatsBlock::add_histograms() {
+void StreamingStatsBlock::flush() const {
+  if (rounds_ == 0) return;
+  detail::add_round_lanes(lanes_, rounds_, acc_.front().inv_log_gamma_, acc_.front().bucket_margin_);
+  add_histograms(rounds_);
+  std::fill_n(lanes_.use.begin(), rounds_ * lanes_.width, 0.0);
+  rounds_ = 0;
+}
+
+// StreamingStats::add's histogram step, with the lanes' bucket estimates: accumulator by accumulator,
+// each in round order. The common case is inline, with the positive store's place held in locals: a
+// positive value at or above the resolution whose estimated bucket that store already holds. Anything
+// else (zeros, negative values, estimates near a boundary, a store to grow) takes add_to_histogram.
+void StreamingStatsBlock::add_histograms(std::size_t rounds) const {
+  const std::size_t w = lanes_.width;
   for (std::size_t i = 0; i < acc_.size(); ++i) {
-    if (lanes_.use[i] == 0) continue;
-    acc_[i].add_to_histogram(lanes_.x[i], lanes_.exact[i] ? nullptr : &lanes_.bucket[i]);
+    StreamingStats& a = acc_[i];
+    const double zero_below = a.zero_below_;
+    std::int64_t offset = a.pos_.offset;
+    std::uint64_t* counts = a.pos_.counts.data();
+    std::uint64_t held = a.pos_.counts.size();
+    for (std::size_t r = 0, k = i; r < rounds; ++r, k += w) {
+      if (lanes_.use[k] == 0) continue;
+      const double x = lanes_.x[k];
+      const bool estimated = lanes_.exact[k] == 0;
+      if (estimated && x > 0 && x >= zero_below) {
+        const auto j = static_cast<std::uint64_t>(lanes_.bucket[k] - offset);
+        if (j < held) {
+          ++counts[j];
+          continue;
+        }
+      }
+      a.add_to_histogram(x, estimated ? &lanes_.bucket[k] : nullptr);
+      offset = a.pos_.offset, counts = a.pos_.counts.data(), held = a.pos_.counts.size();
+    }
   }
 }
 
 StreamingStats StreamingStatsBlock::stats(std::size_t i) const {
+  flush();
   StreamingStats s = acc_[i];
   s.n_ = static_cast<std::uint64_t>(lanes_.n[i]);
   s.sum_ = lanes_.sum[i], s.sum_c_ = lanes_.sum_c[i];
@@ -54,16 +99,19 @@ StreamingStats StreamingStatsBlock::stats(std::size_t i) const {
 
 namespace detail {
 
-void add_round_lanes_scalar(StreamingStatsBlock::Lanes& l, double inv_log_gamma, double margin) {
-  for (std::size_t i = 0; i < l.x.size(); ++i) {
-    if (l.use[i] == 0) continue;
-    const double x = l.x[i];
-    l.n[i] += 1.0;
-    add_moments(x, l.n[i], l.sum[i], l.sum_c[i], l.mean[i], l.m2[i], l.min[i], l.max[i]);
-    bool exact = false;
-    l.bucket[i] = bucket_estimate(std::abs(x), inv_log_gamma, margin, exact);
-    l.exact[i] = exact;
-  }
+void add_round_lanes_scalar(StreamingStatsBlock::Lanes& l, std::size_t rounds, double inv_log_gamma,
+                            double margin) {
+  for (std::size_t r = 0; r < rounds; ++r)
+    for (std::size_t i = 0; i < l.width; ++i) {
+      const std::size_t k = r * l.width + i;
+      if (l.use[k] == 0) continue;
+      const double x = l.x[k];
+      l.n[i] += 1.0;
+      add_moments(x, l.n[i], l.sum[i], l.sum_c[i], l.mean[i], l.m2[i], l.min[i], l.max[i]);
+      bool exact = false;
+      l.bucket[k] = bucket_estimate(std::abs(x), inv_log_gamma, margin, exact);
+      l.exact[k] = exact;
+    }
 }
 
 }  // namespace detail

@@ -6,13 +6,20 @@
 // accumulators, so the moments are kept in structure-of-arrays form and updated several accumulators
 // per vector (Google Highway, the CPU's widest target chosen at run time, as error_batch.h): each lane
 // repeats StreamingStats::add's double operations in its order, without FMA (Neumaier's sum, Welford's
-// update, min and max, the bucket's logarithm estimate and its boundary test); the histogram counts,
-// one increment per value, stay scalar, in each accumulator's own StreamingStats. Ignores: values
-// that are not finite (add_round throws before changing anything, as StreamingStats::add does).
+// update, min and max, the bucket's logarithm estimate and its boundary test). Rounds are buffered
+// (kRounds of them) and added together: one round's work is a chain of dependent operations per
+// accumulator (a division, a table lookup, a floor), so adding many rounds at once keeps the vector
+// units busy instead of waiting on each chain, and the histogram counts (one increment per value, in
+// each accumulator's own StreamingStats) are then added accumulator by accumulator, in round order.
+// Every accumulator sees its values in the order they were put, so the results are those of adding
+// each round at once. Ignores: values that are not finite (add_round throws before changing anything,
+// as StreamingStats::add does).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sim/metrics/streaming_stats.h"
@@ -29,34 +36,54 @@ class StreamingStatsBlock {
 
   // This round's value for accumulator i (a later put replaces it).
   void put(std::size_t i, double x) {
-    lanes_.x[i] = x;
-    lanes_.use[i] = 1.0;
+    const std::size_t k = rounds_ * lanes_.width + i;
+    lanes_.x[k] = x;
+    lanes_.use[k] = 1.0;
   }
-  // Adds every value put this round to its accumulator; the next round starts empty. Throws
-  // std::invalid_argument, changing nothing, if a value is NaN or infinite.
+  // This round's values for every accumulator, to be written in full (a put for each, at once).
+  std::span<double> put_all() {
+    const std::size_t k = rounds_ * lanes_.width;
+    std::fill_n(&lanes_.use[k], acc_.size(), 1.0);
+    return {&lanes_.x[k], acc_.size()};
+  }
+  // Ends the round: every value put in it goes to its accumulator, in round order (buffered: see the
+  // top of this file); the next round starts empty. Throws std::invalid_argument if a value is NaN or
+  // infinite, dropping the round's values and changing nothing.
   void add_round();
-  // Accumulator i as a StreamingStats (its summary, quantiles, merging).
+  // Accumulator i as a StreamingStats (its summary, quantiles, merging), every round ended so far in it.
   StreamingStats stats(std::size_t i) const;
 
-  // The padded structure of arrays the kernels work on (lanes up to the padded size are unused).
+  // Rounds buffered before they are added.
+  static constexpr std::size_t kRounds = 32;
+
+  // The padded structure of arrays the kernels work on: `width` lanes (the accumulators, padded to
+  // the widest vector; lanes past size() are never used) of state, and rounds of `width` values each.
   struct Lanes {
-    std::vector<double> x, use, n, sum, sum_c, mean, m2, min, max;
-    std::vector<std::int64_t> bucket;  // out: ceil of the logarithm estimate
-    std::vector<std::uint8_t> exact;   // out: 1 where the estimate is too near a boundary (std::log)
+    std::size_t width = 0;
+    std::vector<double> n, sum, sum_c, mean, m2, min, max;  // [lane]
+    std::vector<double> x, use;                             // [round · width + lane]; use: 1 or 0
+    std::vector<std::int64_t> bucket;                       // out, [round · width + lane]: the estimate
+    std::vector<std::uint8_t> exact;  // out: 1 where the estimate is too near a boundary (std::log)
   };
 
  private:
-  void add_histograms();
+  void flush() const;  // adds the buffered rounds
+  void add_histograms(std::size_t rounds) const;
 
-  std::vector<StreamingStats> acc_;  // the histograms and zero counts (moments live in the lanes)
-  Lanes lanes_;
+  // The histograms and zero counts (moments live in the lanes). Mutable with the lanes: stats() adds
+  // the buffered rounds first, which changes no result.
+  mutable std::vector<StreamingStats> acc_;
+  mutable Lanes lanes_;
+  mutable std::size_t rounds_ = 0;  // rounds buffered
 };
 
 namespace detail {
-// The moments and bucket estimates of every lane in use (`inv_log_gamma`, `margin`: the accumulators'
-// StreamingStats constants). SIMD where the CPU has AVX2 or better, else the scalar loop.
-void add_round_lanes(StreamingStatsBlock::Lanes& l, double inv_log_gamma, double margin);
-void add_round_lanes_scalar(StreamingStatsBlock::Lanes& l, double inv_log_gamma, double margin);
+// The moments and bucket estimates of every lane in use in the first `rounds` rounds, round after
+// round (`inv_log_gamma`, `margin`: the accumulators' StreamingStats constants). SIMD where the CPU
+// has AVX2 or better, else the scalar loop.
+void add_round_lanes(StreamingStatsBlock::Lanes& l, std::size_t rounds, double inv_log_gamma, double margin);
+void add_round_lanes_scalar(StreamingStatsBlock::Lanes& l, std::size_t rounds, double inv_log_gamma,
+                            double margin);
 }  // namespace detail
 
 }  // namespace mtp::sim

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cinttypes>
+#include <cstdint>
 #include <cstdio>
+#include <span>
 #include <sstream>
 
 #include <charconv>
@@ -88,6 +90,7 @@ class Measurer final : public RefreshSink {
         for (const LinePoint& q : l.points) batch_.add_point(*spec.metric.model, q.eye, q.pixel, q.direction);
       item_begin_.push_back(item_begin_.back() + l.points.size());
       max_points_ = std::max(max_points_, l.points.size());
+      points_per_line_ = std::min(points_per_line_, l.points.size());
     }
   }
 
@@ -103,9 +106,8 @@ class Measurer final : public RefreshSink {
     const display::Panel::RefreshTimes times = panel_.refresh_times(rr.refresh);
     // The photon times of the reference line and the measured lines, and the truth at all of them in
     // one call (a source may answer a batch of close times for less than one at a time).
-    update_photon_offsets(times);
-    for (std::size_t k = 0; k < photon_offset_.size(); ++k)
-      photon_[k] = times.scanout_start + photon_offset_[k];
+    const std::vector<Duration>& offsets = photon_offsets(times);
+    for (std::size_t k = 0; k < offsets.size(); ++k) photon_[k] = times.scanout_start + offsets[k];
     truth_.poses_at(photon_, truth_at_);
     DisplayedFrame d;
     d.refresh = rr.refresh;
@@ -180,6 +182,18 @@ class Measurer final : public RefreshSink {
     }
     // One round per column (and eye): each line's j-th point.
     for (std::size_t j = 0; j < max_points_; ++j) {
+      if (one_pose && batched_ && points_per_line_ == max_points_) {  // every line, every point batched
+        const std::span<double> row = line_err_.put_all();
+        for (std::size_t i = 0; i < row.size(); ++i) {
+          const std::size_t k = item_begin_[i] + j;
+          const LinePoint& q = lines_[i].points[j];
+          row[i] = batch_.ok[k]
+                       ? batch_.err[k]
+                       : model.error_px(front.shown.first, truth_at_[i + 1], q.eye, q.pixel, q.direction);
+        }
+        line_err_.add_round();
+        continue;
+      }
       for (std::size_t i = 0; i < lines_.size(); ++i) {
         const std::vector<LinePoint>& points = lines_[i].points;
         if (!band(i) || j >= points.size()) continue;
@@ -191,8 +205,14 @@ class Measurer final : public RefreshSink {
       }
       line_err_.add_round();
     }
-    for (std::size_t i = 0; i < lines_.size(); ++i)
-      if (band(i)) line_lat_.put(i, (photon_[i + 1] - band(i)->shown.use.sensor).millis());
+    if (one_pose) {
+      const std::span<double> row = line_lat_.put_all();
+      const TimePoint sensor = front.shown.use.sensor;
+      for (std::size_t i = 0; i < row.size(); ++i) row[i] = (photon_[i + 1] - sensor).millis();
+    } else {
+      for (std::size_t i = 0; i < lines_.size(); ++i)
+        if (band(i)) line_lat_.put(i, (photon_[i + 1] - band(i)->shown.use.sensor).millis());
+    }
     line_lat_.add_round();
   }
 
@@ -219,19 +239,22 @@ class Measurer final : public RefreshSink {
 
   // A line's photon time less its refresh's scanout start depends only on the refresh's timing (its
   // active scanout, the next one's, and the time between their starts), so it is computed once for
-  // each timing seen: for a fixed-rate panel, once per run.
-  void update_photon_offsets(const display::Panel::RefreshTimes& t) {
+  // each timing seen and kept: a fixed-rate panel has a few (a 90 Hz period is 11 111 111 or
+  // 11 111 112 ns, in a repeating pattern), a variable one replaces the oldest.
+  const std::vector<Duration>& photon_offsets(const display::Panel::RefreshTimes& t) {
     const Duration period = t.next_scanout_start - t.scanout_start;
-    if (!photon_offset_.empty() && t.active == offsets_active_ && t.next_active == offsets_next_active_ &&
-        period == offsets_period_)
-      return;
-    offsets_active_ = t.active, offsets_next_active_ = t.next_active, offsets_period_ = period;
-    photon_offset_.clear();
-    photon_offset_.push_back(panel_.photon_time(t, ref_.line) - t.scanout_start);
-    for (const LinePoints& l : lines_)
-      photon_offset_.push_back(panel_.photon_time(t, l.line) - t.scanout_start);
-    photon_.resize(photon_offset_.size());
-    truth_at_.resize(photon_offset_.size());
+    for (const Timing& k : timings_)
+      if (k.active == t.active && k.next_active == t.next_active && k.period == period) return k.offsets;
+    if (timings_.size() < kTimingsKept) timings_.emplace_back();
+    Timing& k = timings_[next_timing_];
+    next_timing_ = (next_timing_ + 1) % kTimingsKept;
+    k.active = t.active, k.next_active = t.next_active, k.period = period;
+    k.offsets.clear();
+    k.offsets.push_back(panel_.photon_time(t, ref_.line) - t.scanout_start);
+    for (const LinePoints& l : lines_) k.offsets.push_back(panel_.photon_time(t, l.line) - t.scanout_start);
+    photon_.resize(k.offsets.size());
+    truth_at_.resize(k.offsets.size());
+    return k.offsets;
   }
 
   const ExperimentSpec& spec_;
@@ -244,8 +267,15 @@ class Measurer final : public RefreshSink {
   std::vector<LinePoints> lines_;
   // Per measured line, side by side (metrics/streaming_stats_block.h).
   StreamingStatsBlock line_err_{0, pixel_stats()}, line_lat_{0, ms_stats()};
-  // [0] the reference line, [1 + i] measured line i.
-  std::vector<Duration> photon_offset_;
+  // Photon offsets per refresh timing, [0] the reference line, [1 + i] measured line i; and this
+  // refresh's photon times and truth in that order.
+  struct Timing {
+    Duration active, next_active, period;
+    std::vector<Duration> offsets;
+  };
+  static constexpr std::size_t kTimingsKept = 8;
+  std::vector<Timing> timings_;
+  std::size_t next_timing_ = 0;
   std::vector<TimePoint> photon_;
   std::vector<Pose> truth_at_;
   // Per measured line, this refresh: the band showing it (null: not measured) and the pose shown.
@@ -255,8 +285,8 @@ class Measurer final : public RefreshSink {
   bool batched_ = false;
   metrics::ErrorBatch batch_;
   std::vector<std::size_t> item_begin_;
-  std::size_t max_points_ = 0;  // the most points on one line
-  Duration offsets_active_, offsets_next_active_, offsets_period_;
+  std::size_t max_points_ = 0;              // the most points on one line
+  std::size_t points_per_line_ = SIZE_MAX;  // the fewest (equal to max_points_: every line has as many)
   // Errors resolved to a thousandth of a pixel and times to a nanosecond (1e-6 ms, the clock's own
   // resolution); smaller magnitudes count as zero, so that rare near-zero values (a drifting fused yaw
   // carries the error through zero now and then) do not spread the histograms over ever more decades

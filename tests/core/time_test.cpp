@@ -159,3 +159,27 @@ TEST_CASE("A periodic clock's tick is its period times n rounded half up, on eve
     }
   }
 }
+
+TEST_CASE("Flooring a duration by a period equals the 128-bit floor on both paths", "[core]") {
+  std::mt19937_64 rng(12);
+  for (int k = 0; k < 2000; ++k) {
+    const std::int64_t den = static_cast<std::int64_t>(rng() % 1'000'000) + 1;
+    const std::int64_t num = static_cast<std::int64_t>(rng() % 4'000'000'000'000ULL) + 1;
+    const Rational period = Rational::make(num, den);
+    // Negative and positive times; x·den fits in 64 bits for the small ones, not for the large ones.
+    for (std::int64_t x :
+         {std::int64_t{0}, std::int64_t{1}, std::int64_t{-1}, static_cast<std::int64_t>(rng() >> 24),
+          -static_cast<std::int64_t>(rng() >> 24), static_cast<std::int64_t>(rng() >> 1),
+          -static_cast<std::int64_t>(rng() >> 1), std::numeric_limits<std::int64_t>::min()}) {
+      const int128 p = int128{x} * period.den;
+      int128 expected = p / period.num;
+      if (p % period.num != 0 && p < 0) --expected;  // num > 0: floor toward minus infinity
+      if (expected > std::numeric_limits<std::int64_t>::max() ||
+          expected < std::numeric_limits<std::int64_t>::min()) {
+        CHECK_THROWS(period.floor_div(x));
+        continue;
+      }
+      REQUIRE(period.floor_div(x) == static_cast<std::int64_t>(expected));
+    }
+  }
+}

@@ -53,6 +53,8 @@ TEST_CASE("Accumulators side by side equal StreamingStats fed the same values, b
       reference[i].add(x);
     }
     block.add_round();
+    // Asked between the buffer's flushes (and twice in a row), the block holds every round ended.
+    if (round == 1000 || round == 1001 || round == 1002) require_same(block.stats(k - 1), reference[k - 1]);
   }
   for (std::size_t i = 0; i < k; ++i) {
     INFO("accumulator " << i << " of " << k);
@@ -60,23 +62,26 @@ TEST_CASE("Accumulators side by side equal StreamingStats fed the same values, b
   }
 }
 
-TEST_CASE("The SIMD lanes compute the scalar loop's moments and buckets", "[metrics]") {
+TEST_CASE("The SIMD lanes compute the scalar loop's moments and buckets, round after round", "[metrics]") {
   StreamingStatsBlock::Lanes a;
-  const std::size_t n = 64;
+  const std::size_t n = 64, rounds = StreamingStatsBlock::kRounds;
   std::mt19937_64 rng(3);
   std::lognormal_distribution<double> ln(0.0, 4.0);
-  for (auto* v : {&a.x, &a.use, &a.n, &a.sum, &a.sum_c, &a.mean, &a.m2, &a.min, &a.max}) v->assign(n, 0.0);
-  a.bucket.assign(n, 0);
-  a.exact.assign(n, 0);
+  a.width = n;
+  for (auto* v : {&a.n, &a.sum, &a.sum_c, &a.mean, &a.m2, &a.min, &a.max}) v->assign(n, 0.0);
+  for (auto* v : {&a.x, &a.use}) v->assign(n * rounds, 0.0);
+  a.bucket.assign(n * rounds, 0);
+  a.exact.assign(n * rounds, 0);
   StreamingStatsBlock::Lanes b = a;
   const double inv = 1.0 / std::log(1.002 / 0.998), margin = 1e-12 * inv;
-  for (int round = 0; round < 200; ++round) {
-    for (std::size_t i = 0; i < n; ++i) {
-      a.x[i] = b.x[i] = (rng() % 2 ? 1 : -1) * ln(rng);
-      a.use[i] = b.use[i] = rng() % 5 ? 1.0 : 0.0;
+  for (int batch = 0; batch < 20; ++batch) {
+    const std::size_t used = 1 + rng() % rounds;  // a partly filled buffer, as when stats() flushes it
+    for (std::size_t k = 0; k < n * used; ++k) {
+      a.x[k] = b.x[k] = (rng() % 2 ? 1 : -1) * ln(rng);
+      a.use[k] = b.use[k] = rng() % 5 ? 1.0 : 0.0;
     }
-    detail::add_round_lanes(a, inv, margin);
-    detail::add_round_lanes_scalar(b, inv, margin);
+    detail::add_round_lanes(a, used, inv, margin);
+    detail::add_round_lanes_scalar(b, used, inv, margin);
     for (std::size_t i = 0; i < n; ++i) {
       REQUIRE(a.n[i] == b.n[i]);
       REQUIRE(a.sum[i] == b.sum[i]);
@@ -85,11 +90,12 @@ TEST_CASE("The SIMD lanes compute the scalar loop's moments and buckets", "[metr
       REQUIRE(a.m2[i] == b.m2[i]);
       REQUIRE(a.min[i] == b.min[i]);
       REQUIRE(a.max[i] == b.max[i]);
-      if (b.use[i] != 0) {
-        REQUIRE(a.exact[i] == b.exact[i]);
-        if (!b.exact[i]) REQUIRE(a.bucket[i] == b.bucket[i]);
-      }
     }
+    for (std::size_t k = 0; k < n * used; ++k)
+      if (b.use[k] != 0) {
+        REQUIRE(a.exact[k] == b.exact[k]);
+        if (!b.exact[k]) REQUIRE(a.bucket[k] == b.bucket[k]);
+      }
   }
 }
 
@@ -104,6 +110,12 @@ TEST_CASE("A non-finite value is refused and changes no accumulator", "[metrics]
   CHECK(block.stats(0).count() == 1);
   CHECK(block.stats(0).mean() == 1.0);
   CHECK(block.stats(1).count() == 0);
+  // The refused round is dropped whole; the next one starts empty.
+  block.put(3, 4.0);
+  block.add_round();
+  CHECK(block.stats(0).count() == 1);
+  CHECK(block.stats(1).count() == 0);
+  CHECK(block.stats(3).count() == 1);
   CHECK_THROWS_AS(StreamingStatsBlock(2,
                                       [] {
                                         StreamingStats s;

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 
+#include "tracking/angle_addition.h"
 #include "tracking/synthetic_motion.h"
 
 using namespace mtp;
@@ -165,5 +167,35 @@ TEST_CASE("A constant turn's batched poses match its poses one at a time to a fe
       CHECK_THAT(a.z, WithinAbs(b.z, tol));
       CHECK(out[i].position == Vec3(0, 0, 0));
     }
+  }
+}
+
+TEST_CASE("Angle addition in SIMD lanes gives the scalar loop's sines and cosines bit for bit",
+          "[tracking]") {
+  const int terms = GENERATE(tracking::detail::kTinyTerms, tracking::detail::kSmallTerms);
+  const std::size_t n = GENERATE(as<std::size_t>{}, 1, 7, 8, 9, 33, 64);
+  // Half speeds up to 5000 deg/s, times up to the series' range either way from the first.
+  const double half_speed = GENERATE(0.5 * deg_to_rad(100.0), -0.5 * deg_to_rad(5000.0));
+  const double range =
+      terms == tracking::detail::kTinyTerms ? tracking::detail::kTinyAngle : tracking::detail::kSmallAngle;
+  std::vector<std::int64_t> dt(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double frac = (static_cast<double>((i * 37) % 101) - 50.0) / 50.0;  // in [-1, 1]
+    dt[i] = static_cast<std::int64_t>(frac * range / std::abs(half_speed) * 1e9);
+  }
+  const double h0 = 1234.5678;
+  std::vector<double> sh(n), ch(n), sh_ref(n), ch_ref(n);
+  tracking::detail::add_half_angles(terms, dt.data(), n, half_speed, std::sin(h0), std::cos(h0), sh.data(),
+                                    ch.data());
+  tracking::detail::add_half_angles_scalar(terms, dt.data(), n, half_speed, std::sin(h0), std::cos(h0),
+                                           sh_ref.data(), ch_ref.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    INFO("time " << i << " of " << n << ", " << dt[i] << " ns");
+    REQUIRE(sh[i] == sh_ref[i]);
+    REQUIRE(ch[i] == ch_ref[i]);
+    // And both are the sine and cosine of h0 + d to a few ulps.
+    const double h = h0 + half_speed * (static_cast<double>(dt[i]) * 1e-9);
+    CHECK_THAT(sh[i], WithinAbs(std::sin(h), 1e-12));
+    CHECK_THAT(ch[i], WithinAbs(std::cos(h), 1e-12));
   }
 }

@@ -19,29 +19,39 @@ StreamingStats::StreamingStats(double relative_error, double zero_below)
 
 void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
   constexpr auto kMax = static_cast<std::int64_t>(kMaxBuckets);
-  if (counts.empty()) {
+  if (low.empty()) {
     offset = index;
-    counts.assign(1, 0);
+    low.assign(1, 0);
   } else if (index < offset) {
     // Never more than kMax buckets below the highest: lower magnitudes collapse into the lowest kept.
-    const std::int64_t lowest = offset + static_cast<std::int64_t>(counts.size()) - kMax;
+    const std::int64_t lowest = offset + static_cast<std::int64_t>(low.size()) - kMax;
     index = std::max(index, lowest);
     if (index < offset) {
-      counts.insert(counts.begin(), static_cast<std::size_t>(offset - index), 0);
+      low.insert(low.begin(), static_cast<std::size_t>(offset - index), 0);
       offset = index;
     }
-  } else if (index >= offset + static_cast<std::int64_t>(counts.size())) {
-    counts.resize(static_cast<std::size_t>(index - offset + 1), 0);
-    if (counts.size() > kMaxBuckets) {  // the lowest buckets collapse into the new lowest
-      const std::size_t drop = counts.size() - kMaxBuckets;
+  } else if (index >= offset + static_cast<std::int64_t>(low.size())) {
+    low.resize(static_cast<std::size_t>(index - offset + 1), 0);
+    if (low.size() > kMaxBuckets) {  // the lowest buckets collapse into the new lowest
+      const std::size_t drop = low.size() - kMaxBuckets;
       std::uint64_t merged = 0;
-      for (std::size_t i = 0; i <= drop; ++i) merged += counts[i];
-      counts.erase(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(drop));
-      counts[0] = merged;
+      for (std::size_t i = 0; i <= drop; ++i) merged += count(i);
+      low.erase(low.begin(), low.begin() + static_cast<std::ptrdiff_t>(drop));
       offset += static_cast<std::int64_t>(drop);
+      wraps.erase(wraps.begin(), wraps.upper_bound(offset));  // the new lowest's too: it is set below
+      low[0] = static_cast<std::uint16_t>(merged & 0xffff);
+      if (merged >> 16) wraps[offset] = merged >> 16;
     }
   }
-  counts[static_cast<std::size_t>(index - offset)] += n;
+  const auto k = static_cast<std::size_t>(index - offset);
+  const std::uint64_t total = low[k] + n;  // a count stays far below 2^64
+  low[k] = static_cast<std::uint16_t>(total & 0xffff);
+  if (total >> 16) wraps[index] += total >> 16;
+}
+
+std::uint64_t StreamingStats::Side::count(std::size_t k) const {
+  const auto it = wraps.find(offset + static_cast<std::int64_t>(k));
+  return low[k] + (it == wraps.end() ? 0 : it->second << 16);
 }
 
 double StreamingStats::value_of(std::int64_t i) const {
@@ -88,8 +98,8 @@ void StreamingStats::merge(const StreamingStats& o) {
   max_ = std::max(max_, o.max_);
   for (const auto* side : {&o.pos_, &o.neg_}) {
     Side& mine = side == &o.pos_ ? pos_ : neg_;
-    for (std::size_t i = 0; i < side->counts.size(); ++i)
-      if (side->counts[i]) mine.add(side->offset + static_cast<std::int64_t>(i), side->counts[i]);
+    for (std::size_t i = 0; i < side->low.size(); ++i)
+      if (const std::uint64_t c = side->count(i)) mine.add(side->offset + static_cast<std::int64_t>(i), c);
   }
 }
 
@@ -106,8 +116,8 @@ double StreamingStats::order_statistic(std::uint64_t rank) const {
   std::uint64_t seen = 0;
   double v = 0;
   bool found = false;
-  for (std::size_t k = neg_.counts.size(); k-- > 0 && !found;) {
-    seen += neg_.counts[k];
+  for (std::size_t k = neg_.low.size(); k-- > 0 && !found;) {
+    seen += neg_.count(k);
     if (rank < seen) {
       v = -value_of(neg_.offset + static_cast<std::int64_t>(k));
       found = true;
@@ -120,8 +130,8 @@ double StreamingStats::order_statistic(std::uint64_t rank) const {
       found = true;
     }
   }
-  for (std::size_t k = 0; k < pos_.counts.size() && !found; ++k) {
-    seen += pos_.counts[k];
+  for (std::size_t k = 0; k < pos_.low.size() && !found; ++k) {
+    seen += pos_.count(k);
     if (rank < seen) {
       v = value_of(pos_.offset + static_cast<std::int64_t>(k));
       found = true;

@@ -9,8 +9,11 @@
 // its bucket and clamped to [min, max], so the result is within α·max(|x_k|, |x_k+1|) of the exact
 // type-7 quantile (the stated, tested bound), and exact for a constant stream. Negative values use a
 // mirrored histogram; |x| below `zero_below` (default kZeroBelow) counts as zero, so a quantile there
-// is within that absolute resolution (a metric states its own, e.g. a micro-pixel). Memory: one counter per bucket between the
-// smallest and largest magnitude seen (about 1 150 buckets per decade at α = 0.1 %), at most
+// is within that absolute resolution (a metric states its own, e.g. a micro-pixel). Memory: one 16-bit
+// counter per bucket between the smallest and largest magnitude seen (about 1 150 buckets per decade
+// at α = 0.1 %), and for each bucket that has passed 65 535 values, the multiples of 65 536 it holds
+// (a long run's histogram spans many sparsely filled decades, and only its few central buckets fill
+// up; counts are exact to 2^64). At most
 // kMaxBuckets per sign: magnitudes further below the largest collapse into the lowest
 // bucket kept (DDSketch's collapsing-lowest store), so quantiles down there are answered by that
 // bucket's value (at most the bound's floor) while those above keep the bound, and memory stays bounded
@@ -22,6 +25,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "sim/metrics/distribution.h"
@@ -58,21 +62,27 @@ class StreamingStats {
   // estimate lies near a bucket boundary, so the answer is std::log's (tested).
   std::int64_t bucket_of(double m) const;
   // Counters held (the memory the histogram takes, in buckets).
-  std::size_t buckets() const { return pos_.counts.size() + neg_.counts.size(); }
+  std::size_t buckets() const { return pos_.low.size() + neg_.low.size(); }
 
  private:
   friend class StreamingStatsBlock;  // keeps the moments of many accumulators side by side
-  struct Side {  // buckets of one sign: counts[i] is bucket (offset + i)
+  struct Side {  // buckets of one sign: bucket (offset + i) holds low[i] + 65 536 · wraps[offset + i]
     std::int64_t offset = 0;
-    std::vector<std::uint64_t> counts;
+    std::vector<std::uint16_t> low;
+    std::map<std::int64_t, std::uint64_t> wraps;        // by bucket index, only the buckets that wrapped
     void add(std::int64_t index, std::uint64_t n = 1);  // grows or collapses the store as needed
     void add_one(std::int64_t index) {
       const auto k = static_cast<std::uint64_t>(index - offset);
-      if (k < counts.size())
-        ++counts[k];
+      if (k < low.size())
+        increment(k);
       else
         add(index);
     }
+    void increment(std::size_t k) {
+      if (++low[k] == 0) [[unlikely]]
+        ++wraps[offset + static_cast<std::int64_t>(k)];
+    }
+    std::uint64_t count(std::size_t k) const;  // bucket (offset + k)'s count
   };
   [[noreturn]] static void reject(double x);
   // The histogram step of add: a zero, or a count in |x|'s bucket (`estimate` where the caller has

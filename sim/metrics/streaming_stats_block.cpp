@@ -64,25 +64,32 @@ void StreamingStatsBlock::flush() const {
 // else (zeros, negative values, estimates near a boundary, a store to grow) takes add_to_histogram.
 void StreamingStatsBlock::add_histograms(std::size_t rounds) const {
   const std::size_t w = lanes_.width;
+  const double* const xs = lanes_.x.data();
+  const double* const use = lanes_.use.data();
+  const std::int64_t* const bucket = lanes_.bucket.data();
+  const std::uint8_t* const exact = lanes_.exact.data();
   for (std::size_t i = 0; i < acc_.size(); ++i) {
     StreamingStats& a = acc_[i];
     const double zero_below = a.zero_below_;
-    std::int64_t offset = a.pos_.offset;
-    std::uint64_t* counts = a.pos_.counts.data();
-    std::uint64_t held = a.pos_.counts.size();
+    StreamingStats::Side& pos = a.pos_;
+    std::int64_t offset = pos.offset;
+    std::uint16_t* low = pos.low.data();
+    std::uint64_t held = pos.low.size();
     for (std::size_t r = 0, k = i; r < rounds; ++r, k += w) {
-      if (lanes_.use[k] == 0) continue;
-      const double x = lanes_.x[k];
-      const bool estimated = lanes_.exact[k] == 0;
+      if (use[k] == 0) continue;
+      const double x = xs[k];
+      const bool estimated = exact[k] == 0;
       if (estimated && x > 0 && x >= zero_below) {
-        const auto j = static_cast<std::uint64_t>(lanes_.bucket[k] - offset);
-        if (j < held) {
-          ++counts[j];
+        const auto j = static_cast<std::uint64_t>(bucket[k] - offset);
+        if (j < held && ++low[j] != 0) [[likely]]
+          continue;
+        if (j < held) {  // the counter wrapped: the carry goes to the bucket's multiples of 2^16
+          ++pos.wraps[bucket[k]];
           continue;
         }
       }
-      a.add_to_histogram(x, estimated ? &lanes_.bucket[k] : nullptr);
-      offset = a.pos_.offset, counts = a.pos_.counts.data(), held = a.pos_.counts.size();
+      a.add_to_histogram(x, estimated ? &bucket[k] : nullptr);
+      offset = pos.offset, low = pos.low.data(), held = pos.low.size();
     }
   }
 }

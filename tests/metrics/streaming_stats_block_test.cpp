@@ -124,3 +124,20 @@ TEST_CASE("A non-finite value is refused and changes no accumulator", "[metrics]
                                       }()),
                   std::invalid_argument);
 }
+
+TEST_CASE("Side by side, a bucket past 65 535 values keeps counting as StreamingStats does", "[metrics]") {
+  StreamingStatsBlock block(3, StreamingStats());
+  std::vector<StreamingStats> reference(3);
+  for (int round = 0; round < 200'000; ++round) {
+    const double v[] = {34.165021, round % 3 ? 2.0 : 3.0, round < 150'000 ? 1.0 : 1e6};
+    for (std::size_t i = 0; i < 3; ++i) {
+      block.put(i, v[i]);
+      reference[i].add(v[i]);
+    }
+    block.add_round();
+  }
+  for (std::size_t i = 0; i < 3; ++i) require_same(block.stats(i), reference[i]);
+  CHECK_THAT(block.stats(1).quantile(0.5), Catch::Matchers::WithinRel(2.0, 1e-3));  // 133 333 of 200 000
+  CHECK_THAT(block.stats(2).quantile(0.74), Catch::Matchers::WithinRel(1.0, 1e-3));
+  CHECK_THAT(block.stats(2).quantile(0.76), Catch::Matchers::WithinRel(1e6, 1e-3));
+}

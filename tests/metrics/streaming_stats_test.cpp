@@ -154,3 +154,37 @@ TEST_CASE("A magnitude's bucket is the one std::log's ceiling gives, at bucket b
     CHECK(s.bucket_of(m) == exact(m));
   CHECK(checked > 200000);
 }
+
+TEST_CASE("A bucket past 65 535 values keeps its exact count, through merges and collapses", "[metrics]") {
+  // Three values in three buckets, 70 000, 200 000 and 131 073 times: the 16-bit counters wrap (131 072
+  // is exactly two wraps), and a count kept modulo 2^16 would move every quantile below.
+  auto fill = [](StreamingStats& s, int part, int parts) {
+    for (auto [v, n] : {std::pair{1.0, 70'000}, std::pair{2.0, 200'000}, std::pair{4.0, 131'073}})
+      for (int i = part; i < n; i += parts) s.add(v);
+  };
+  StreamingStats s;
+  fill(s, 0, 1);
+  REQUIRE(s.count() == 401'073);
+  const double n1 = 401'072.0;  // type 7: rank q·(n − 1)
+  CHECK_THAT(s.quantile(69'000 / n1), WithinRel(1.0, 1e-3));
+  CHECK_THAT(s.quantile(71'000 / n1), WithinRel(2.0, 1e-3));
+  CHECK_THAT(s.quantile(269'000 / n1), WithinRel(2.0, 1e-3));
+  CHECK_THAT(s.quantile(271'000 / n1), WithinRel(4.0, 1e-3));
+  // Merged from parts, the counts (and so every quantile) are the whole stream's.
+  StreamingStats a, b;
+  fill(a, 0, 3);
+  fill(b, 1, 3);
+  fill(b, 2, 3);
+  a.merge(b);
+  REQUIRE(a.count() == s.count());
+  for (double q : {0.1, 0.17, 0.18, 0.5, 0.67, 0.68, 0.99}) CHECK(a.quantile(q) == s.quantile(q));
+  // A value 40 decades above collapses the lowest buckets into the new lowest: the 70 000 values there
+  // keep their count (the median stays far below the one large value).
+  StreamingStats c;
+  for (int i = 0; i < 70'000; ++i) c.add(1e-10);
+  c.add(1e30);
+  CHECK(c.buckets() <= StreamingStats::kMaxBuckets);
+  CHECK(c.quantile(0.5) < 1e3);
+  CHECK_THAT(c.quantile(1.0), WithinRel(1e30, 1e-3));
+  CHECK(c.max() == 1e30);
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -27,10 +28,12 @@ void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
     const std::int64_t lowest = offset + static_cast<std::int64_t>(low.size()) - kMax;
     index = std::max(index, lowest);
     if (index < offset) {
+      grow_to(low.size() + static_cast<std::size_t>(offset - index));
       low.insert(low.begin(), static_cast<std::size_t>(offset - index), 0);
       offset = index;
     }
   } else if (index >= offset + static_cast<std::int64_t>(low.size())) {
+    grow_to(static_cast<std::size_t>(index - offset + 1));
     low.resize(static_cast<std::size_t>(index - offset + 1), 0);
     if (low.size() > kMaxBuckets) {  // the lowest buckets collapse into the new lowest
       const std::size_t drop = low.size() - kMaxBuckets;
@@ -38,20 +41,40 @@ void StreamingStats::Side::add(std::int64_t index, std::uint64_t n) {
       for (std::size_t i = 0; i <= drop; ++i) merged += count(i);
       low.erase(low.begin(), low.begin() + static_cast<std::ptrdiff_t>(drop));
       offset += static_cast<std::int64_t>(drop);
-      wraps.erase(wraps.begin(), wraps.upper_bound(offset));  // the new lowest's too: it is set below
+      // Every carry at or below the new lowest goes (the new lowest's too: its count is set below).
+      wraps.erase(wraps.begin(), std::upper_bound(wraps.begin(), wraps.end(), std::pair{offset, UINT64_MAX}));
       low[0] = static_cast<std::uint16_t>(merged & 0xffff);
-      if (merged >> 16) wraps[offset] = merged >> 16;
+      if (merged >> 16) add_wraps(offset, merged >> 16);
     }
   }
   const auto k = static_cast<std::size_t>(index - offset);
   const std::uint64_t total = low[k] + n;  // a count stays far below 2^64
   low[k] = static_cast<std::uint16_t>(total & 0xffff);
-  if (total >> 16) wraps[index] += total >> 16;
+  if (total >> 16) add_wraps(index, total >> 16);
+}
+
+// A range grows a few buckets at a time, at either end: capacity in steps of an eighth (at least 64
+// counters) rather than doubling, so that a long run's sparse, wide histograms hold little slack.
+void StreamingStats::Side::grow_to(std::size_t n) {
+  if (n <= low.capacity()) return;
+  std::vector<std::uint16_t> grown;
+  grown.reserve(n + std::max<std::size_t>(n / 8, 64));
+  grown.assign(low.begin(), low.end());
+  low.swap(grown);
+}
+
+void StreamingStats::Side::add_wraps(std::int64_t index, std::uint64_t n) {
+  const auto it = std::lower_bound(wraps.begin(), wraps.end(), std::pair{index, std::uint64_t{0}});
+  if (it != wraps.end() && it->first == index)
+    it->second += n;
+  else
+    wraps.insert(it, {index, n});
 }
 
 std::uint64_t StreamingStats::Side::count(std::size_t k) const {
-  const auto it = wraps.find(offset + static_cast<std::int64_t>(k));
-  return low[k] + (it == wraps.end() ? 0 : it->second << 16);
+  const std::int64_t index = offset + static_cast<std::int64_t>(k);
+  const auto it = std::lower_bound(wraps.begin(), wraps.end(), std::pair{index, std::uint64_t{0}});
+  return low[k] + (it != wraps.end() && it->first == index ? it->second << 16 : 0);
 }
 
 double StreamingStats::value_of(std::int64_t i) const {

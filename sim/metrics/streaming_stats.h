@@ -25,7 +25,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <map>
+#include <utility>
 #include <vector>
 
 #include "sim/metrics/distribution.h"
@@ -69,7 +69,9 @@ class StreamingStats {
   struct Side {  // buckets of one sign: bucket (offset + i) holds low[i] + 65 536 · wraps[offset + i]
     std::int64_t offset = 0;
     std::vector<std::uint16_t> low;
-    std::map<std::int64_t, std::uint64_t> wraps;        // by bucket index, only the buckets that wrapped
+    // (bucket index, multiples of 2^16) of the buckets that wrapped, sorted by index: few entries, each
+    // added once per 65 536 values at most, so a sorted vector (16 bytes an entry) over a tree.
+    std::vector<std::pair<std::int64_t, std::uint64_t>> wraps;
     void add(std::int64_t index, std::uint64_t n = 1);  // grows or collapses the store as needed
     void add_one(std::int64_t index) {
       const auto k = static_cast<std::uint64_t>(index - offset);
@@ -80,8 +82,10 @@ class StreamingStats {
     }
     void increment(std::size_t k) {
       if (++low[k] == 0) [[unlikely]]
-        ++wraps[offset + static_cast<std::int64_t>(k)];
+        add_wraps(offset + static_cast<std::int64_t>(k), 1);
     }
+    void add_wraps(std::int64_t index, std::uint64_t n);
+    void grow_to(std::size_t n);               // capacity for n counters
     std::uint64_t count(std::size_t k) const;  // bucket (offset + k)'s count
   };
   [[noreturn]] static void reject(double x);

@@ -84,7 +84,7 @@ void StreamingStatsBlock::add_histograms(std::size_t rounds) const {
         if (j < held && ++low[j] != 0) [[likely]]
           continue;
         if (j < held) {  // the counter wrapped: the carry goes to the bucket's multiples of 2^16
-          ++pos.wraps[bucket[k]];
+          pos.add_wraps(bucket[k], 1);
           continue;
         }
       }

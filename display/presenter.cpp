@@ -76,8 +76,8 @@ void Presenter::vblank(std::int64_t n) {
   refreshes_.push_back(std::move(r));
 }
 
-std::vector<ScreenRefresh> Presenter::take_final_refreshes(bool all) {
-  std::vector<ScreenRefresh> out;
+void Presenter::take_final_refreshes(std::vector<ScreenRefresh>& out, bool all) {
+  out.clear();
   const std::size_t keep = all ? 0 : std::min<std::size_t>(1, refreshes_.size());
   while (refreshes_.size() > keep) {
     out.push_back(std::move(refreshes_.front()));
@@ -87,13 +87,12 @@ std::vector<ScreenRefresh> Presenter::take_final_refreshes(bool all) {
   // order, down the lines and over time), unless still queued.
   std::int64_t oldest_needed = front_frame_;
   if (!refreshes_.empty() && !refreshes_.front().bands.empty()) oldest_needed = refreshes_.front().bands.front().frame_id;
-  if (oldest_needed < 0) return out;
+  if (oldest_needed < 0) return;
   const std::int64_t oldest_queued = queue_.empty() ? INT64_MAX : queue_.front();
   while (!frames_.empty() && frames_.front().frame_id < oldest_needed && frames_base_ < oldest_queued) {
     frames_.pop_front();
     ++frames_base_;
   }
-  return out;
 }
 
 void Presenter::present(TimePoint t, int image, std::int64_t frame_id) {

@@ -85,8 +85,8 @@ class Presenter {
   // Streaming: moves out every refresh no later present can change (all but the newest; with
   // `all`, every one, for the end of a run), oldest first, and forgets the presented frames no later
   // refresh can show (those before the newest refresh's first band), so memory stays bounded however
-  // long the run.
-  std::vector<ScreenRefresh> take_final_refreshes(bool all = false);
+  // long the run. `out` is cleared first (its buffer reused: a run takes refreshes without allocating).
+  void take_final_refreshes(std::vector<ScreenRefresh>& out, bool all = false);
   const PresentConfig& config() const { return config_; }
   const Panel& panel() const { return panel_; }
 

@@ -46,7 +46,18 @@ const FrameRecord& Emitter::frame(std::int64_t id) const {
   return window_[static_cast<std::size_t>(id - base_)];
 }
 
-void Emitter::emit(RefreshRecord r) {
+RefreshRecord& Emitter::blank_record() {
+  std::vector<ShownBand> bands = std::move(record_.bands);
+  std::vector<int> tears = std::move(record_.tear_lines);
+  bands.clear();
+  tears.clear();
+  record_ = RefreshRecord{};
+  record_.bands = std::move(bands);
+  record_.tear_lines = std::move(tears);
+  return record_;
+}
+
+void Emitter::emit(RefreshRecord& r) {
   // The presentation counts, and whether every line repeats the frame the previous refresh ended with.
   screen_.refresh = r.refresh;
   screen_.tear_lines = r.tear_lines;

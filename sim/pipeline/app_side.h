@@ -39,8 +39,12 @@ class Emitter {
   FrameRecord& add_frame(FrameRecord f);  // ids 0, 1, 2, ... in order
   const FrameRecord& frame(std::int64_t id) const;
   std::int64_t frames() const { return next_id_; }
-  // A finished refresh (vblank before the end), in order.
-  void emit(RefreshRecord r);
+  // A finished refresh (vblank before the end), in order (its repeat flag is set here).
+  void emit(RefreshRecord& r);
+  // An empty record to fill and emit, holding the last one's buffers: a refresh allocates nothing.
+  RefreshRecord& blank_record();
+  // The buffer the presenter's finished refreshes are taken into (reused).
+  std::vector<display::ScreenRefresh>& taken_refreshes() { return taken_; }
   void finish();  // the presentation counts and pacer statistics into the report
 
  private:
@@ -52,6 +56,8 @@ class Emitter {
   std::int64_t base_ = 0, next_id_ = 0;
   display::PresentationCounter counter_;
   display::ScreenRefresh screen_;  // the refresh as the display's counts see it (reused)
+  RefreshRecord record_;           // blank_record's
+  std::vector<display::ScreenRefresh> taken_;  // taken_refreshes'
   std::int64_t mid_seen_ = -1;        // newest frame whose middle line was shown
   double prediction_sum_ = 0;
 };
@@ -96,23 +102,23 @@ struct App {
 template <class Fill>
 void emit_finished_refreshes(display::Presenter& pres, const display::Panel& panel, const LoopConfig& config,
                              Emitter& out, bool all, Fill&& fill) {
-  for (display::ScreenRefresh& r : pres.take_final_refreshes(all)) {
+  std::vector<display::ScreenRefresh>& taken = out.taken_refreshes();
+  pres.take_final_refreshes(taken, all);
+  for (display::ScreenRefresh& r : taken) {
     const TimePoint vblank = panel.vblank_start(r.refresh);
     if (vblank >= config.end) continue;
-    RefreshRecord rr;
+    RefreshRecord& rr = out.blank_record();
     rr.refresh = r.refresh;
     rr.vblank = vblank;
-    rr.tear_lines = std::move(r.tear_lines);
-    rr.bands.reserve(r.bands.size());
+    rr.tear_lines.assign(r.tear_lines.begin(), r.tear_lines.end());
     for (const display::ScreenBand& b : r.bands) {
-      ShownBand s;
+      ShownBand& s = rr.bands.emplace_back();
       s.line_begin = b.line_begin;
       s.line_end = b.line_end;
       s.frame_id = b.frame_id;
       if (b.frame_id >= 0) fill(b.frame_id, s);
-      rr.bands.push_back(std::move(s));
     }
-    out.emit(std::move(rr));
+    out.emit(rr);
   }
 }
 

@@ -76,13 +76,13 @@ void run_beam_racing(const display::Panel& panel, const LoopConfig& cfg, Stages&
     summary.events += 1 + static_cast<std::uint64_t>(runs.size());
     if (pending) {
       read_lines(*pending);
-      out.emit(std::move(*pending));
+      out.emit(*pending);
     }
     pending = std::move(rr);
   }
   if (pending) {
     read_lines(*pending);
-    out.emit(std::move(*pending));
+    out.emit(*pending);
   }
   if (cfg.progress) cfg.progress(1.0);
   report.arrangement = "beam_racing";

@@ -42,6 +42,7 @@ class StreamingStatsBlock {
   }
   // This round's values for every accumulator, to be written in full (a put for each, at once).
   std::span<double> put_all() {
+    if (acc_.empty()) return {};
     const std::size_t k = rounds_ * lanes_.width;
     std::fill_n(&lanes_.use[k], acc_.size(), 1.0);
     return {&lanes_.x[k], acc_.size()};

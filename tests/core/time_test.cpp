@@ -110,6 +110,12 @@ int128 rounded_product(std::int64_t n, const Rational& r) {
   if (p % q != 0 && (p < 0) != (q < 0)) --v;
   return v;
 }
+// A random period up to 4e12 ns with a denominator up to 1e6 (every path of the 64-bit arithmetic).
+Rational random_period(std::mt19937_64& rng) {
+  const std::int64_t den = static_cast<std::int64_t>(rng() % 1'000'000) + 1;
+  const std::int64_t num = static_cast<std::int64_t>(rng() % 4'000'000'000'000ULL) + 1;
+  return Rational::make(num, den);
+}
 }  // namespace
 
 TEST_CASE("n times a period rounds half up exactly, in 64 bits where it fits and in 128 where it does not", "[core]") {
@@ -138,9 +144,7 @@ TEST_CASE("n times a period rounds half up exactly, in 64 bits where it fits and
 TEST_CASE("A periodic clock's tick is its period times n rounded half up, on every path", "[core]") {
   std::mt19937_64 rng(11);
   for (int k = 0; k < 2000; ++k) {
-    const std::int64_t den = static_cast<std::int64_t>(rng() % 1'000'000) + 1;
-    const std::int64_t num = static_cast<std::int64_t>(rng() % 4'000'000'000'000ULL) + 1;
-    const Rational period = Rational::make(num, den);
+    const Rational period = random_period(rng);
     const PeriodicClock clock(TimePoint::from_ns(-12345), period);
     // Small and large n: the double-estimated quotient (n·r < 2^52), the 64-bit divide above it, and
     // the 128-bit path where a product overflows.
@@ -163,9 +167,7 @@ TEST_CASE("A periodic clock's tick is its period times n rounded half up, on eve
 TEST_CASE("Flooring a duration by a period equals the 128-bit floor on both paths", "[core]") {
   std::mt19937_64 rng(12);
   for (int k = 0; k < 2000; ++k) {
-    const std::int64_t den = static_cast<std::int64_t>(rng() % 1'000'000) + 1;
-    const std::int64_t num = static_cast<std::int64_t>(rng() % 4'000'000'000'000ULL) + 1;
-    const Rational period = Rational::make(num, den);
+    const Rational period = random_period(rng);
     // Negative and positive times; x·den fits in 64 bits for the small ones, not for the large ones.
     for (std::int64_t x :
          {std::int64_t{0}, std::int64_t{1}, std::int64_t{-1}, static_cast<std::int64_t>(rng() >> 24),

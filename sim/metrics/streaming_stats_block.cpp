@@ -27,7 +27,7 @@ StreamingStatsBlock::StreamingStatsBlock(std::vector<StreamingStats> empties) : 
   lanes_.x.assign(buffered, 0.0);
   lanes_.use.assign(buffered, 0.0);
   lanes_.bucket.assign(buffered, 0);
-  lanes_.exact.assign(buffered, 0);
+  lanes_.exact.assign(buffered, 0.0);
 }
 
 void StreamingStatsBlock::add_round() {
@@ -67,7 +67,7 @@ void StreamingStatsBlock::add_histograms(std::size_t rounds) const {
   const double* const xs = lanes_.x.data();
   const double* const use = lanes_.use.data();
   const std::int64_t* const bucket = lanes_.bucket.data();
-  const std::uint8_t* const exact = lanes_.exact.data();
+  const double* const exact = lanes_.exact.data();
   for (std::size_t i = 0; i < acc_.size(); ++i) {
     StreamingStats& a = acc_[i];
     const double zero_below = a.zero_below_;
@@ -117,7 +117,7 @@ void add_round_lanes_scalar(StreamingStatsBlock::Lanes& l, std::size_t rounds, d
       add_moments(x, l.n[i], l.sum[i], l.sum_c[i], l.mean[i], l.m2[i], l.min[i], l.max[i]);
       bool exact = false;
       l.bucket[k] = bucket_estimate(std::abs(x), inv_log_gamma, margin, exact);
-      l.exact[k] = exact;
+      l.exact[k] = exact ? 1.0 : 0.0;
     }
 }
 

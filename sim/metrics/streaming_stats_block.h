@@ -64,7 +64,7 @@ class StreamingStatsBlock {
     std::vector<double> n, sum, sum_c, mean, m2, min, max;  // [lane]
     std::vector<double> x, use;                             // [round · width + lane]; use: 1 or 0
     std::vector<std::int64_t> bucket;                       // out, [round · width + lane]: the estimate
-    std::vector<std::uint8_t> exact;  // out: 1 where the estimate is too near a boundary (std::log)
+    std::vector<double> exact;  // out: 1 where the estimate is too near a boundary (std::log), else 0
   };
 
  private:

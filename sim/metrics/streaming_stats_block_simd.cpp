@@ -87,10 +87,7 @@ void AddRoundSimd(StreamingStatsBlock::Lanes& l, std::size_t rounds, double inv_
       const auto special = hn::RebindMask(d, hn::Or(hn::Eq(biased, zero_i), hn::Eq(biased, max_biased)));
       const auto exact = hn::Or(special, hn::Or(hn::Lt(frac, lo), hn::Gt(frac, hi)));
       hn::StoreU(hn::Add(hn::ConvertTo(di, fl), hn::Set(di, 1)), di, &l.bucket[at]);
-      std::uint8_t mask_bits[8] = {};
-      hn::StoreMaskBits(d, exact, mask_bits);
-      for (std::size_t k = 0; k < lanes; ++k)
-        l.exact[at + k] = static_cast<std::uint8_t>((mask_bits[k / 8] >> (k % 8)) & 1);
+      hn::StoreU(hn::IfThenElseZero(exact, one), d, &l.exact[at]);
     }
 }
 

@@ -71,7 +71,7 @@ TEST_CASE("The SIMD lanes compute the scalar loop's moments and buckets, round a
   for (auto* v : {&a.n, &a.sum, &a.sum_c, &a.mean, &a.m2, &a.min, &a.max}) v->assign(n, 0.0);
   for (auto* v : {&a.x, &a.use}) v->assign(n * rounds, 0.0);
   a.bucket.assign(n * rounds, 0);
-  a.exact.assign(n * rounds, 0);
+  a.exact.assign(n * rounds, 0.0);
   StreamingStatsBlock::Lanes b = a;
   const double inv = 1.0 / std::log(1.002 / 0.998), margin = 1e-12 * inv;
   for (int batch = 0; batch < 20; ++batch) {

@@ -72,8 +72,8 @@ Eye Panel::eye_of_line(int line) const {
 TimePoint Panel::line_scan_time(std::int64_t refresh, int line) const {
   // Line l is read during [l, l+1)·active/lines; its scan time is the middle of that slot. The product
   // needs 128 bits (a 1e-6 Hz panel's active scanout is 1e15 ns; lines go up to 2^31).
-  const TimePoint vblank = vblank_start(refresh);
-  return vblank + config_.vblank + line_offset(active_of(vblank_start(refresh + 1) - vblank), line);
+  const auto [start, active] = scanout_of(refresh);
+  return start + line_offset(active, line);
 }
 
 Duration Panel::line_offset(Duration active, int line) const {

@@ -39,6 +39,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "sim/core/enum_names.h"
 #include "sim/core/periodic_clock.h"
@@ -104,8 +105,8 @@ class Panel {
   Duration period(std::int64_t refresh) const { return vblank_start(refresh + 1) - vblank_start(refresh); }
   Duration active(std::int64_t refresh) const { return active_of(period(refresh)); }
   TimePoint scanout_end(std::int64_t refresh) const {
-    const TimePoint v = vblank_start(refresh);
-    return v + config_.vblank + active_of(vblank_start(refresh + 1) - v);
+    const auto [start, active] = scanout_of(refresh);
+    return start + active;
   }
 
   // When the beam reads line `line` of refresh n from the front buffer (all orders; global included).
@@ -149,6 +150,11 @@ class Panel {
   // The active scanout of a refresh period long (the configured one, or the period less the vblank).
   Duration active_of(Duration period) const {
     return config_.active > Duration::zero() ? config_.active : period - config_.vblank;
+  }
+  // Refresh n's scanout start and active scanout, from two ticks.
+  std::pair<TimePoint, Duration> scanout_of(std::int64_t refresh) const {
+    const TimePoint v = vblank_start(refresh);
+    return {v + config_.vblank, active_of(vblank_start(refresh + 1) - v)};
   }
   Duration hold(std::int64_t refresh, int line) const {
     return line_write_time(refresh + 1, line) - line_write_time(refresh, line);

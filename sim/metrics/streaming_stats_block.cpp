@@ -73,7 +73,6 @@ void StreamingStatsBlock::add_histograms(std::size_t rounds) const {
     const double zero_below = a.zero_below_;
     StreamingStats::Side& pos = a.pos_;
     std::int64_t offset = pos.offset;
-    std::uint16_t* low = pos.low.data();
     std::uint64_t held = pos.low.size();
     for (std::size_t r = 0, k = i; r < rounds; ++r, k += w) {
       if (use[k] == 0) continue;
@@ -81,15 +80,13 @@ void StreamingStatsBlock::add_histograms(std::size_t rounds) const {
       const bool estimated = exact[k] == 0;
       if (estimated && x > 0 && x >= zero_below) {
         const auto j = static_cast<std::uint64_t>(bucket[k] - offset);
-        if (j < held && ++low[j] != 0) [[likely]]
-          continue;
-        if (j < held) {  // the counter wrapped: the carry goes to the bucket's multiples of 2^16
-          pos.add_wraps(bucket[k], 1);
+        if (j < held) {
+          pos.increment(j);
           continue;
         }
       }
       a.add_to_histogram(x, estimated ? &bucket[k] : nullptr);
-      offset = pos.offset, low = pos.low.data(), held = pos.low.size();
+      offset = pos.offset, held = pos.low.size();
     }
   }
 }

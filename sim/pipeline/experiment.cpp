@@ -180,40 +180,22 @@ class Measurer final : public RefreshSink {
       }
       metrics::errors_px(batch_);
     }
+    // Point j of line i: the batch's answer, or error_px where the batch has none.
+    const auto error_of = [&](std::size_t i, std::size_t j) {
+      const std::size_t k = item_begin_[i] + j;
+      if (batched_ && batch_.ok[k]) return batch_.err[k];
+      const LinePoint& q = lines_[i].points[j];
+      return model.error_px(shown(i), truth_at_[i + 1], q.eye, q.pixel, q.direction);
+    };
     // One round per column (and eye): each line's j-th point.
-    for (std::size_t j = 0; j < max_points_; ++j) {
-      if (one_pose && batched_ && points_per_line_ == max_points_) {  // every line, every point batched
-        const std::span<double> row = line_err_.put_all();
-        for (std::size_t i = 0; i < row.size(); ++i) {
-          const std::size_t k = item_begin_[i] + j;
-          const LinePoint& q = lines_[i].points[j];
-          row[i] = batch_.ok[k]
-                       ? batch_.err[k]
-                       : model.error_px(front.shown.first, truth_at_[i + 1], q.eye, q.pixel, q.direction);
-        }
-        line_err_.add_round();
-        continue;
-      }
-      for (std::size_t i = 0; i < lines_.size(); ++i) {
-        const std::vector<LinePoint>& points = lines_[i].points;
-        if (!band(i) || j >= points.size()) continue;
-        const std::size_t k = item_begin_[i] + j;
-        const LinePoint& q = points[j];
-        line_err_.put(i, batched_ && batch_.ok[k]
-                             ? batch_.err[k]
-                             : model.error_px(shown(i), truth_at_[i + 1], q.eye, q.pixel, q.direction));
-      }
-      line_err_.add_round();
-    }
-    if (one_pose) {
-      const std::span<double> row = line_lat_.put_all();
-      const TimePoint sensor = front.shown.use.sensor;
-      for (std::size_t i = 0; i < row.size(); ++i) row[i] = (photon_[i + 1] - sensor).millis();
-    } else {
-      for (std::size_t i = 0; i < lines_.size(); ++i)
-        if (band(i)) line_lat_.put(i, (photon_[i + 1] - band(i)->shown.use.sensor).millis());
-    }
-    line_lat_.add_round();
+    for (std::size_t j = 0; j < max_points_; ++j)
+      put_lines(
+          line_err_, one_pose && j < points_per_line_,
+          [&](std::size_t i) { return band(i) && j < lines_[i].points.size(); },
+          [&](std::size_t i) { return error_of(i, j); });
+    put_lines(
+        line_lat_, one_pose, [&](std::size_t i) { return band(i) != nullptr; },
+        [&](std::size_t i) { return (photon_[i + 1] - band(i)->shown.use.sensor).millis(); });
   }
 
   void finish() {
@@ -229,6 +211,20 @@ class Measurer final : public RefreshSink {
   }
 
  private:
+  // One round of a per-line block: value(i) for every measured line i where has(i), written as one
+  // row where `every` line has one (a refresh showing one pose).
+  template <class Has, class Value>
+  static void put_lines(StreamingStatsBlock& block, bool every, Has has, Value value) {
+    if (every) {
+      const std::span<double> row = block.put_all();
+      for (std::size_t i = 0; i < row.size(); ++i) row[i] = value(i);
+    } else {
+      for (std::size_t i = 0; i < block.size(); ++i)
+        if (has(i)) block.put(i, value(i));
+    }
+    block.add_round();
+  }
+
   // The band showing a line: bands are in line order, so a binary search (a refresh torn at every line
   // has as many bands as lines).
   static const ShownBand& band_of(const RefreshRecord& rr, int line) {
@@ -286,7 +282,7 @@ class Measurer final : public RefreshSink {
   metrics::ErrorBatch batch_;
   std::vector<std::size_t> item_begin_;
   std::size_t max_points_ = 0;              // the most points on one line
-  std::size_t points_per_line_ = SIZE_MAX;  // the fewest (equal to max_points_: every line has as many)
+  std::size_t points_per_line_ = SIZE_MAX;  // the fewest points on one line
   // Errors resolved to a thousandth of a pixel and times to a nanosecond (1e-6 ms, the clock's own
   // resolution); smaller magnitudes count as zero, so that rare near-zero values (a drifting fused yaw
   // carries the error through zero now and then) do not spread the histograms over ever more decades

@@ -11,6 +11,20 @@ using config::Range;
 std::string ms(Duration d) {
   return to_string(d);
 }
+
+// [compositor] wake = "fraction": the share of the time to the vblank slept, and the wake-up delay.
+void read_fraction_wake(const config::Table& c, Duration period, display::CompositorConfig& out) {
+  const display::CompositorConfig def;
+  const auto when = c.applies_when("wake = \"fraction\"");
+  out.wake_fraction = c.get_double("wake_fraction", def.wake_fraction, Range{0.0, 1.0, true, true},
+                                   "the share of the time from the swap to the next vblank slept");
+  out.wake_delay = c.get_ms("wake_delay_ms", def.wake_delay.millis(),
+                            Range::half_open(0.0, period.millis()).described_as("in [0, period)"),
+                            "the mean delay after the planned wake (the sleep's overshoot)");
+  out.wake_jitter = c.get_ms("wake_jitter_ms", def.wake_jitter.millis(),
+                             Range::half_open(0.0, period.millis()).described_as("in [0, period)"),
+                             "σ of that delay (a normal; the compositor never wakes before the swap)");
+}
 }  // namespace
 
 display::PanelConfig read_panel_config(const config::Table& d) {
@@ -77,8 +91,18 @@ void read_presentation_config(const config::Table& root, const display::PanelCon
   if (const auto c = root.optional_table("compositor")) {
     loop.compositor.enabled = c->get_bool("enabled", def.compositor.enabled,
                                           "a compositor warps the newest frame late before every vblank");
-    loop.compositor.margin = c->get_ms("margin_ms", def.compositor.margin.millis(), within_period,
-                                       "the warp starts this long before each vblank");
+    loop.compositor.wake = c->get_enum(
+        "wake", def.compositor.wake, display::kCompositorWakeNames,
+        "when the warp starts: margin, margin_ms before each vblank; fraction, after each swap (the vblank "
+        "its previous output was latched at) a sleep of wake_fraction of the time to the next vblank, "
+        "then a drawn delay (display/compositor_timing.h)");
+    if (loop.compositor.wake == display::CompositorWake::margin) {
+      const auto when = c->applies_when("wake = \"margin\"");
+      loop.compositor.margin = c->get_ms("margin_ms", def.compositor.margin.millis(), within_period,
+                                         "the warp starts this long before each vblank");
+    } else {
+      read_fraction_wake(*c, period, loop.compositor);
+    }
     loop.compositor.warp_time =
         c->get_ms("warp_ms", def.compositor.warp_time.millis(), below_period, "the warp's duration");
   }

@@ -44,6 +44,7 @@ constexpr std::string_view kBranches[] = {
     "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t\"\n[motion.generic]\nrotation = "
     "\"euler\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"madgwick\"\n",
+    "[compositor]\nwake = \"fraction\"\n",
 };
 
 const KindExtras* extras_of(std::string_view table, std::string_view kind) {

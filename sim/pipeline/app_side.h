@@ -12,6 +12,7 @@
 #include <deque>
 #include <optional>
 
+#include "display/compositor_timing.h"
 #include "display/frame_pacer.h"
 #include "display/panel.h"
 #include "display/presentation_stats.h"
@@ -76,10 +77,10 @@ struct App {
 
   // `compositor`: frames are due the compositor's margin before vblank (else at vblank).
   App(const display::Panel& p, const LoopConfig& c, Stages& s, EventQueue& queue, Emitter& o, bool compositor)
-      : panel(p), cfg(c), stages(s), q(queue), out(o), reader(s), pacer(p, pacer_config(c, compositor)) {}
-  static display::PacerConfig pacer_config(const LoopConfig& c, bool compositor) {
+      : panel(p), cfg(c), stages(s), q(queue), out(o), reader(s), pacer(p, pacer_config(p, c, compositor)) {}
+  static display::PacerConfig pacer_config(const display::Panel& p, const LoopConfig& c, bool compositor) {
     display::PacerConfig pc = c.pacer;
-    pc.deadline_before_vblank = compositor ? c.compositor.margin : Duration::zero();
+    pc.deadline_before_vblank = compositor ? display::expected_margin(p, c.compositor) : Duration::zero();
     pc.compositor = compositor;
     return pc;
   }
@@ -153,6 +154,7 @@ inline void show_in_band(ShownBand& s, const ShownPose& shown, TimePoint pose_ti
   s.shown = shown;
   s.pose = shown.first;
   s.pose_time = pose_time;
+  s.submitted = f.render_done;
   if (f.target_refresh >= 0) s.predicted_display = f.predicted_display;
 }
 

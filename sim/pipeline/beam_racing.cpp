@@ -30,6 +30,7 @@ void run_beam_racing(const display::Panel& panel, const LoopConfig& cfg, Stages&
         const FrameRecord& f = out.frame(b.frame_id);
         band.pose = f.render_pose;
         band.pose_time = f.pose_sample;
+        band.submitted = f.render_done;
         band.shown.first = band.shown.last = f.render_pose;
         band.shown.use = f.use;
         band.stale = f.target_refresh < rr.refresh;

@@ -27,6 +27,7 @@ ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& ou
   const std::unique_ptr<RenderCost> cost = spec.stages.render_cost(spec.seed);
   const std::unique_ptr<Warp> warp = make_warp(spec.stages.warp, spec.stages.viewpoints);
   LoopConfig loop_config = spec.loop;
+  loop_config.seed = spec.seed;
   if (spec.progress) loop_config.progress = [&spec](double done) { spec.progress("simulating", done); };
   ExperimentResult r;
   r.reference_line = panel.lines() / 2;

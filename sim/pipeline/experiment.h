@@ -33,6 +33,9 @@ namespace mtp::sim {
 // The streamed statistics' absolute resolution: errors below a thousandth of a pixel and times below a
 // nanosecond count as zero (their quantiles are within that of the exact ones; see streaming_stats.h).
 inline constexpr double kPixelResolution = 1e-3, kMsResolution = 1e-6;
+// A refresh "reuses" its frame when that frame was submitted longer than this before the swap (ILLIXR's
+// reading of its logs: shown again rather than new, at 120 Hz).
+inline constexpr double kReusedAfterMs = 6.0;
 
 // Builds the stateful stages of one run (each run steps its own).
 struct StageFactory {
@@ -98,7 +101,11 @@ struct DisplayedFrame {
   // scanout above the line), -> photon time (display: pixel switching and persistence).
   double tracking_ms = 0, staleness_ms = 0, app_ms = 0, wait_ms = 0, display_ms = 0;
   double horizon_ms = 0;  // the prediction target minus the sensor time
-  double error_deg = 0;   // angle between shown and true orientation at the reference line
+  // A runtime's own spans, as ILLIXR logs them per vsync (docs/models.md, "A runtime's logged spans"), the
+  // swap taken as this refresh's vblank: from the sensor sample behind the shown pose, from the pose's
+  // read (the warp's, or the application's without one) and from the shown frame's submission.
+  double imu_to_display_ms = 0, predict_to_display_ms = 0, render_to_display_ms = 0;
+  double error_deg = 0;  // angle between shown and true orientation at the reference line
   // Projected, over the reference line's measured points ([metrics] columns across it, in each eye
   // that sees it): their mean, and their largest.
   double error_px = 0, error_px_max = 0;
@@ -133,6 +140,9 @@ struct ExperimentResult {
   std::int64_t measured = 0;   // refreshes measured
   Distribution error_px, error_px_max, error_angle_px, latency_ms;
   Distribution tracking_ms, staleness_ms, app_ms, wait_ms, display_ms, horizon_ms;
+  Distribution imu_to_display_ms, predict_to_display_ms, render_to_display_ms;
+  std::int64_t reused =
+      0;  // measured refreshes whose frame was submitted over kReusedAfterMs before the swap
   std::uint64_t tracker_reports = 0;
   std::vector<std::pair<std::string, std::uint64_t>> tracker_counters;  // Tracker::counters() at the end
   PresentationReport presentation;  // repeated/dropped frames, tears, judder, warps, slices, pacer

@@ -27,7 +27,7 @@ const char* const kFramesCsvHeader =
     "refresh,frame_id,repeat,bands,tear_lines,warped,stale,vblank_ns,sensor_time_ns,pose_time_ns,photon_time_"
     "ns,"
     "predicted_display_ns,latency_ms,tracking_ms,staleness_ms,app_ms,wait_ms,display_ms,horizon_ms,error_deg,"
-    "error_px,error_px_max,error_angle_px\n";
+    "error_px,error_px_max,error_angle_px,imu_to_display_ms,predict_to_display_ms,render_to_display_ms\n";
 const char* const kBandsCsvHeader = "refresh,line_begin,line_end,frame_id,pose_time_ns,warped,stale\n";
 
 void append_csv(std::string& o, const DisplayedFrame& d) {
@@ -38,7 +38,8 @@ void append_csv(std::string& o, const DisplayedFrame& d) {
   put(o, d.pose_time.ns_since_origin()), o += ',', put(o, d.photon_time.ns_since_origin()), o += ',';
   if (d.predicted_display) put(o, d.predicted_display->ns_since_origin());
   for (double v : {d.latency_ms, d.tracking_ms, d.staleness_ms, d.app_ms, d.wait_ms, d.display_ms,
-                   d.horizon_ms, d.error_deg, d.error_px, d.error_px_max, d.error_angle_px})
+                   d.horizon_ms, d.error_deg, d.error_px, d.error_px_max, d.error_angle_px,
+                   d.imu_to_display_ms, d.predict_to_display_ms, d.render_to_display_ms})
     o += ',', put(o, v);
   o += '\n';
 }

@@ -58,6 +58,16 @@ nlohmann::json summary_definitions() {
       {"latency_ms",
        "per measured refresh, from the sensor sample behind the pose shown on the reference line "
        "to that line's photon time"},
+      {"runtime_spans_ms",
+       "per measured refresh, the three spans ILLIXR logs per vsync, the swap taken as the refresh's vblank "
+       "(the vblank its image is latched at): imu_to_display from the sample time of the sensor sample "
+       "behind "
+       "the pose shown on the reference line, predict_to_display from when that pose was asked for (by the "
+       "compositor's warp, or by the application where nothing warps), render_to_display from when the "
+       "application frame shown was done (presented, or submitted to the compositor)"},
+      {"reused",
+       "the measured refreshes whose render_to_display exceeds older_than_ms (their frame shown again rather "
+       "than new, as ILLIXR's desktop results count it), and their share of the measured refreshes"},
       {"rows",
        "per measured line, the statistics over every measured point of that line in every measured refresh"},
   };
@@ -90,6 +100,13 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
                            {"wait", to_json(r.wait_ms)},
                            {"display", to_json(r.display_ms)}};
   j["prediction_horizon_ms"] = to_json(r.horizon_ms);
+  j["runtime_spans_ms"] = {{"imu_to_display", to_json(r.imu_to_display_ms)},
+                           {"predict_to_display", to_json(r.predict_to_display_ms)},
+                           {"render_to_display", to_json(r.render_to_display_ms)}};
+  j["reused"] = {
+      {"older_than_ms", kReusedAfterMs},
+      {"refreshes", r.reused},
+      {"share", r.measured > 0 ? static_cast<double>(r.reused) / static_cast<double>(r.measured) : 0.0}};
   j["quantiles"] = {{"method", "log-bucketed histogram (DDSketch), type-7 interpolation"},
                     {"relative_error", StreamingStats::kDefaultRelativeError},
                     {"zero_below_px", kPixelResolution},

@@ -120,6 +120,10 @@ void Measurer::refresh(const RefreshRecord& rr) {
   d.wait_ms = (written - app_end).millis();
   d.display_ms = (d.photon_time - written).millis();
   d.horizon_ms = u.horizon.millis();
+  d.imu_to_display_ms = (rr.vblank - u.sensor).millis();
+  d.predict_to_display_ms = (rr.vblank - u.read).millis();
+  d.render_to_display_ms = (rr.vblank - ref.submitted).millis();
+  if (d.render_to_display_ms > kReusedAfterMs) ++r_.reused;
   const Pose& true_pose = truth_at_[0];
   const Pose shown = ref.shown.at(ref_.line, lines);
   d.error_deg = rad_to_deg(angle_between(shown.orientation, true_pose.orientation));
@@ -135,7 +139,8 @@ void Measurer::refresh(const RefreshRecord& rr) {
   {
     std::size_t k = 0;
     for (double v : {d.error_px, d.error_px_max, d.error_angle_px, d.latency_ms, d.tracking_ms,
-                     d.staleness_ms, d.app_ms, d.wait_ms, d.display_ms, d.horizon_ms})
+                     d.staleness_ms, d.app_ms, d.wait_ms, d.display_ms, d.horizon_ms, d.imu_to_display_ms,
+                     d.predict_to_display_ms, d.render_to_display_ms})
       frame_.put(k++, v);
     frame_.add_round();
   }
@@ -189,9 +194,19 @@ void Measurer::measure_lines(const RefreshRecord& rr) {
 }
 
 void Measurer::finish() {
-  Distribution* frame_stats[] = {&r_.error_px,    &r_.error_px_max, &r_.error_angle_px, &r_.latency_ms,
-                                 &r_.tracking_ms, &r_.staleness_ms, &r_.app_ms,         &r_.wait_ms,
-                                 &r_.display_ms,  &r_.horizon_ms};
+  Distribution* frame_stats[] = {&r_.error_px,
+                                 &r_.error_px_max,
+                                 &r_.error_angle_px,
+                                 &r_.latency_ms,
+                                 &r_.tracking_ms,
+                                 &r_.staleness_ms,
+                                 &r_.app_ms,
+                                 &r_.wait_ms,
+                                 &r_.display_ms,
+                                 &r_.horizon_ms,
+                                 &r_.imu_to_display_ms,
+                                 &r_.predict_to_display_ms,
+                                 &r_.render_to_display_ms};
   for (std::size_t k = 0; k < std::size(frame_stats); ++k) *frame_stats[k] = frame_.stats(k).summary();
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     const int l = lines_[i].line;

@@ -102,9 +102,10 @@ class Measurer final : public RefreshSink {
   static StreamingStats pixel_stats();
   static StreamingStats ms_stats();
   // Per displayed frame, in finish()'s order: error (mean and max over the reference line's points),
-  // small-angle error, latency and its spans, horizon.
+  // small-angle error, latency and its spans, horizon, the runtime's three spans.
   StreamingStatsBlock frame_{{pixel_stats(), pixel_stats(), pixel_stats(), ms_stats(), ms_stats(), ms_stats(),
-                              ms_stats(), ms_stats(), ms_stats(), ms_stats()}};
+                              ms_stats(), ms_stats(), ms_stats(), ms_stats(), ms_stats(), ms_stats(),
+                              ms_stats()}};
 };
 
 }  // namespace mtp::sim

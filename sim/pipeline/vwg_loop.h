@@ -41,6 +41,7 @@ struct LoopConfig {
   display::CompositorConfig compositor;  // enabled: the compositor arrangement
   display::PacerConfig pacer;            // enabled: frames start when the pacer says
   bool beam_racing = false;              // the beam racing arrangement
+  std::uint64_t seed = 1;                // the experiment's: seeds the compositor's wake-up delays
   display::BeamRacingConfig beam;
   // Called with the fraction of the simulated span done (0..1], a hundred times per run; for progress
   // reports on long runs. Does not change the run.
@@ -70,6 +71,7 @@ struct FrameRecord {
 struct ShownBand : display::ScreenBand {
   Pose pose;            // the pose the shown pixels were rendered (or warped) for (its first line)
   TimePoint pose_time;  // when that pose was read (= shown.use.read)
+  TimePoint submitted;  // when the application frame shown was done (its render_done: presented or submitted)
   ShownPose shown;      // the pose per line, and where it came from
   std::optional<TimePoint> predicted_display;  // the pacer's display time for the frame, if it ran
   bool warped = false;                         // the pose is a compositor warp's, not the frame's render pose

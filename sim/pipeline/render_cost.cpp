@@ -66,6 +66,60 @@ std::string RandomRenderCost::describe() const {
          ms(mean_) + ", sd " + ms(sd_) + ", at least " + ms(min_);
 }
 
+Duration RenderTimeMixture::body_mean() const {
+  return Duration::from_seconds((mean.seconds() - long_share * long_mean.seconds()) / (1.0 - long_share));
+}
+
+double RenderTimeMixture::cdf(Duration t) const {
+  const auto phi = [](double x, double mu, double sigma) {
+    if (sigma <= 0) return x >= mu ? 1.0 : 0.0;
+    return 0.5 * std::erfc(-(x - mu) / (sigma * std::sqrt(2.0)));
+  };
+  const double x = t.seconds();
+  return (1.0 - long_share) * phi(x, body_mean().seconds(), body_sd.seconds()) +
+         long_share * phi(x, long_mean.seconds(), long_sd.seconds());
+}
+
+Duration RenderTimeMixture::quantile(double q) const {
+  const double below = cdf(kMinRenderTime);
+  const double want = below + q * (1.0 - below);
+  double lo = kMinRenderTime.seconds(), hi = std::max(body_mean(), long_mean).seconds() + 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (cdf(Duration::from_seconds(mid)) < want ? lo : hi) = mid;
+  }
+  return Duration::from_seconds(0.5 * (lo + hi));
+}
+
+MixtureRenderCost::MixtureRenderCost(RenderTimeMixture m, RandomStream stream) : m_(m), stream_(stream) {
+  if (!(m.long_share >= 0 && m.long_share < 1))
+    throw std::invalid_argument("render cost: long_share must be in [0, 1)");
+  if (m.body_sd < Duration::zero() || m.long_sd < Duration::zero())
+    throw std::invalid_argument("render cost: the standard deviations must be >= 0");
+  if (m.body_mean() < kMinRenderTime)
+    throw std::invalid_argument(
+        "render cost: the body's mean ((mean - long_share x long_ms) / (1 - long_share) = " +
+        ms(m.body_mean()) + ") must be at least 1 µs");
+}
+
+Duration MixtureRenderCost::frame_time(std::int64_t) {
+  const bool long_frame = stream_.uniform() < m_.long_share;
+  const double mu = long_frame ? m_.long_mean.seconds() : m_.body_mean().seconds();
+  const double sigma = long_frame ? m_.long_sd.seconds() : m_.body_sd.seconds();
+  for (int i = 0; i < 64; ++i) {
+    const double s = mu + sigma * stream_.normal();
+    if (s >= kMinRenderTime.seconds() && s < 1e6) return Duration::from_seconds(s);
+  }
+  return kMinRenderTime;
+}
+
+std::string MixtureRenderCost::describe() const {
+  char share[32];
+  std::snprintf(share, sizeof share, "%g", m_.long_share);
+  return "mixture, mean " + ms(m_.mean) + ": body " + ms(m_.body_mean()) + " sd " + ms(m_.body_sd) + ", " +
+         share + " of frames long, " + ms(m_.long_mean) + " sd " + ms(m_.long_sd);
+}
+
 EmpiricalFrameTimes read_frame_times(const std::filesystem::path& file, const std::string& column) {
   if (const std::string why = regular_file_problem(file); !why.empty())
     throw std::runtime_error(file.string() + ": " + why);

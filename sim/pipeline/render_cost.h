@@ -1,9 +1,9 @@
 // render_cost.h: how long the application takes to render a frame, as the pipeline's render-cost stage.
 // Models: the CPU+GPU time of each application frame (or beam-racing slice), drawn per frame: fixed;
-// normal or log-normal, truncated below at `min`; an empirical distribution of real frame times from a
-// CSV, drawn with replacement or replayed in order; or a rasterizer cost model's prediction
-// (render/cost_model.h), so experiments needing timing but no pixels draw nothing. Every draw comes from
-// the experiment's "render_cost" random stream, so a run is reproducible from its seed.
+// normal or log-normal, truncated below at `min`; a normal body with a share of long frames; an empirical
+// distribution of real frame times from a CSV, drawn with replacement or replayed in order; or a rasterizer
+// cost model's prediction (render/cost_model.h), so experiments needing timing but no pixels draw nothing.
+// Every draw comes from the experiment's "render_cost" random stream, so a run is reproducible from its seed.
 // Ignores: correlation between consecutive frames (except in replayed sequences), GPU contention.
 // Source: docs/models.md, "The render cost model".
 #pragma once
@@ -46,7 +46,7 @@ class FixedRenderCost final : public RenderCost {
 enum class RenderCostDistribution { normal, log_normal };
 
 // The render cost stages ([render_cost] kind; their names and factories: render_cost_registry.h).
-enum class RenderCostKind { fixed, normal, log_normal, empirical, raster_model };
+enum class RenderCostKind { fixed, normal, log_normal, mixture, empirical, raster_model };
 
 // Normal with the given mean and standard deviation, or log-normal with that mean and standard deviation
 // (of the time itself, not of its logarithm); draws below `min` are redrawn (truncation, not clamping,
@@ -64,6 +64,32 @@ class RandomRenderCost final : public RenderCost {
   RenderCostDistribution kind_;
   Duration mean_, sd_, min_;
   double mu_ = 0, sigma_ = 0;  // of the logarithm (log-normal)
+  RandomStream stream_;
+};
+
+// A mixture of two normals: with probability long_share a long frame (mean long_mean, σ long_sd), else
+// a body frame (mean body_mean, σ body_sd), the body's mean set so the whole has mean `mean`; draws under
+// 1 µs are redrawn. The CDF is (1 − p)·Φ((t − μ_b)/σ_b) + p·Φ((t − μ_l)/σ_l) (less the tiny mass under
+// 1 µs, renormalised), its quantiles found by bisection (quantile()).
+struct RenderTimeMixture {
+  Duration mean, body_sd, long_mean, long_sd;
+  double long_share = 0;
+  // The body's mean: (mean − p·long_mean) / (1 − p).
+  Duration body_mean() const;
+  double cdf(Duration t) const;       // of the untruncated mixture
+  Duration quantile(double q) const;  // of the mixture truncated at 1 µs, 0 < q < 1
+};
+
+class MixtureRenderCost final : public RenderCost {
+ public:
+  // Throws std::invalid_argument unless 0 <= long_share < 1, the σs >= 0 and the body's mean >= 1 µs.
+  MixtureRenderCost(RenderTimeMixture m, RandomStream stream);
+  Duration frame_time(std::int64_t frame) override;
+  Duration mean() const override { return m_.mean; }
+  std::string describe() const override;
+
+ private:
+  RenderTimeMixture m_;
   RandomStream stream_;
 };
 

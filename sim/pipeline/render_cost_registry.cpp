@@ -40,6 +40,26 @@ RenderCostReading read_random(const Parameters& t, const RenderCostContext& c, R
   });
 }
 
+constexpr std::string_view kMixtureKeys[] = {"body_sd_ms", "long_share", "long_ms", "long_sd_ms"};
+
+// The long frames' share, mean and σ, and the body's σ; the body's mean follows from [app] render_time_ms.
+RenderCostReading read_mixture(const Parameters& t, const RenderCostContext& c) {
+  RenderTimeMixture m;
+  m.mean = c.mean;
+  m.body_sd = t.get_ms("body_sd_ms", 0.0, Range::closed(0, 1e6), "σ of the body's render times");
+  m.long_share = t.get_double("long_share", 0.0, Range::half_open(0, 1), "the share of frames that are long");
+  m.long_mean = t.get_ms("long_ms", c.mean.millis(), Range::closed(1e-3, 1e6),
+                         "the long frames' mean render time; the body's mean is then ([app] render_time_ms "
+                         "- long_share × long_ms) / (1 - long_share)");
+  m.long_sd = t.get_ms("long_sd_ms", 0.0, Range::closed(0, 1e6), "σ of the long frames' render times");
+  if (m.body_mean() < kMinRenderTime)
+    t.fail("long_ms",
+           "leaves the body a mean of " + to_string(m.body_mean()) +
+               " ((render_time_ms - long_share × long_ms) / (1 - long_share)); it must be at least "
+               "0.001 ms");
+  return made([m](std::uint64_t seed) { return std::make_unique<MixtureRenderCost>(m, stream_for(seed)); });
+}
+
 constexpr std::string_view kEmpiricalKeys[] = {"path", "column", "order"};
 constexpr EnumNames<bool, 2> kFrameOrderNames{{{false, "shuffle"}, {true, "sequence"}}};
 
@@ -131,6 +151,9 @@ const RenderCostEntry kEntries[] = {
      [](const Parameters& t, const RenderCostContext& c) {
        return read_random(t, c, RenderCostDistribution::log_normal);
      }},
+    {RenderCostKind::mixture, "mixture",
+     "a normal body and a share of long frames (two normals) of mean [app] render_time_ms", kMixtureKeys,
+     read_mixture},
     {RenderCostKind::empirical, "empirical", "measured frame times, drawn or replayed", kEmpiricalKeys,
      read_empirical},
     {RenderCostKind::raster_model, "raster_model", "a rasterizer cost model's prediction for a scene",
@@ -140,8 +163,9 @@ const RenderCostEntry kEntries[] = {
 // The [render_cost] kind key's meaning.
 constexpr std::string_view kKindDoc =
     "the render time of each frame (sim/pipeline/render_cost.h): fixed at [app] "
-    "render_time_ms, drawn from a normal or log-normal distribution with that mean, or "
-    "drawn from (or replayed in) measured frame times, or predicted by a rasterizer cost "
+    "render_time_ms, drawn from a normal or log-normal distribution with that mean or a "
+    "mixture of a normal body and long frames, or drawn from (or replayed in) measured frame times, or "
+    "predicted by a rasterizer cost "
     "model (render/cost_model.h) for a scene, drawing nothing";
 
 }  // namespace

@@ -51,7 +51,7 @@ std::string error_of(Values values) {
 }  // namespace
 
 TEST_CASE("Every registered render cost round-trips from its name to its entry and back", "[pipeline]") {
-  REQUIRE(render_cost_entries().size() == 5);
+  REQUIRE(render_cost_entries().size() == 6);
   for (std::size_t i = 0; i < render_cost_entries().size(); ++i) {
     const RenderCostEntry& e = render_cost_entries()[i];
     INFO(e.name);

@@ -3,8 +3,10 @@
 // show the poses they state.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 #include "display/presentation_stats.h"
 #include "sim/pipeline/render_cost.h"
@@ -168,6 +170,42 @@ TEST_CASE("Normal and log-normal render costs have the stated mean and spread an
   CHECK(lowest >= 1.0);
   CHECK_THROWS_AS(RandomRenderCost(kind, Duration::ms(1), sd, Duration::ms(1), RandomStream(1)),
                   std::invalid_argument);
+}
+
+TEST_CASE("A mixture render cost's draws follow its closed-form CDF, and its quantiles invert it",
+          "[pipeline]") {
+  // The test's own CDF of the two normals, truncated at 1 µs (draws below are redrawn).
+  const double p = GENERATE(0.0, 0.05, 0.17);
+  const double mean = 3.3, body_sd = 0.4, long_mean = 11.0, long_sd = 2.0;
+  const double body_mean = (mean - p * long_mean) / (1 - p);
+  const auto raw = [&](double t) {
+    const auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+    return (1 - p) * phi((t - body_mean) / body_sd) + p * phi((t - long_mean) / long_sd);
+  };
+  const auto cdf = [&](double t) { return (raw(t) - raw(1e-3)) / (1 - raw(1e-3)); };
+  RenderTimeMixture m{Duration::from_seconds(mean * 1e-3), Duration::from_seconds(body_sd * 1e-3),
+                      Duration::from_seconds(long_mean * 1e-3), Duration::from_seconds(long_sd * 1e-3), p};
+  MixtureRenderCost cost(m, RandomStream(7));
+  CHECK_THAT(cost.mean().millis(), WithinAbs(mean, 1e-9));
+  const int n = 100000;
+  std::vector<double> v(n);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) sum += v[i] = cost.frame_time(i).millis();
+  std::sort(v.begin(), v.end());
+  // DKW: the empirical CDF is within sqrt(ln(2/a) / 2n) of the true one everywhere, but with probability a
+  // (1e-6 here): 0.0085.
+  const double dkw = std::sqrt(std::log(2 / 1e-6) / (2.0 * n));
+  for (double q : {0.05, 0.25, 0.5, 0.75, 0.85, 0.9, 0.95, 0.99}) {
+    INFO("p " << p << " q " << q);
+    CHECK(std::abs(cdf(v[static_cast<std::size_t>(q * n)]) - q) < dkw);
+    // quantile() inverts the CDF (to the nanosecond: the CDF rises under 1 per ms).
+    CHECK_THAT(cdf(m.quantile(q).millis()), WithinAbs(q, 2e-6));
+  }
+  // The mean: 4 standard errors (σ of the mixture under 3.5 ms).
+  CHECK_THAT(sum / n, WithinAbs(mean, 4 * 3.5 / std::sqrt(double(n))));
+  // A body mean below 1 µs is refused.
+  m.long_share = 0.5;
+  CHECK_THROWS_AS(MixtureRenderCost(m, RandomStream(1)), std::invalid_argument);
 }
 
 TEST_CASE("An empirical render cost replays its file in order or draws from it", "[pipeline]") {

@@ -67,7 +67,7 @@ nlohmann::json summary_definitions() {
        "application frame shown was done (presented, or submitted to the compositor)"},
       {"reused",
        "the measured refreshes whose render_to_display exceeds older_than_ms (their frame shown again rather "
-       "than new, as ILLIXR's desktop results count it), and their share of the measured refreshes"},
+       "than new, as ILLIXR's desktop results count it), and their percentage of the measured refreshes"},
       {"rows",
        "per measured line, the statistics over every measured point of that line in every measured refresh"},
   };
@@ -106,7 +106,8 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
   j["reused"] = {
       {"older_than_ms", kReusedAfterMs},
       {"refreshes", r.reused},
-      {"share", r.measured > 0 ? static_cast<double>(r.reused) / static_cast<double>(r.measured) : 0.0}};
+      {"percent",
+       r.measured > 0 ? 100.0 * static_cast<double>(r.reused) / static_cast<double>(r.measured) : 0.0}};
   j["quantiles"] = {{"method", "log-bucketed histogram (DDSketch), type-7 interpolation"},
                     {"relative_error", StreamingStats::kDefaultRelativeError},
                     {"zero_below_px", kPixelResolution},

@@ -285,7 +285,17 @@ void read_all_tables(config::Document& doc) {
 
 ExperimentSpec load_experiment(const std::filesystem::path& file,
                                std::optional<std::uint64_t> seed_override) {
-  auto doc = config::Document::load(file);
+  return load_experiment_document(config::Document::load(file), file, seed_override);
+}
+
+ExperimentSpec load_experiment_text(std::string_view text, const std::filesystem::path& as_file,
+                                    std::optional<std::uint64_t> seed_override) {
+  return load_experiment_document(config::Document::parse(text, as_file), as_file, seed_override);
+}
+
+ExperimentSpec load_experiment_document(std::unique_ptr<config::Document> doc,
+                                        const std::filesystem::path& file,
+                                        std::optional<std::uint64_t> seed_override) {
   ReadTables r = read_tables(*doc, file, seed_override);
   ExperimentSpec& s = r.spec;
   const config::Table root = doc->root();

@@ -9,8 +9,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "sim/config/config.h"
 #include "sim/pipeline/experiment.h"
@@ -30,6 +32,13 @@ std::string why_not_a_name(const std::string& name);
 // config::ConfigError naming file, line and key.
 ExperimentSpec load_experiment(const std::filesystem::path& file,
                                std::optional<std::uint64_t> seed_override = {});
+// The same from a document's text, read as if it were the file `as_file` (relative paths resolve against
+// its folder; messages name it).
+ExperimentSpec load_experiment_text(std::string_view text, const std::filesystem::path& as_file,
+                                    std::optional<std::uint64_t> seed_override = {});
+ExperimentSpec load_experiment_document(std::unique_ptr<config::Document> doc,
+                                        const std::filesystem::path& file,
+                                        std::optional<std::uint64_t> seed_override = {});
 
 // Reads every table of `doc` as load_experiment does and checks that no key is unknown, reading no other
 // file (no trace, no frame times); with a Schema on `doc` this records every key the readers ask for.

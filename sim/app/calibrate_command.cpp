@@ -2,7 +2,8 @@
 //
 // Fits the base experiment's keys named by --fit to a runtime's log (sim/app/calibrate.h): every trial is
 // the base config with those keys set, run, and its runtime spans compared with the log's by the
-// quantile distance. The results folder (fitted.toml, calibration.csv, summary.json) follows the
+// quantile distance. The results folder (fitted.toml, calibration.csv, summary.json, and with --plot
+// calibration.png drawn by scripts/plot_calibrate.py where a Python imports matplotlib) follows the
 // never-overwrite rule of sim/app/output_paths.h; it is checked before the search starts.
 #include <cstdio>
 #include <exception>
@@ -15,6 +16,7 @@
 #include "sim/app/calibrate.h"
 #include "sim/app/commands.h"
 #include "sim/app/interrupt.h"
+#include "sim/app/python_plot.h"
 #include "sim/app/results_dir.h"
 #include "sim/config/config_edit.h"
 #include "sim/config/experiment_config.h"
@@ -27,7 +29,8 @@ namespace mtp::app {
 namespace {
 
 struct CalibrateArgs {
-  std::string log, config, out_dir;
+  std::string log, config, out_dir, python;
+  bool plot = false;
   std::vector<std::string> fit;
   sim::LogColumns columns;
 };
@@ -88,6 +91,9 @@ std::string side_by_side_csv(const sim::LogColumns& c, const Spans& log, const S
            fmt("%.6g", sim::quantile_of(sim[k], 0.5)) + "\n";
     out += c.spans[k] + ",p95," + fmt("%.6g", sim::quantile_of(log[k], 0.95)) + "," +
            fmt("%.6g", sim::quantile_of(sim[k], 0.95)) + "\n";
+    for (const double q : sim::distance_levels())  // the levels the distance compares (q05 .. q95)
+      out += c.spans[k] + ",q" + fmt("%02.0f", 100 * q) + "," + fmt("%.6g", sim::quantile_of(log[k], q)) +
+             "," + fmt("%.6g", sim::quantile_of(sim[k], q)) + "\n";
   }
   return out;
 }
@@ -163,10 +169,16 @@ void calibrate(const CalibrateArgs& a) {
     header += " " + keys[i].key + " = " + fmt("%.6g", fit.values[i]);
   out.write("fitted.toml", header + "\n" + fitted);
   out.write("calibration.csv", side_by_side_csv(a.columns, log.spans, sim_spans));
-  const std::vector<std::string> files = {"fitted.toml", "calibration.csv", "summary.json"};
+  std::vector<std::string> files = {"fitted.toml", "calibration.csv"};
+  if (a.plot && sim::plot_with_python("calibrate", "plot_calibrate.py", out.staged("calibration.csv"),
+                                      out.staged("calibration.png"), a.log, sim::python_candidates(a.python)))
+    files.push_back("calibration.png");
+  files.push_back("summary.json");
   out.write("summary.json", calibrate_summary(a, keys, fit, files).dump(2) + "\n");
   out.commit();
-  std::cout << "  results: " << dir.string() << "/ (fitted.toml, calibration.csv, summary.json)\n";
+  std::cout << "  results: " << dir.string() << "/ (";
+  for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? ", " : "") << files[i];
+  std::cout << ")\n";
 }
 
 }  // namespace
@@ -190,6 +202,12 @@ void add_calibrate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--time-column", a->columns.wall_time, "The log's wall time column (must not decrease)")
       ->capture_default_str();
   cmd->add_option("-o,--output", a->out_dir, "Results directory (default: results/calibrate-<log name>)");
+  cmd->add_flag("--plot", a->plot,
+                "Also draw calibration.png (the quantiles side by side) with scripts/plot_calibrate.py");
+  cmd->add_option(
+      "--python", a->python,
+      "The Python for --plot (default: $MTPSIM_PYTHON, /usr/bin/python3, python3 on PATH: the first "
+      "that imports matplotlib)");
   cmd->callback([a, &exit_code] {
     const sim::InterruptGuard interrupts;
     try {

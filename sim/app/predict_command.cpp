@@ -22,6 +22,7 @@
 #include "sim/app/interrupt.h"
 #include "sim/app/predict_eval.h"
 #include "sim/app/predict_output.h"
+#include "sim/app/python_plot.h"
 #include "sim/app/results_dir.h"
 #include "sim/config/motion_config.h"
 #include "tracking/traces/trace_formats.h"
@@ -29,73 +30,6 @@
 namespace mtp::app {
 
 namespace {
-
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::filesystem::path scripts_dir() {
-  if (const char* d = std::getenv("MTPSIM_SCRIPTS_DIR")) return d;
-  return MTPSIM_SCRIPTS_DIR;
-}
-
-// An interpreter to try for the plot: the command that runs it, and how messages name it.
-struct Python {
-  std::string command, shown;
-  bool is_override = false;
-};
-
-// The interpreters to try, in order: the override (`option`, else $MTPSIM_PYTHON), the system's
-// /usr/bin/python3 (where install-deps puts matplotlib), then python3 on PATH (a virtual environment's,
-// say).
-std::vector<Python> python_candidates(const std::string& option) {
-  std::vector<Python> c;
-  const char* env = std::getenv("MTPSIM_PYTHON");
-  if (!option.empty())
-    c.push_back({option, option, true});
-  else if (env && *env)
-    c.push_back({env, env, true});
-  if (c.empty() || c.front().command != "/usr/bin/python3")
-    c.push_back({"/usr/bin/python3", "/usr/bin/python3"});
-  c.push_back({"python3", "python3 on PATH"});
-  return c;
-}
-
-// Draws the plot with scripts/plot_predict.py and the first of `pythons` that imports matplotlib, saying
-// which; false (with the reason in one line on stderr) when it cannot.
-bool plot(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title,
-          const std::vector<Python>& pythons) {
-  const std::filesystem::path script = scripts_dir() / "plot_predict.py";
-  if (!std::filesystem::exists(script)) {
-    std::cerr << "mtpsim: predict: no plot: " << script.string() << " not found (set MTPSIM_SCRIPTS_DIR)\n";
-    return false;
-  }
-  std::string tried, passed_over;
-  for (const Python& py : pythons) {
-    tried += (tried.empty() ? "" : ", ") + py.shown;
-    if (std::system((shell_quoted(py.command) + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) != 0) {
-      if (py.is_override) passed_over = py.shown;
-      continue;
-    }
-    const std::string cmd = shell_quoted(py.command) + " " + shell_quoted(script.string()) + " " +
-                            shell_quoted(csv.string()) + " " + shell_quoted(png.string()) + " " +
-                            shell_quoted(title);
-    if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(png)) {
-      std::cerr << "mtpsim: predict: no plot: " << script.filename().string() << " failed under " << py.shown
-                << "\n";
-      return false;
-    }
-    std::cerr << "mtpsim: predict: plot drawn with " << py.shown
-              << (passed_over.empty() ? std::string() : " (" + passed_over + " cannot import matplotlib)")
-              << "\n";
-    return true;
-  }
-  std::cerr << "mtpsim: predict: no plot: none of " << tried
-            << " imports matplotlib (the CSV has the numbers; --python or MTPSIM_PYTHON names another)\n";
-  return false;
-}
 
 std::string shortest(double v) {
   char buf[32];
@@ -265,7 +199,8 @@ void predict(const PredictArgs& a, const sim::PredictOptions& po) {
   out.write("predict_timing.csv", sim::predict_timing_csv(r));
   std::vector<std::string> files = {"predict.csv", "predict_timing.csv"};
   const std::filesystem::path png = out.staged("predict_rms.png");
-  if (plot(out.staged("predict.csv"), png, m.name, python_candidates(a.python)))
+  if (sim::plot_with_python("predict", "plot_predict.py", out.staged("predict.csv"), png, m.name,
+                            sim::python_candidates(a.python)))
     files.push_back("predict_rms.png");
   files.push_back("summary.json");
   out.write("summary.json", predict_summary(a, po, m, r, motion_report, files, ranking).dump(2) + "\n");

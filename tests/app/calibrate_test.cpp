@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -142,4 +143,30 @@ TEST_CASE(
   CHECK_THAT(quantile_distance(a, b), WithinAbs(0.25, 1e-12));
   CHECK(quantile_distance(a, a) == 0);
   CHECK_THAT(quantile_of({1, 2, 3, 4}, 0.5), WithinAbs(2.5, 1e-15));
+}
+
+TEST_CASE(
+    "calibrate --plot draws calibration.png where a Python imports matplotlib, and says so where none can",
+    "[cli]") {
+  test::ScratchDir dir("calibrate_plot");
+  const auto base = test::source_dir() / "experiments" / "illixr_desktop_demo.toml";
+  const auto log = test::write_text(dir.path() / "mtp.csv", log_of(run_experiment(load_experiment(base, 3))));
+  const std::string fit =
+      " --config " + test::quoted(base) + " --fit tracker.imu.latency_ms=1:1.4 --plot -o ";
+  // /bin/false imports nothing: no plot, one line saying so, the rest written.
+  const test::CliRun none = test::run_mtpsim("calibrate " + test::quoted(log) + fit +
+                                             test::quoted(dir.path() / "a") + " --python /bin/false");
+  INFO(none.output);
+  REQUIRE(none.exit_code == 0);
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+    CHECK_THAT(none.output, Contains("no plot"));
+    WARN("skipped: /usr/bin/python3 does not import matplotlib (scripts/install-deps.sh installs it)");
+    return;
+  }
+  CHECK_THAT(none.output, Contains("plot drawn with /usr/bin/python3 (/bin/false cannot import matplotlib)"));
+  CHECK(std::filesystem::exists(dir.path() / "a" / "calibration.png"));
+  const nlohmann::json s = nlohmann::json::parse(test::read_text(dir.path() / "a" / "summary.json"));
+  CHECK(s["files"].dump() == R"(["fitted.toml","calibration.csv","calibration.png","summary.json"])");
+  // calibration.csv holds the 19 quantile levels the distance compares, per span.
+  CHECK_THAT(test::read_text(dir.path() / "a" / "calibration.csv"), Contains("render_to_display,q95,"));
 }

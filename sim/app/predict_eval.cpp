@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "sim/app/predict_timing.h"
+#include "sim/app/predict_tuning.h"
 #include "sim/app/predictor_spec.h"
 #include "sim/core/format.h"
 #include "sim/metrics/error_spectrum.h"
@@ -193,9 +194,9 @@ PredictMotion trace_motion(const tracking::PoseHistory& truth, std::string name,
   return m;
 }
 
-PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& o) {
-  if (m.reports.size() < 4)
-    throw std::invalid_argument(m.name + ": too few reports to rank predictors (at least 4)");
+namespace {
+
+void check_options(const PredictOptions& o) {
   if (!(o.display_hz > 0)) throw std::invalid_argument("--display-hz must be > 0");
   if (!(o.ppd > 0)) throw std::invalid_argument("--ppd must be > 0");
   if (!(o.jitter_cutoff_hz >= 0 && o.jitter_cutoff_hz < o.display_hz / 2))
@@ -203,53 +204,128 @@ PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& 
   for (const double h : o.horizons_ms)
     if (!(h > 0) || h > 10'000)
       throw std::invalid_argument("horizon " + fmt("%g", h) + " ms: must be in (0, 10000]");
+}
+
+// One file as the evaluation sees it: which instants tune, which score, split where.
+struct Scope {
+  const PredictMotion* m;
+  Scored fit, report;
+  TimePoint split;
+};
+
+TimePoint middle_report(const PredictMotion& m) {
+  return m.reports[m.reports.size() / 2].sensor_time;
+}
+
+std::string split_text(const PredictMotion& m, PredictSplit split, std::size_t fit_files) {
+  const TimePoint mid = middle_report(m);
+  switch (split) {
+    case PredictSplit::half:
+      return "tuned on targets in [0.000, " + fmt("%.3f", (mid - m.begin).seconds()) +
+             "] s, reported on instants in [" + fmt("%.3f", (mid - m.begin).seconds()) + ", " +
+             fmt("%.3f", (m.end - m.begin).seconds()) + "] s (split at report " +
+             std::to_string(m.reports.size() / 2) + " of " + std::to_string(m.reports.size()) + ")";
+    case PredictSplit::whole:
+      return "no hold-out: tuned and reported over the whole motion";
+    case PredictSplit::train_test:
+      break;
+  }
+  return "tuned on " + std::to_string(fit_files) + " training file" + (fit_files == 1 ? "" : "s") +
+         " (whole), reported over the whole motion";
+}
+
+Scope scope_of(const PredictMotion& m, PredictSplit split) {
+  if (split == PredictSplit::half) return {&m, Scored::fit, Scored::report, middle_report(m)};
+  return {&m, Scored::all, Scored::all, middle_report(m)};
+}
+
+// The per-report RMS of `make` at `h` over every fit instant of `fit`, pooled.
+double pooled_fit_rms(const std::vector<Scope>& fit, const tracking::PredictorFactory& make, Duration h) {
+  double sum = 0;
+  std::int64_t n = 0;
+  for (const Scope& s : fit) {
+    const Errors e = per_report(*s.m, make, h, s.fit, s.split);
+    for (std::size_t i = 0; i < e.e.size(); ++i)
+      if (e.valid[i]) {
+        sum += glm::dot(e.e[i], e.e[i]);
+        ++n;
+      }
+  }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : std::numeric_limits<double>::infinity();
+}
+
+// The rows of one predictor at one horizon on one scored file, its tuned value given.
+void score_rows(const Scope& s, const PredictorSpec& spec, double h_ms, double param,
+                const std::string& shown, const std::string& at_bound, const PredictOptions& o,
+                PredictResult& r) {
+  const Duration h = Duration::from_ms(h_ms);
+  const tracking::PredictorFactory make = spec.make(param);
+  const double ns = cost_ns(*s.m, make, h);
+  for (const char* timing : {"per_report", "display"}) {
+    PredictRow row;
+    row.predictor = spec.name;
+    row.horizon_ms = h_ms;
+    row.timing = timing;
+    row.parameter = shown;
+    row.at_bound = at_bound;
+    row.ns_per_prediction = ns;
+    const Errors e = row.timing == "per_report" ? per_report(*s.m, make, h, s.report, s.split)
+                                                : display(*s.m, make, h, o.display_hz, s.report, s.split);
+    fill_stats(e, o.ppd, row, o.display_hz, o.jitter_cutoff_hz);
+    r.rows.push_back(row);
+  }
+}
+
+}  // namespace
+
+PoolResult evaluate_pool(const std::vector<const PredictMotion*>& fit_files,
+                         const std::vector<const PredictMotion*>& score_files, PredictSplit split,
+                         const PredictOptions& o) {
+  if (fit_files.empty() || score_files.empty())
+    throw std::invalid_argument(std::string("no ") + (fit_files.empty() ? "training" : "test") +
+                                " recordings to rank predictors on");
+  for (const auto* list : {&fit_files, &score_files})
+    for (const PredictMotion* m : *list)
+      if (m->reports.size() < 4)
+        throw std::invalid_argument(m->name + ": too few reports to rank predictors (at least 4)");
+  if (split == PredictSplit::train_test)
+    for (const PredictMotion* a : fit_files)
+      for (const PredictMotion* b : score_files)
+        if (a == b)
+          throw std::invalid_argument(a->name +
+                                      " is given to both --train and --test: a file scored must "
+                                      "not be one the tuning saw");
+  check_options(o);
   std::vector<PredictorSpec> specs;
   for (const std::string& n : o.predictors) specs.push_back(parse_predictor_spec(n));
-  PredictResult r;
-  r.jitter_cutoff_hz = o.jitter_cutoff_hz;
-  // The middle sample's time: the halves hold the same number of reports.
-  r.split = m.reports[m.reports.size() / 2].sensor_time;
-  r.split_text =
-      o.hold_out ? "tuned on targets in [0.000, " + fmt("%.3f", (r.split - m.begin).seconds()) +
-                       "] s, reported on instants in [" + fmt("%.3f", (r.split - m.begin).seconds()) + ", " +
-                       fmt("%.3f", (m.end - m.begin).seconds()) + "] s (split at report " +
-                       std::to_string(m.reports.size() / 2) + " of " + std::to_string(m.reports.size()) + ")"
-                 : "no hold-out: tuned and reported over the whole motion";
-  const Scored fit = o.hold_out ? Scored::fit : Scored::all;
-  const Scored rep = o.hold_out ? Scored::report : Scored::all;
-  for (const PredictorSpec& spec : specs) {
+  std::vector<Scope> fit, score;
+  for (const PredictMotion* m : fit_files) fit.push_back(scope_of(*m, split));
+  PoolResult pool;
+  for (const PredictMotion* m : score_files) {
+    score.push_back(scope_of(*m, split));
+    PredictResult r;
+    r.jitter_cutoff_hz = o.jitter_cutoff_hz;
+    r.split = middle_report(*m);
+    r.split_text = split_text(*m, split, fit_files.size());
+    pool.files.push_back(r);
+  }
+  for (const PredictorSpec& spec : specs)
     for (const double h_ms : o.horizons_ms) {
-      const Duration h = Duration::from_ms(h_ms);
-      double param = 0;
+      TunedValue tuned;
       std::string shown;
       if (spec.tuning) {
-        double best = std::numeric_limits<double>::infinity();
-        for (const double v : spec.tuning->grid) {
-          const double e = rms_of(per_report(m, spec.make(v), h, fit, r.split));
-          if (e < best) {
-            best = e;
-            param = v;
-          }
-        }
-        shown = std::string(spec.tuning->shown) + "=" + fmt("%g", param);
+        const Duration h = Duration::from_ms(h_ms);
+        tuned = tune(*spec.tuning, [&](double v) { return pooled_fit_rms(fit, spec.make(v), h); });
+        shown = std::string(spec.tuning->shown) + "=" + fmt("%g", tuned.value);
       }
-      const tracking::PredictorFactory make = spec.make(param);
-      const double ns = cost_ns(m, make, h);
-      for (const char* timing : {"per_report", "display"}) {
-        PredictRow row;
-        row.predictor = spec.name;
-        row.horizon_ms = h_ms;
-        row.timing = timing;
-        row.parameter = shown;
-        row.ns_per_prediction = ns;
-        const Errors e = row.timing == "per_report" ? per_report(m, make, h, rep, r.split)
-                                                    : display(m, make, h, o.display_hz, rep, r.split);
-        fill_stats(e, o.ppd, row, o.display_hz, o.jitter_cutoff_hz);
-        r.rows.push_back(row);
-      }
+      for (std::size_t i = 0; i < score.size(); ++i)
+        score_rows(score[i], spec, h_ms, tuned.value, shown, tuned.at_bound, o, pool.files[i]);
     }
-  }
-  return r;
+  return pool;
+}
+
+PredictResult evaluate_predictors(const PredictMotion& m, const PredictOptions& o) {
+  return evaluate_pool({&m}, {&m}, o.hold_out ? PredictSplit::half : PredictSplit::whole, o).files.front();
 }
 
 const PredictRow* find_row(const PredictResult& r, const std::string& predictor, double horizon_ms,

@@ -70,6 +70,7 @@ struct PredictRow {
   double ns_per_prediction = 0;
   std::int64_t predictions = 0;
   std::string parameter;  // the tuned value ("alpha=0.4"), or ""
+  std::string at_bound;   // where the tuned value ended at a limit of its search, which (predict_tuning.h)
 };
 
 // Hold-out: tuned parameters (DESP α, ABG θ, the adaptive speed) are chosen per horizon by grid search on
@@ -90,6 +91,23 @@ PredictMotion trace_motion(const tracking::PoseHistory& truth, std::string name,
 // Throws std::invalid_argument for an unknown predictor, a horizon <= 0, a display rate <= 0, a jitter
 // cut-off outside [0, display rate / 2), or a motion with fewer than 4 reports.
 PredictResult evaluate_predictors(const PredictMotion& motion, const PredictOptions& options);
+
+// How recordings are split between tuning and scoring. half: each file tuned on its first half's targets,
+// scored from its middle report on (one file: evaluate_predictors with hold_out); whole: tuned and scored
+// on whole recordings; train_test: tuned on the whole training files, scored on the whole test files.
+enum class PredictSplit { half, whole, train_test };
+
+// Several recordings at once. A tuned key takes one value per predictor and horizon, the one minimising
+// the per-report RMS over every fit instant of every fit file together (sim/app/predict_tuning.h); each
+// scored file then gets its rows (PredictResult, the same tuned values in each).
+struct PoolResult {
+  std::vector<PredictResult> files;  // one per scored file, in order
+};
+// `fit` and `score` are the same files for half and whole; train_test refuses a motion in both.
+// Throws std::invalid_argument as evaluate_predictors, and for an empty fit or score list.
+PoolResult evaluate_pool(const std::vector<const PredictMotion*>& fit,
+                         const std::vector<const PredictMotion*>& score, PredictSplit split,
+                         const PredictOptions& options);
 
 // The row of (predictor, horizon, timing), or nullptr.
 const PredictRow* find_row(const PredictResult& r, const std::string& predictor, double horizon_ms,

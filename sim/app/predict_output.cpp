@@ -31,6 +31,10 @@ std::string predict_table(const PredictMotion& m, const PredictResult& r) {
                   row.parameter.c_str());
     s << line;
   }
+  for (const PredictRow& row : r.rows)
+    if (!row.at_bound.empty() && row.timing == "per_report")
+      s << "  tuned at a limit: " << row.predictor << " at " << fmt("%g", row.horizon_ms)
+        << " ms: " << row.parameter << " is " << row.at_bound << "; the optimum may lie beyond\n";
   s << "  jitter: RMS of |e_k - e_(k-1)| over consecutive display frames (per_report: consecutive reports), "
        "e the "
        "error rotation vector in degrees\n"
@@ -40,14 +44,78 @@ std::string predict_table(const PredictMotion& m, const PredictResult& r) {
   return s.str();
 }
 
-std::string predict_csv(const PredictResult& r) {
-  std::ostringstream s;
-  s << "predictor,horizon_ms,timing,rms_deg,p95_deg,p99_deg,max_deg,rms_px,jitter_deg,hf_jitter_deg\n";
+namespace {
+
+void csv_rows(std::ostringstream& s, const PredictResult& r, const std::string& file) {
   for (const PredictRow& row : r.rows)
-    s << row.predictor << ',' << fmt("%g", row.horizon_ms) << ',' << row.timing << ','
+    s << file << row.predictor << ',' << fmt("%g", row.horizon_ms) << ',' << row.timing << ','
       << fmt("%.6g", row.rms_deg) << ',' << fmt("%.6g", row.p95_deg) << ',' << fmt("%.6g", row.p99_deg) << ','
       << fmt("%.6g", row.max_deg) << ',' << fmt("%.6g", row.rms_px) << ',' << fmt("%.6g", row.jitter_deg)
       << ',' << (std::isnan(row.hf_jitter_deg) ? std::string() : fmt("%.6g", row.hf_jitter_deg)) << '\n';
+}
+
+constexpr const char* kCsvColumns =
+    "predictor,horizon_ms,timing,rms_deg,p95_deg,p99_deg,max_deg,rms_px,jitter_deg,hf_jitter_deg\n";
+
+std::string blank_nan(double v, const char* f = "%.6g") {
+  return std::isnan(v) ? std::string() : fmt(f, v);
+}
+
+}  // namespace
+
+std::string predict_csv(const PredictResult& r) {
+  std::ostringstream s;
+  s << kCsvColumns;
+  csv_rows(s, r, "");
+  return s.str();
+}
+
+std::string predict_files_csv(const PoolResult& pool, const std::vector<std::string>& names) {
+  std::ostringstream s;
+  s << "file," << kCsvColumns;
+  for (std::size_t i = 0; i < pool.files.size(); ++i) csv_rows(s, pool.files[i], names[i] + ",");
+  return s.str();
+}
+
+std::string pooled_table(const std::vector<PooledRow>& rows, std::size_t files, const BootstrapOptions& b) {
+  std::ostringstream s;
+  s << "pooled over " << files << " file" << (files == 1 ? "" : "s")
+    << " (each weighted by its predictions; gain = 1 - rms / rms of " << kRankingBaseline
+    << ", 95% interval by bootstrap over files: " << b.resamples << " resamples, seed " << b.seed << ")\n";
+  int width = 27;
+  for (const PooledRow& row : rows) width = std::max(width, static_cast<int>(row.predictor.size()));
+  char line[512];
+  std::snprintf(line, sizeof line, "  %-*s %6s %-10s %8s %8s %9s %9s %8s %18s  %s\n", width, "predictor",
+                "h ms", "timing", "rms deg", "max deg", "jitter", "hf jitter", "gain %", "95% interval",
+                "tuned");
+  s << line;
+  for (const PooledRow& row : rows) {
+    const std::string hf = std::isnan(row.hf_jitter_deg) ? "-" : fmt("%.4f", row.hf_jitter_deg);
+    const std::string gain = std::isnan(row.gain) ? "-" : fmt("%.1f", 100 * row.gain);
+    const std::string ci = std::isnan(row.gain_low) ? "-"
+                                                    : "[" + fmt("%.1f", 100 * row.gain_low) + ", " +
+                                                          fmt("%.1f", 100 * row.gain_high) + "]";
+    std::snprintf(line, sizeof line, "  %-*s %6g %-10s %8.3f %8.3f %9.4f %9s %8s %18s  %s\n", width,
+                  row.predictor.c_str(), row.horizon_ms, row.timing.c_str(), row.rms_deg, row.max_deg,
+                  row.jitter_deg, hf.c_str(), gain.c_str(), ci.c_str(), row.parameter.c_str());
+    s << line;
+  }
+  for (const PooledRow& row : rows)
+    if (!row.at_bound.empty() && row.timing == "per_report")
+      s << "  tuned at a limit: " << row.predictor << " at " << fmt("%g", row.horizon_ms)
+        << " ms: " << row.parameter << " is " << row.at_bound << "; the optimum may lie beyond\n";
+  return s.str();
+}
+
+std::string pooled_csv(const std::vector<PooledRow>& rows) {
+  std::ostringstream s;
+  s << "predictor,horizon_ms,timing,predictions,rms_deg,max_deg,jitter_deg,hf_jitter_deg,gain_vs_cv,"
+       "gain_ci_low,gain_ci_high\n";
+  for (const PooledRow& row : rows)
+    s << row.predictor << ',' << fmt("%g", row.horizon_ms) << ',' << row.timing << ',' << row.predictions
+      << ',' << fmt("%.6g", row.rms_deg) << ',' << fmt("%.6g", row.max_deg) << ','
+      << fmt("%.6g", row.jitter_deg) << ',' << blank_nan(row.hf_jitter_deg) << ',' << blank_nan(row.gain)
+      << ',' << blank_nan(row.gain_low) << ',' << blank_nan(row.gain_high) << '\n';
   return s.str();
 }
 

@@ -24,17 +24,31 @@ std::vector<double> steps(double lo, double hi, double step) {
 // The key each kind can tune, and its grid (a kind absent here tunes nothing).
 const std::vector<Tuning>& tunings() {
   static const std::vector<Tuning> t = {
-      {PredictorKind::constant_velocity, "adaptive_speed_deg_s", "adaptive_deg_s", {0, 2, 5, 10, 20, 40, 80}},
+      {PredictorKind::constant_velocity,
+       "adaptive_speed_deg_s",
+       "adaptive_deg_s",
+       {0, 2, 5, 10, 20, 40, 80},
+       TuningScale::log,
+       0,
+       1e5},
       {PredictorKind::constant_acceleration,
        "adaptive_speed_deg_s",
        "adaptive_deg_s",
-       {0, 2, 5, 10, 20, 40, 80}},
-      {PredictorKind::double_exponential, "alpha", "alpha", steps(0.05, 0.99, 0.02)},
-      {PredictorKind::alpha_beta_gamma, "theta", "theta", steps(0.05, 0.95, 0.05)},
+       {0, 2, 5, 10, 20, 40, 80},
+       TuningScale::log,
+       0,
+       1e5},
+      {PredictorKind::double_exponential, "alpha", "alpha", steps(0.05, 0.99, 0.02), TuningScale::log_odds,
+       1e-4, 1 - 1e-4},
+      {PredictorKind::alpha_beta_gamma, "theta", "theta", steps(0.05, 0.95, 0.05), TuningScale::log_odds,
+       1e-4, 1 - 1e-4},
       {PredictorKind::kalman,
        "accel_noise_deg_s2",
        "accel_noise_deg_s2",
-       {10, 30, 100, 300, 1000, 3000, 10000}},
+       {10, 30, 100, 300, 1000, 3000, 10000},
+       TuningScale::log,
+       1e-2,
+       5e6},
   };
   return t;
 }

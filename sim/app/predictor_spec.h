@@ -14,12 +14,18 @@
 
 namespace mtp::sim {
 
-// The key of a kind that `mtpsim predict` can tune (KEY=tuned), and the values it tries.
+// How the search steps beyond the grid: log, in ln x (x > 0); log_odds, in ln(x / (1 − x)) (x in (0, 1)).
+enum class TuningScale { log, log_odds };
+
+// The key of a kind that `mtpsim predict` can tune (KEY=tuned), the values it tries first, and how far
+// the search may go past the grid's ends (sim/app/predict_tuning.h): [lower, upper], inside the key's range.
 struct Tuning {
   tracking::PredictorKind kind;
   std::string_view key;
   std::string_view shown;  // how the tuned column names it ("alpha=0.4")
   std::vector<double> grid;
+  TuningScale scale = TuningScale::log;
+  double lower = 0, upper = 0;  // the search's limits (a grid value of 0 is the key's "off", never passed)
 };
 
 struct PredictorSpec {

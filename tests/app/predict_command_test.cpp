@@ -194,3 +194,40 @@ TEST_CASE("mtpsim predict refuses a bad trace, option or key with a message nami
   CHECK(user.exit_code == 1);
   CHECK(mtp::test::snapshot(out) == before);
 }
+
+TEST_CASE(
+    "mtpsim predict pools several files, with a table per file, and refuses a file in both --train and "
+    "--test",
+    "[app]") {
+  mtp::test::ScratchDir dir("predict_pooled");
+  std::filesystem::create_directories(dir.path() / "a");
+  std::filesystem::create_directories(dir.path() / "b");
+  const auto a = write_turn(dir.path() / "a"), b = write_turn(dir.path() / "b");
+  const std::string args =
+      " --format nasrabadi --horizons 50 --predictors none,constant_velocity:rate=reports";
+  const auto r =
+      run_mtpsim("predict " + quoted(a) + " " + quoted(b) + args + " -o " + quoted(dir.path() / "out"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("pooled over 2 files"));
+  const auto pooled = read_csv(dir.path() / "out" / "predict_pooled.csv");
+  REQUIRE(pooled.size() == 5);
+  CHECK(pooled[0][4] == "rms_deg");
+  CHECK(pooled[1][0] == "none");
+  // Two copies of a 90 deg/s turn: holding errs by 90 deg/s × 50 ms at every instant of both.
+  CHECK_THAT(std::stod(pooled[1][4]), Catch::Matchers::WithinRel(4.5, 1e-5));
+  CHECK(read_csv(dir.path() / "out" / "predict.csv")[1][0] == "turn.csv");
+
+  const auto out = dir.path() / "refused";
+  const auto both = run_mtpsim("predict --train " + quoted(a) + "," + quoted(b) + " --test " + quoted(a) +
+                               args + " -o " + quoted(out));
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.output, Contains("is given to both --train and --test"));
+  const auto half = run_mtpsim("predict --test " + quoted(a) + args + " -o " + quoted(out));
+  CHECK(half.exit_code == 2);
+  CHECK_THAT(half.output, Contains("--test needs --train"));
+  const auto whole = run_mtpsim("predict --whole --train " + quoted(a) + " --test " + quoted(b) + args);
+  CHECK(whole.exit_code == 2);
+  CHECK_THAT(whole.output, Contains("--whole applies to trace files"));
+  CHECK_FALSE(std::filesystem::exists(out));
+}

@@ -5,6 +5,7 @@
 
 #include "sim/core/stage_registry.h"
 
+#include "tracking/adaptive_linear_predictor.h"
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/kalman_predictor.h"
 #include "tracking/smoothing_predictors.h"
@@ -32,6 +33,9 @@ const PredictorEntry kEntries[] = {
      "alpha-beta-gamma tracker (a constant-acceleration Kalman filter)", kAlphaBetaGammaKeys,
      read_alpha_beta_gamma},
     {PredictorKind::kalman, "kalman", "error-state Kalman filter on SO(3)", kKalmanKeys, read_kalman},
+    {PredictorKind::adaptive_linear, "adaptive_linear",
+     "the rate predicted by a linear filter fitted as the head moves (RLS with forgetting)",
+     kAdaptiveLinearKeys, read_adaptive_linear},
 };
 
 // The [predictor] kind key's meaning.
@@ -39,7 +43,8 @@ constexpr std::string_view kKindDoc =
     "none: the newest tracker report, held; constant_velocity, constant_acceleration: extrapolated "
     "(tracking/extrapolating_predictor.h); double_exponential (LaViola 2003), alpha_beta_gamma: "
     "smoothed (tracking/smoothing_predictors.h); kalman: an error-state Kalman filter on SO(3) "
-    "(tracking/kalman_predictor.h)";
+    "(tracking/kalman_predictor.h); adaptive_linear: the rate predicted by recursive least squares on "
+    "the recent rates (tracking/adaptive_linear_predictor.h)";
 
 // The kinds `key` applies to, as the error for another kind names them: "\"a\" or \"b\"", or "a
 // predicting kind" for every kind but none.

@@ -22,7 +22,8 @@ enum class PredictorKind {
   constant_acceleration,
   double_exponential,
   alpha_beta_gamma,
-  kalman
+  kalman,
+  adaptive_linear
 };
 
 struct PredictorEntry {

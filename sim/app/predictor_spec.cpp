@@ -49,6 +49,13 @@ const std::vector<Tuning>& tunings() {
        TuningScale::log,
        1e-2,
        5e6},
+      {PredictorKind::adaptive_linear,
+       "forgetting",
+       "forgetting",
+       {0.9, 0.95, 0.98, 0.99, 0.995, 0.998, 0.999},
+       TuningScale::log_odds,
+       0.5,
+       1 - 1e-6},
   };
   return t;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/core/random.h"
+#include "tracking/adaptive_linear_predictor.h"
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/ideal_tracker.h"
 #include "tracking/imu/fusion_tracker.h"
@@ -504,8 +505,10 @@ std::unique_ptr<Predictor> predictor_of_kind(int kind) {
       return std::make_unique<DoubleExponentialPredictor>(0.2);
     case 6:
       return std::make_unique<AlphaBetaGammaPredictor>(0.8);
-    default:
+    case 7:
       return std::make_unique<KalmanPredictor>(KalmanConfig{});
+    default:
+      return std::make_unique<AdaptiveLinearPredictor>(AdaptiveLinearConfig{});
   }
   return std::make_unique<ExtrapolatingPredictor>(c);
 }
@@ -519,7 +522,7 @@ std::unique_ptr<Predictor> predictor_of_kind(int kind) {
 TEST_CASE(
     "A still head seen through the IMU is predicted within its noise at every horizon up to max_horizon_ms",
     "[tracking]") {
-  const int kind = GENERATE(range(0, 8));
+  const int kind = GENERATE(range(0, 9));
   const double jitter_ms = GENERATE(0.0, 0.3);
   const ConstantTurn still(0.0);
   ImuModelConfig imu;

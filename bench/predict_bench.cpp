@@ -2,7 +2,9 @@
 // ../shared/traces/public (or $MTPSIM_SHARED_DIR/traces/public) and on the synthetic motions, printing
 // `mtpsim predict`'s table and ranking for each. Gyro-fed predictors get the recording's own gyro where it
 // has an IMU (libsurvive i lines, EuRoC imu0), otherwise a gyro simulated by the IMU model from the motion.
-// Not a test: never part of ctest.
+// Every predictor (the README's default ten and the added kinds: kExtraPredictors) is timed in the same
+// run as constant velocity; the last table gives each one's ns per prediction over every motion and
+// horizon (median) beside constant velocity's, and the ratio. Not a test: never part of ctest.
 //   predict_bench [HORIZONS_MS,...]   (default 5,10,20,30,50,75,100)
 #include <algorithm>
 #include <cstdio>
@@ -32,8 +34,44 @@ fs::path public_dir() {
   return fs::path(MTPSIM_SOURCE_DIR).parent_path() / "shared" / "traces" / "public";
 }
 
+// The kinds ranked beside the default ten.
+const char* const kExtraPredictors[] = {"adaptive_linear:forgetting=tuned"};
+
+// Every row's cost, by predictor, over the run.
+std::vector<std::pair<std::string, std::vector<double>>> costs;
+
+void add_costs(const mtp::sim::PredictResult& r) {
+  for (const mtp::sim::PredictRow& row : r.rows) {
+    if (row.timing != "per_report") continue;
+    auto it =
+        std::find_if(costs.begin(), costs.end(), [&](const auto& c) { return c.first == row.predictor; });
+    if (it == costs.end()) it = costs.insert(costs.end(), {row.predictor, {}});
+    it->second.push_back(row.ns_per_prediction);
+  }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+void print_costs() {
+  double cv = 0;
+  for (const auto& [name, v] : costs)
+    if (name == mtp::sim::kRankingBaseline) cv = median(v);
+  std::cout
+      << "cost (ns per prediction, observe + predict, median over every motion and horizon of this run):\n";
+  for (const auto& [name, v] : costs) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-60s %8.1f ns  %5.2f x constant velocity\n", name.c_str(), median(v),
+                  cv > 0 ? median(v) / cv : 0.0);
+    std::cout << line;
+  }
+}
+
 void rank(const mtp::sim::PredictMotion& m, const mtp::sim::PredictOptions& o) {
   const mtp::sim::PredictResult r = mtp::sim::evaluate_predictors(m, o);
+  add_costs(r);
   std::cout << mtp::sim::predict_table(m, r) << "ranking by RMS:\n"
             << mtp::sim::predict_ranking(r) << "\n"
             << std::flush;
@@ -68,6 +106,7 @@ void rank_synthetic(const mtp::tracking::MotionSource& truth, const mtp::sim::Pr
 
 int main(int argc, char** argv) {
   mtp::sim::PredictOptions o;
+  for (const char* p : kExtraPredictors) o.predictors.push_back(p);
   if (argc > 1) {
     o.horizons_ms.clear();
     std::stringstream s(argv[1]);
@@ -121,5 +160,6 @@ int main(int argc, char** argv) {
   for (const mtp::tracking::MotionSource* m :
        std::initializer_list<const mtp::tracking::MotionSource*>{&turn, &sine, &minjerk, &band, &tremor})
     rank_synthetic(*m, o);
+  print_costs();
   return failures ? 1 : 0;
 }

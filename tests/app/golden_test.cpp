@@ -175,6 +175,16 @@ json predict_document(const fs::path& csv) {
 const char* const kPredictFiles[] = {"0EUCC2/0EUCC2_4",  "0EUCC2/0EUCC2_19", "322SAJ/322SAJ_4",
                                      "322SAJ/322SAJ_19", "FPE9VT/FPE9VT_4",  "FPE9VT/FPE9VT_19"};
 const char* const kPredictHorizons = "20,50";
+// The pooled run over the six: the default ten and the kinds added since, each file half split.
+const char* const kPooledPredictors =
+    "none,constant_velocity:rate=reports,constant_acceleration:rate=reports,"
+    "constant_velocity:rate=reports:adaptive_speed_deg_s=tuned,double_exponential:alpha=tuned,"
+    "alpha_beta_gamma:theta=tuned,kalman:use_gyro=false:accel_noise_deg_s2=tuned,"
+    "kalman:accel_noise_deg_s2=tuned,constant_velocity:rate=gyro,constant_acceleration:rate=gyro,"
+    "adaptive_linear:forgetting=tuned";
+const char* const kPooledWhat =
+    "each tuned on its first half, one value per horizon over the six, and scored on its second half; "
+    "the gyro-fed predictors' gyro simulated";
 
 std::string stem_of(const std::string& file) {
   return file.substr(file.find('/') + 1);
@@ -327,6 +337,29 @@ std::string predict_block() {
     for (const auto& [p, n] : by) o << sep << p << " on " << n, sep = ", ";
   }
   o << ".\n";
+  o << "\nPooled over the " << std::size(kPredictFiles) << " files (" << kPooledWhat
+    << "), first by RMS, and its gain over constant velocity with the 95% bootstrap interval over files:\n\n";
+  o << "| timing | horizon | constant velocity | first | its RMS | gain | interval "
+       "|\n|---|---|---|---|---|---|---|\n";
+  const json g = read_json(golden_path("predict-pooled-public"))["values"];
+  for (const char* t : {"per_report", "display"})
+    for (const char* h : {"20", "50"}) {
+      std::string best;
+      double best_rms = INFINITY;
+      const std::string tail = "/" + std::string(h) + "/" + t + "/rms_deg";
+      for (const auto& [f, v] : g.items())
+        if (f.size() > tail.size() && f.compare(f.size() - tail.size(), tail.size(), tail) == 0 &&
+            v.get<double>() < best_rms)
+          best_rms = v.get<double>(), best = f.substr(1, f.size() - tail.size() - 1);
+      const auto at = [&](const std::string& p, const char* c) {
+        return g["/" + p + "/" + h + "/" + t + "/" + c].get<double>();
+      };
+      o << "| " << t << " | " << h << " ms | "
+        << formatted(at("constant_velocity:rate=reports", "rms_deg"), "0.000") << "° | " << best << " | "
+        << formatted(best_rms, "0.000") << "° | " << formatted(100 * at(best, "gain_vs_cv"), "0.0") << "% | ["
+        << formatted(100 * at(best, "gain_ci_low"), "0.0") << "%, "
+        << formatted(100 * at(best, "gain_ci_high"), "0.0") << "%] |\n";
+    }
   return o.str();
 }
 
@@ -421,6 +454,34 @@ TEST_CASE("Every mtpsim predict result the README quotes reproduces its golden",
     compare_or_write("predict-" + stem_of(file), "mtpsim predict ../shared/" + rel + " " + args, doc,
                      predict_fields(doc));
   }
+}
+
+TEST_CASE("Pooled over the six public Nasrabadi files, every predictor's RMS and gain reproduce their golden",
+          "[cli][golden]") {
+  std::string files;
+  for (const char* file : kPredictFiles) {
+    const std::string rel = std::string("traces/public/nasrabadi2019/Traces/") + file + ".csv";
+    const auto trace = mtp::test::shared_file(rel);
+    if (!trace) return;
+    files += quoted(*trace) + " ";
+  }
+  mtp::test::ScratchDir dir("golden_predict_pooled");
+  const std::string args =
+      std::string("--format nasrabadi --horizons ") + kPredictHorizons + " --predictors " + kPooledPredictors;
+  const mtp::test::CliRun r =
+      mtp::test::run_mtpsim("predict " + files + args + " -o " + quoted(dir.path() / "out"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const json doc = predict_document(dir.path() / "out" / "predict_pooled.csv");
+  std::vector<std::string> fields;
+  for (const auto& [pred, hs] : doc.items())
+    for (const auto& [h, ts] : hs.items())
+      for (const auto& [t, cols] : ts.items())
+        for (const char* c : {"rms_deg", "hf_jitter_deg", "gain_vs_cv", "gain_ci_low", "gain_ci_high"})
+          if (cols.contains(c) && !cols[c].is_null())
+            fields.push_back("/" + pred + "/" + h + "/" + t + "/" + c);
+  compare_or_write("predict-pooled-public", "mtpsim predict (the six public Nasrabadi files) " + args, doc,
+                   fields);
 }
 
 TEST_CASE("Pooled over the six public Nasrabadi recordings, the 50 ms errors reproduce their golden",

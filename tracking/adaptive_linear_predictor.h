@@ -15,6 +15,7 @@
 
 #include "sim/core/parameters.h"
 #include "tracking/predictor.h"
+#include "tracking/rate_history.h"
 
 namespace mtp::tracking {
 
@@ -24,7 +25,7 @@ struct AdaptiveLinearConfig {
   Duration max_horizon = Duration::s(1);
 };
 
-// Per new rate sample (a report at least kMinInterval after the one the last rate ended at):
+// Per new rate sample (tracking/rate_history.h: a report at least 0.5 ms after the last rate's end):
 //   x = (ω_{k−1}, …, ω_{k−p}) per axis, normalised with ω_k by s = ‖x‖ (the fit is homogeneous, so
 //   its weights are those of the raw rates, and P sees inputs of unit size); k = P x / (λ + xᵀ P x),
 //   w ← w + k (ω_k − wᵀ x), P ← (P − k xᵀ P) / λ, the division skipped while trace P > kMaxTrace
@@ -34,10 +35,9 @@ struct AdaptiveLinearConfig {
 //   last ω̂ is held.
 class AdaptiveLinearPredictor final : public Predictor {
  public:
-  static constexpr int kMaxOrder = 16;
+  static constexpr int kMaxOrder = RateHistory::kMax - 1;  // one more rate is the fit's target
   static constexpr int kMaxSteps = 4096;
   static constexpr double kMaxTrace = 1e4;
-  static constexpr Duration kMinInterval = Duration::us(500);
   // Throws std::invalid_argument for an order outside [1, kMaxOrder] or λ outside (0, 1].
   explicit AdaptiveLinearPredictor(const AdaptiveLinearConfig& config);
   void observe(const TrackerReport& report) override;
@@ -47,14 +47,10 @@ class AdaptiveLinearPredictor final : public Predictor {
   std::array<double, kMaxOrder> weights() const { return w_; }
 
  private:
-  void fit(const Vec3& rate);
+  void fit();
 
   AdaptiveLinearConfig config_;
-  std::optional<TrackerReport> newest_;  // the newest report (predictions start from it)
-  std::optional<TrackerReport> anchor_;  // the report the newest rate ends at
-  std::array<Vec3, kMaxOrder> rates_{};  // newest first
-  int rate_count_ = 0;
-  double mean_dt_ = 0;  // seconds, exponential average of the rate samples' intervals
+  RateHistory history_;
   std::array<double, kMaxOrder> w_{};
   std::array<double, kMaxOrder * kMaxOrder> p_{};  // row-major
 };

@@ -35,7 +35,7 @@ fs::path public_dir() {
 }
 
 // The kinds ranked beside the default ten.
-const char* const kExtraPredictors[] = {"adaptive_linear:forgetting=tuned"};
+const char* const kExtraPredictors[] = {"adaptive_linear:forgetting=tuned", "mlp"};
 
 // Every row's cost, by predictor, over the run.
 std::vector<std::pair<std::string, std::vector<double>>> costs;

@@ -8,6 +8,7 @@
 #include "tracking/adaptive_linear_predictor.h"
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/kalman_predictor.h"
+#include "tracking/mlp_predictor.h"
 #include "tracking/smoothing_predictors.h"
 
 namespace mtp::tracking {
@@ -36,6 +37,9 @@ const PredictorEntry kEntries[] = {
     {PredictorKind::adaptive_linear, "adaptive_linear",
      "the rate predicted by a linear filter fitted as the head moves (RLS with forgetting)",
      kAdaptiveLinearKeys, read_adaptive_linear},
+    {PredictorKind::mlp, "mlp",
+     "constant velocity corrected by a small MLP over the recent rates, fitted on the training recordings",
+     kMlpKeys, read_mlp},
 };
 
 // The [predictor] kind key's meaning.
@@ -44,7 +48,8 @@ constexpr std::string_view kKindDoc =
     "(tracking/extrapolating_predictor.h); double_exponential (LaViola 2003), alpha_beta_gamma: "
     "smoothed (tracking/smoothing_predictors.h); kalman: an error-state Kalman filter on SO(3) "
     "(tracking/kalman_predictor.h); adaptive_linear: the rate predicted by recursive least squares on "
-    "the recent rates (tracking/adaptive_linear_predictor.h)";
+    "the recent rates (tracking/adaptive_linear_predictor.h); mlp: constant velocity corrected by a small "
+    "learned network over the recent rates (tracking/mlp_predictor.h)";
 
 // The kinds `key` applies to, as the error for another kind names them: "\"a\" or \"b\"", or "a
 // predicting kind" for every kind but none.

@@ -23,7 +23,8 @@ enum class PredictorKind {
   double_exponential,
   alpha_beta_gamma,
   kalman,
-  adaptive_linear
+  adaptive_linear,
+  mlp
 };
 
 struct PredictorEntry {

@@ -181,7 +181,7 @@ const char* const kPooledPredictors =
     "constant_velocity:rate=reports:adaptive_speed_deg_s=tuned,double_exponential:alpha=tuned,"
     "alpha_beta_gamma:theta=tuned,kalman:use_gyro=false:accel_noise_deg_s2=tuned,"
     "kalman:accel_noise_deg_s2=tuned,constant_velocity:rate=gyro,constant_acceleration:rate=gyro,"
-    "adaptive_linear:forgetting=tuned";
+    "adaptive_linear:forgetting=tuned,mlp";
 const char* const kPooledWhat =
     "each tuned on its first half, one value per horizon over the six, and scored on its second half; "
     "the gyro-fed predictors' gyro simulated";

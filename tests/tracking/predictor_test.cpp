@@ -14,6 +14,7 @@
 #include "tracking/ideal_tracker.h"
 #include "tracking/imu/fusion_tracker.h"
 #include "tracking/kalman_predictor.h"
+#include "tracking/mlp_predictor.h"
 #include "tracking/predictor.h"
 #include "tracking/predictor_limits.h"
 #include "tracking/smoothing_predictors.h"
@@ -507,8 +508,10 @@ std::unique_ptr<Predictor> predictor_of_kind(int kind) {
       return std::make_unique<AlphaBetaGammaPredictor>(0.8);
     case 7:
       return std::make_unique<KalmanPredictor>(KalmanConfig{});
-    default:
+    case 8:
       return std::make_unique<AdaptiveLinearPredictor>(AdaptiveLinearConfig{});
+    default:
+      return std::make_unique<MlpPredictor>();
   }
   return std::make_unique<ExtrapolatingPredictor>(c);
 }
@@ -522,7 +525,7 @@ std::unique_ptr<Predictor> predictor_of_kind(int kind) {
 TEST_CASE(
     "A still head seen through the IMU is predicted within its noise at every horizon up to max_horizon_ms",
     "[tracking]") {
-  const int kind = GENERATE(range(0, 9));
+  const int kind = GENERATE(range(0, 10));
   const double jitter_ms = GENERATE(0.0, 0.3);
   const ConstantTurn still(0.0);
   ImuModelConfig imu;

@@ -30,7 +30,8 @@ Vec3 reference_rate(const std::vector<Vec3>& rates, double h) {
   std::vector<double> x;
   for (int copy = 0; copy < 2; ++copy)
     for (const Vec3& r : rates)
-      for (int a = 0; a < 3; ++a) x.push_back(r[a] * u * (copy ? std::min(h, mlp::kFitHorizon) / mlp::kHorizonScale : 1.0));
+      for (int a = 0; a < 3; ++a)
+        x.push_back(r[a] * u * (copy ? std::min(h, mlp::kFitHorizon) / mlp::kHorizonScale : 1.0));
   Vec3 out = rates[0];
   for (int j = 0; j < mlp::kHidden; ++j) {
     double s = 0;

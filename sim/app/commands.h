@@ -4,6 +4,9 @@
 // Ignores: what the commands compute (sim/pipeline/experiment.h, sim/app/predict_eval.h).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
 namespace mtp::app {
@@ -13,5 +16,9 @@ void add_check_command(CLI::App& app, int& exit_code);    // mtpsim check CONFIG
 void add_hid_commands(CLI::App& app, int& exit_code);     // mtpsim hid list | hid record
 void add_keys_command(CLI::App& app, int& exit_code);     // mtpsim keys [TABLE]
 void add_predict_command(CLI::App& app, int& exit_code);  // mtpsim predict TRACE --format F [...]
+void add_sweep_commands(CLI::App& app, int& exit_code);   // mtpsim sweep CONFIG [...] | merge OUT IN...
+
+// `--set table.key=VALUE` (repeatable), the one syntax of run, check, sweep and predict.
+void add_set_option(CLI::App& cmd, std::vector<std::string>& sets);
 
 }  // namespace mtp::app

@@ -145,8 +145,9 @@ void add_options(CLI::App& cmd, PredictArgs& a) {
                      "display-hz / 2)")
           ->capture_default_str();
   cmd.add_option("--set", a.keys,
-                 "A further [motion] key as KEY=VALUE, VALUE as TOML writes it: --set 'device=\"T20\"' "
-                 "--set end_s=30 --set generic.header=false (repeatable)")
+                 "A further [motion] key as motion.KEY=VALUE, VALUE as TOML writes it, as run's --set: --set "
+                 "'motion.device=\"T20\"' --set motion.end_s=30 (repeatable; KEY=VALUE alone, without "
+                 "motion., is the same)")
       ->allow_extra_args(false);
   cmd.add_option("-o,--output", a.out_dir, "Results directory (default: results/predict-<trace name>)");
   cmd.add_option(

@@ -20,14 +20,24 @@
 
 namespace mtp::app {
 
+void add_set_option(CLI::App& cmd, std::vector<std::string>& sets) {
+  cmd.add_option("--set", sets,
+                 "Set a key as table.key=VALUE, VALUE as TOML writes it (--set display.refresh_hz=120 --set "
+                 "'present.mode=\"mailbox\"'), checked like the file's; a relative path resolves from the "
+                 "working directory (repeatable)")
+      ->allow_extra_args(false);
+}
+
 void add_check_command(CLI::App& app, int& exit_code) {
   auto config = std::make_shared<std::string>();
+  auto overrides = std::make_shared<sim::Overrides>();
   CLI::App* check =
       app.add_subcommand("check", "Validate an experiment file and every file it reads, without running it");
   check->add_option("config", *config, "Experiment file (TOML)")->required();
-  check->callback([config, &exit_code] {
+  add_set_option(*check, overrides->sets);
+  check->callback([config, overrides, &exit_code] {
     try {
-      const sim::ExperimentSpec spec = sim::load_experiment(*config);
+      const sim::ExperimentSpec spec = sim::load_experiment(*config, {}, *overrides);
       std::cout << *config << ": ok: experiment '" << spec.name << "', " << spec.duration.seconds()
                 << " s; motion: " << spec.motion.report.value("source", std::string("?")) << "\n";
       exit_code = 0;
@@ -45,6 +55,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::optional<std::string> seed;
     bool quiet = false;
     bool allow_empty = false;
+    sim::Overrides overrides;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
@@ -52,6 +63,11 @@ void add_run_command(CLI::App& app, int& exit_code) {
   run->add_option("-o,--output", opt->out_dir, "Results directory (default: results/<experiment name>)");
   run->add_option("--seed", opt->seed, "Override the experiment's seed (decimal, 0 to 2^63-1)");
   run->add_flag("-q,--quiet", opt->quiet, "Print nothing on success");
+  add_set_option(*run, opt->overrides.sets);
+  // mtpsim sweep runs each point as `mtpsim run CONFIG --sweep-point N` (sim/app/sweep_command.cpp).
+  run->add_option("--sweep-point", opt->overrides.sweep_point,
+                  "Run point N of the file's [sweep] (as mtpsim sweep does)")
+      ->group("");
   run->add_flag("--allow-empty", opt->allow_empty,
                 "Write results even when no refresh was measured (their statistics are then null)");
   run->callback([opt, &exit_code] {
@@ -69,7 +85,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
         }
         seed = *parsed;
       }
-      sim::ExperimentSpec spec = sim::load_experiment(opt->config, seed);
+      sim::ExperimentSpec spec = sim::load_experiment(opt->config, seed, opt->overrides);
       const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
                                                              : std::filesystem::path(opt->out_dir);
       sim::throw_if_interrupted();

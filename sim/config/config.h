@@ -79,7 +79,7 @@ class Table : public Parameters {
   // An array of numbers; `size` > 0 requires exactly that many.
   std::vector<double> get_doubles(std::string_view key, std::vector<double> def, std::size_t size = 0,
                                   Range r = Range::any(), std::string_view doc = {}) const;
-  // A path, resolved against the directory of the config file.
+  // A path, resolved against the directory of the config file (a --set path: the working directory).
   std::filesystem::path get_path(std::string_view key, std::string_view def, std::string_view doc = {}) const;
   std::filesystem::path require_path(std::string_view key, std::string_view doc = {}) const override;
 
@@ -119,6 +119,8 @@ class Table : public Parameters {
   std::string string(std::string_view key, std::string_view def) const;
   std::string choice(std::string_view key, std::string_view def, const std::string_view* choices,
                      std::size_t n) const;
+  // A path as written at `key`, resolved (from the file's folder, or the working directory for --set).
+  std::filesystem::path resolve(std::string_view key, const std::string& written) const;
 
   Document* doc_;
   const void* node_;  // toml::table*, or nullptr for an absent optional table (all defaults)
@@ -140,12 +142,21 @@ class Document {
   const std::filesystem::path& file() const { return file_; }
   // From now on every key asked for is also recorded in `schema` (which must outlive the reads).
   void record_schema(Schema* schema) { schema_ = schema; }
+  // `--set table.key=VALUE` (sim/config/overrides.cpp): VALUE, parsed as TOML, replaces what the file says
+  // at table.key (tables made as needed) and is then read and checked like the file's values. Messages
+  // locate it at "--set table.key"; a relative path it gives resolves from the working directory, not
+  // the file's folder. Throws ConfigError naming the argument when it is not table.key=VALUE with VALUE
+  // one TOML value.
+  void set(std::string_view arg);
+
+  // The toml++ tree, for sim/config's own .cpp files (config_toml.h defines it).
+  struct Impl;
+  Impl& impl() { return *impl_; }
 
  private:
   friend class Table;
   Document();
   Schema* schema_ = nullptr;
-  struct Impl;
   std::unique_ptr<Impl> impl_;
   std::filesystem::path file_;
   nlohmann::json as_read_ = nlohmann::json::object();

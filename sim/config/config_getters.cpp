@@ -174,9 +174,7 @@ std::filesystem::path Table::get_path(std::string_view key, std::string_view def
   note(key, "path", quote(def), "", doc);
   const std::string s = string(key, def);
   if (s.empty()) return {};
-  std::filesystem::path p(s);
-  if (p.is_relative()) p = doc_->file_.parent_path() / p;
-  return p.lexically_normal();
+  return resolve(key, s);
 }
 
 std::filesystem::path Table::require_path(std::string_view key, std::string_view doc) const {
@@ -184,8 +182,14 @@ std::filesystem::path Table::require_path(std::string_view key, std::string_view
   if (!has(key)) fail(key, "missing required key (a file path)");
   const std::string s = string(key, "");
   if (s.empty()) return {};
-  std::filesystem::path p(s);
-  if (p.is_relative()) p = doc_->file_.parent_path() / p;
+  return resolve(key, s);
+}
+
+std::filesystem::path Table::resolve(std::string_view key, const std::string& written) const {
+  std::filesystem::path p(written);
+  // A path from the file resolves from the file's folder; one from --set from the working directory.
+  const auto* n = node_ ? static_cast<const toml::table*>(node_)->get(key) : nullptr;
+  if (p.is_relative() && !(n && detail::from_command_line(n->source()))) p = doc_->file_.parent_path() / p;
   return p.lexically_normal();
 }
 

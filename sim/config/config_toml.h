@@ -22,6 +22,7 @@ struct Document::Impl {
   toml::table root;
   std::set<const toml::node*> used;
   std::map<const toml::node*, std::set<std::string>> asked;  // table -> keys asked for
+  bool sweep_read = false;  // [sweep] checked and marked read (sweep_config.h)
 };
 
 namespace detail {
@@ -67,7 +68,16 @@ inline std::string got_instead_of_number(const toml::node& n) {
          "\"; write the number alone, without quotes or unit: the unit is in the key's name)";
 }
 
+// The origin of a value given on the command line (Document::set): "--set table.key".
+inline constexpr std::string_view kSetOrigin = "--set ";
+
+// A node that came from the command line rather than the file.
+inline bool from_command_line(const toml::source_region& src) {
+  return src.path && src.path->rfind(kSetOrigin, 0) == 0;
+}
+
 inline std::string where(const std::filesystem::path& file, const toml::source_region& src) {
+  if (from_command_line(src)) return *src.path;  // "--set table.key": its line and column mean nothing
   std::string s = file.string();
   if (src.begin.line > 0) s += ":" + std::to_string(src.begin.line) + ":" + std::to_string(src.begin.column);
   return s;
@@ -78,6 +88,12 @@ inline std::optional<double> as_number(const toml::node& n) {
   if (const auto* f = n.as_floating_point()) return f->get();
   return std::nullopt;
 }
+
+// Puts `value` at the dotted `key` of `root`, replacing what is there; the tables it makes and the last
+// key are located at `at`. Throws ConfigError "<origin>: ..." when a part of the key names a value that
+// is not a table.
+void place(toml::table& root, std::string_view key, toml::node&& value, const toml::source_region& at,
+           const std::string& origin);
 
 }  // namespace detail
 

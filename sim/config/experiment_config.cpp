@@ -11,6 +11,7 @@
 #include "sim/config/config.h"
 #include "sim/config/display_config.h"
 #include "sim/config/motion_config.h"
+#include "sim/config/sweep_config.h"
 #include "sim/config/tracker_config.h"
 #include "sim/core/lens_distortion.h"
 #include "sim/pipeline/render_cost_registry.h"
@@ -185,6 +186,7 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
   const ExperimentSpec def;
   const config::Table root = doc.root();
   s.file = file;
+  config::consume_sweep(doc);  // a sweep's file runs as its base point: [sweep] is checked, not recorded
 
   const config::Table e = root.table("experiment");
   s.name = e.get_string(
@@ -283,9 +285,17 @@ void read_all_tables(config::Document& doc) {
   read_tables(doc, doc.file(), std::nullopt);
 }
 
-ExperimentSpec load_experiment(const std::filesystem::path& file,
-                               std::optional<std::uint64_t> seed_override) {
+std::unique_ptr<config::Document> load_document(const std::filesystem::path& file,
+                                                const Overrides& overrides) {
   auto doc = config::Document::load(file);
+  if (overrides.sweep_point) config::apply_sweep_point(*doc, *overrides.sweep_point);
+  for (const std::string& arg : overrides.sets) doc->set(arg);
+  return doc;
+}
+
+ExperimentSpec load_experiment(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override,
+                               const Overrides& overrides) {
+  auto doc = load_document(file, overrides);
   ReadTables r = read_tables(*doc, file, seed_override);
   ExperimentSpec& s = r.spec;
   const config::Table root = doc->root();

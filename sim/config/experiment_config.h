@@ -9,8 +9,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sim/config/config.h"
 #include "sim/pipeline/experiment.h"
@@ -26,10 +28,21 @@ std::string seed_range_text();  // "a seed is a decimal integer in [0, 922337203
 // name, not a path (no separator, not "." or "..", no leading '.', no control characters).
 std::string why_not_a_name(const std::string& name);
 
+// What the command line changes in the file: a point of its [sweep] (sweep_config.h), then each
+// `--set table.key=VALUE` in order (config::Document::set).
+struct Overrides {
+  std::optional<std::size_t> sweep_point;
+  std::vector<std::string> sets;
+};
+
 // Parses and validates the file completely (unknown keys included) before any work; throws
-// config::ConfigError naming file, line and key.
+// config::ConfigError naming file, line and key (or "--set table.key" for an override's value).
 ExperimentSpec load_experiment(const std::filesystem::path& file,
-                               std::optional<std::uint64_t> seed_override = {});
+                               std::optional<std::uint64_t> seed_override = {},
+                               const Overrides& overrides = {});
+// The document of `file` with `overrides` applied, not yet read.
+std::unique_ptr<config::Document> load_document(const std::filesystem::path& file,
+                                                const Overrides& overrides);
 
 // Reads every table of `doc` as load_experiment does and checks that no key is unknown, reading no other
 // file (no trace, no frame times); with a Schema on `doc` this records every key the readers ask for.

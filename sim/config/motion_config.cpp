@@ -464,12 +464,16 @@ std::unique_ptr<tracking::PoseHistory> load_trace(const std::filesystem::path& p
                                                   std::shared_ptr<const tracking::RecordedImu>* imu) {
   std::string text = "[motion]\nkind = \"trace\"\nformat = " + toml_string(format) +
                      "\npath = " + toml_string(std::filesystem::absolute(path).string()) + "\n";
-  for (const std::string& k : keys) {
-    if (k.find('\n') != std::string::npos)
-      throw config::ConfigError(what + ": '" + k + "': one key per line");
-    text += k + "\n";
-  }
   const auto doc = config::Document::parse(text, what);
+  // --set motion.KEY=VALUE, as run's; KEY=VALUE alone is its short form.
+  for (const std::string& k : keys) {
+    const std::string arg = k.rfind("motion.", 0) == 0 ? k : "motion." + k;
+    std::string key = arg.substr(0, arg.find('='));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key == "motion.kind" || key == "motion.format" || key == "motion.path")
+      throw config::ConfigError("--set " + key + ": " + what + " sets it (the trace and --format)");
+    doc->set(arg);
+  }
   MotionLoading loading = read_motion(doc->root(), 0, TimePoint::origin());
   doc->check_all_used();
   if (imu) {

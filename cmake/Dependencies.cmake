@@ -13,6 +13,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+# mtpsim sweep and merge: a sweep's results gathered in one database (sim/app/sweep_db.h).
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 # render/: images through OpenImageIO, OBJ meshes through tinyobjloader. Debian 12's OpenImageIOConfig.cmake
 # fails unless openimageio-tools is installed (its targets name /usr/bin/iconvert), so pkg-config it is.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -13,6 +13,8 @@ packages=(
   clang-14 libclang-rt-14-dev python3  # the fuzz targets (scripts/fuzz.sh)
   clang-format-14  # scripts/check-format.sh: CI checks the tree with this version, not the machine's
   python3-matplotlib  # plots drawn from the CSVs (scripts/plot_predict.py, called by mtpsim predict)
+  libsqlite3-dev  # mtpsim sweep and merge: a sweep's results in one SQLite database
+  parallel        # GNU parallel: the sweep's shards run side by side (tests/app/sweep_shard_test.cpp)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -24,7 +24,7 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 list(FILTER app_sources EXCLUDE REGEX "/main\\.cpp$")
 add_library(mtpsim_app STATIC ${app_sources})
 add_library(mtpsim::app ALIAS mtpsim_app)
-target_link_libraries(mtpsim_app PUBLIC mtpsim::config mtpsim::pipeline CLI11::CLI11)
+target_link_libraries(mtpsim_app PUBLIC mtpsim::config mtpsim::pipeline CLI11::CLI11 PRIVATE PkgConfig::SQLITE3)
 # `mtpsim predict` draws its plot with scripts/plot_predict.py (or $MTPSIM_SCRIPTS_DIR's).
 target_compile_definitions(mtpsim_app PRIVATE MTPSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 mtpsim_warnings(mtpsim_app)

@@ -61,6 +61,10 @@ fs::path parent_of(const fs::path& p) {
 
 }  // namespace
 
+void check_inputs_outside_folder(const fs::path& dir, const std::vector<fs::path>& inputs) {
+  check_inputs_outside(dir, inputs, "output folder");
+}
+
 bool process_alive(long pid) {
   if (pid <= 0) return false;
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;

@@ -47,6 +47,11 @@ ResultsFolderCheck inspect_results_folder(const std::filesystem::path& dir);
 // else; no input at or inside it.
 void check_results_folder(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& inputs);
 
+// Throws OutputError when an input lies at or inside the folder `dir` (a sweep's folder, checked by its
+// own marker: sweep_folder.h).
+void check_inputs_outside_folder(const std::filesystem::path& dir,
+                                 const std::vector<std::filesystem::path>& inputs);
+
 // True when process `pid` is still running (kill(pid, 0) succeeds or fails with EPERM).
 bool process_alive(long pid);
 

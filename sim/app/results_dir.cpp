@@ -156,7 +156,9 @@ void take_lock(int& lock_fd, const fs::path& lock_path, const std::string& shown
 
 }  // namespace
 
-ResultsDir::Lock::~Lock() {
+namespace {
+
+void release_lock(int fd, const fs::path& path) {
   if (fd < 0) return;
   // Deleted while held: a run that opened it meanwhile finds, once it has the lock, that the path no
   // longer names its file, and opens it again. Only while the path still names this file.
@@ -166,6 +168,23 @@ ResultsDir::Lock::~Lock() {
       now.st_dev == held.st_dev)
     ::unlink(path.c_str());
   ::close(fd);
+}
+
+}  // namespace
+
+ResultsDir::Lock::~Lock() {
+  release_lock(fd, path);
+}
+
+FolderLock::FolderLock(const fs::path& dir, const std::string& shown, const std::string& staging) {
+  fs::path final_dir = fs::absolute(dir).lexically_normal();
+  if (final_dir.filename().empty()) final_dir = final_dir.parent_path();
+  path_ = final_dir.parent_path() / lock_name(final_dir.filename().string());
+  take_lock(fd_, path_, shown, staging);
+}
+
+FolderLock::~FolderLock() {
+  release_lock(fd_, path_);
 }
 
 std::string lock_name(const std::string& name) {

@@ -56,6 +56,21 @@ class ResultsDir {
   bool committed_ = false;
 };
 
+// The lock of a folder's writer without a ResultsDir (a sweep's folder): ".NAME.lock" beside `dir`,
+// flock(2)ed for the object's life, naming this process and `staging` in it; throws OutputError naming
+// the holder when another process has it, as ResultsDir's.
+class FolderLock {
+ public:
+  FolderLock(const std::filesystem::path& dir, const std::string& shown, const std::string& staging);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+  std::filesystem::path path_;
+};
+
 // The staging folder name of a run with process id `pid` for the final folder name `name`.
 std::string staging_name(const std::string& name, long pid);
 // The lock file beside the final folder `name` (".NAME.lock").

@@ -15,6 +15,7 @@ packages=(
   python3-matplotlib  # plots drawn from the CSVs (scripts/plot_predict.py, called by mtpsim predict)
   libsqlite3-dev  # mtpsim sweep and merge: a sweep's results in one SQLite database
   parallel        # GNU parallel: the sweep's shards run side by side (tests/app/sweep_shard_test.cpp)
+  slurm-wlm munge  # a private single-node Slurm for the job-array test (scripts/slurm-local.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -281,3 +281,48 @@ TEST_CASE("A sweep killed with SIGKILL and rerun redoes no finished point and lo
   for (const auto& e : fs::directory_iterator(out / "points", ec))
     CHECK(e.path().filename().string()[0] != '.');
 }
+
+TEST_CASE("A sweep whose run fails exits 1 naming the run, writes no table and keeps the finished points",
+          "[cli]") {
+  mtp::test::ScratchDir dir("sweep_fail");
+  // The second point passes every check but measures nothing (its warm-up is the whole run).
+  const auto cfg = write_sweep(dir.path(),
+                               "[[sweep.points]]\n\"app.render_time_ms\" = 6.0\n[[sweep.points]]\n"
+                               "\"experiment.warmup_s\" = 0.4999\n");
+  const auto r = run_mtpsim("sweep " + quoted(cfg) + " -j 1 -o " + quoted(dir.path() / "out"));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("nothing was measured") && Contains("1 of 2 runs failed (0001)") &&
+                           Contains("rerun the same command to run only the rest"));
+  CHECK(fs::exists(dir.path() / "out" / "points" / "0000" / "summary.json"));
+  CHECK_FALSE(fs::exists(dir.path() / "out" / "points" / "0001"));
+  CHECK_FALSE(fs::exists(dir.path() / "out" / "sweep.csv"));
+  CHECK_FALSE(fs::exists(dir.path() / "out" / "sweep.sqlite"));
+}
+
+TEST_CASE("SIGTERM stops a sweep and its runs: exit 143, the finished points kept, no partial table",
+          "[cli]") {
+  mtp::test::ScratchDir dir("sweep_term");
+  // Points of about a second each: the second is under way when the signal comes.
+  const auto cfg = write_sweep(dir.path(), "[sweep.axes]\n\"app.render_time_ms\" = [3.0, 4.0]\n", 1200.0);
+  const fs::path out = dir.path() / "out";
+  mtp::test::SpawnedMtpsim sweep({"sweep", cfg.string(), "-j", "1", "-o", out.string()}, dir.path() / "log");
+  auto second_under_way = [&] {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out / "points", ec))
+      if (e.path().filename().string().rfind(".0001.partial-", 0) == 0) return true;
+    return false;
+  };
+  REQUIRE(mtp::test::wait_until(second_under_way, 60));
+  sweep.signal(SIGTERM);
+  const auto ended = sweep.wait(30);
+  CHECK(ended.exit_code == 143);
+  CHECK_THAT(mtp::test::read_text(dir.path() / "log"),
+             Contains("interrupted (SIGTERM); finished points are kept"));
+  CHECK(fs::exists(out / "points" / "0000" / "summary.json"));
+  CHECK_FALSE(fs::exists(out / "points" / "0001"));  // the run under way stopped too, writing nothing
+  CHECK_FALSE(fs::exists(out / "sweep.csv"));
+  // The stopped run removed its staging folder and lock: nothing hidden is left in points/.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out / "points", ec))
+    CHECK(e.path().filename().string()[0] != '.');
+}

@@ -1,12 +1,10 @@
 // sweep_db.h: a sweep's results gathered in one SQLite database, and its tidy CSV.
-// Models: tables `sweep` (key, value: program, the sweep's config and config_hash, its axes), `points`
-// (a row per run: run id, point, seed, then a column per axis), `statistics` (run, statistic, value:
-// summary.json's numbers, e.g. error_px.p95), `lines` (run, line, physical, eye, statistic, value:
-// rows.csv in long form) and `point_statistics` (point, statistic, seeds, mean, ci95_low, ci95_high:
-// sweep_stats.h across the point's seeds). Rows are keyed (run; run and statistic; ...) and added with
-// INSERT OR IGNORE, so merging a database twice, or overlapping shards, duplicates nothing. Databases of
-// different sweeps (another config_hash) are refused, naming both.
-// Ignores: concurrent writers (the sweep holds its folder's lock; merge writes a new file and renames it).
+// Models: tables sweep (program, config, config_hash, axes), points (run, point, seed, a column per axis),
+// statistics (run, statistic, value: summary.json's numbers), lines (rows.csv in long form) and
+// point_statistics (point, statistic, seeds, mean, ci95_low, ci95_high: sweep_stats.h across seeds).
+// Rows are keyed and added with INSERT OR IGNORE, so merging twice or overlapping shards duplicates
+// nothing; a database of another sweep (another config_hash) is refused, naming both.
+// Ignores: concurrent writers (a sweep holds its folder's lock; merge writes a new file and renames it).
 #pragma once
 
 #include <cstdint>

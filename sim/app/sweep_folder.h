@@ -1,12 +1,10 @@
 // sweep_folder.h: a sweep's results folder, resumable, and never at the cost of a user's files.
-// Models: DIR/sweep.json (the marker: program, the sweep's config and config hash, the names it holds),
-// DIR/points/<run>/ (each run's results folder, written and committed by `mtpsim run`'s ResultsDir, so a
-// point is there whole or not at all), DIR/sweep.csv and DIR/sweep.sqlite (written beside as
-// .NAME.partial-PID and renamed into place). A rerun of the same sweep (the same config hash) finds its
-// finished points and runs only the others; a folder of another sweep, or one holding anything mtpsim
-// did not write, is refused naming what is there. The folder's lock (".NAME.lock" beside it, as a run's)
-// is held for the sweep's life.
-// Ignores: points of another shard of the same sweep in the folder (they are kept, not gathered).
+// Models: DIR/sweep.json (the marker: program, config, config hash), DIR/points/<run>/ (each run's
+// results folder, committed whole by `mtpsim run`'s ResultsDir), DIR/sweep.csv and DIR/sweep.sqlite
+// (staged as .NAME.partial-PID, renamed into place), under the lock ".NAME.lock" beside DIR. The same
+// sweep again (the same hash) finds its finished points; another sweep's folder, or one holding anything
+// mtpsim did not write, is refused naming what is there.
+// Ignores: points of other shards of the same sweep in the folder (kept, not gathered).
 #pragma once
 
 #include <filesystem>

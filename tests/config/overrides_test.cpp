@@ -150,3 +150,16 @@ TEST_CASE("A misshapen [sweep] is an error at its key", "[config]") {
   for (char c = 'a'; c < 'g'; ++c) six += std::string("\"t.") + c + "\" = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n";
   CHECK_THAT(err("[sweep.axes]\n" + six), Contains("the axes give more than 100000 points"));
 }
+
+TEST_CASE("A sweep point's path resolves from the file's folder, as the file's own paths do", "[config]") {
+  const std::string text =
+      "[render_cost]\npath = \"m.json\"\n[sweep.axes]\n\"render_cost.path\" = [\"a.json\", \"sub/b.json\"]\n";
+  auto doc = Document::parse(text, "/data/exp/a.toml");
+  mtp::config::apply_sweep_point(*doc, 1);
+  CHECK(doc->root().table("render_cost").require_path("path") ==
+        std::filesystem::path("/data/exp/sub/b.json"));
+  // The same value from --set resolves from the working directory.
+  auto set = Document::parse(text, "/data/exp/a.toml");
+  set->set("render_cost.path=\"sub/b.json\"");
+  CHECK(set->root().table("render_cost").require_path("path") == std::filesystem::path("sub/b.json"));
+}

@@ -44,3 +44,20 @@ mtpsim_test_folder(render mtpsim::render)
 mtpsim_test_folder(pipeline mtpsim::pipeline)
 mtpsim_test_folder(config mtpsim::app)
 mtpsim_test_folder(app mtpsim::app)
+
+# The timeline's checker (tests/app/check_timeline.py, written apart from sim/pipeline/timeline.cpp) runs
+# under the system's Python, found at configure time; one test per arrangement, over a window of 0.1 s.
+find_program(MTPSIM_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MTPSIM_TEST_PYTHON)
+  foreach(config quickstart late_warp beam_racing vsync_off)
+    add_test(NAME "app: the timeline of experiments/${config}.toml keeps the trace-event format and matches frames.csv"
+             COMMAND ${MTPSIM_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_timeline.py $<TARGET_FILE:mtpsim>
+                     ${PROJECT_SOURCE_DIR}/experiments/${config}.toml 1,1.1
+                     ${CMAKE_CURRENT_BINARY_DIR}/scratch/timeline_${config}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties("app: the timeline of experiments/${config}.toml keeps the trace-event format and matches frames.csv"
+                         PROPERTIES TIMEOUT 300)
+  endforeach()
+else()
+  message(STATUS "python3 not found in /usr/bin: the timeline checker's tests are not registered")
+endif()

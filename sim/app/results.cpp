@@ -78,9 +78,9 @@ class CsvOutput final : public ExperimentOutput {
 
 }  // namespace
 
-ExperimentResult run_into(const ExperimentSpec& spec, ResultsDir& out) {
+ExperimentResult run_into(const ExperimentSpec& spec, ResultsDir& out, const TimelineTarget* timeline) {
   CsvOutput csv(spec, out);
-  ExperimentResult r = run_experiment(spec, csv);
+  ExperimentResult r = run_experiment(spec, csv, timeline);
   csv.close();
   return r;
 }

@@ -14,8 +14,10 @@
 namespace mtp::sim {
 
 // Runs the experiment with its CSVs streamed into `out`'s staging folder (the files enabled in spec).
+// With `timeline`, the run's events go there too (sim/pipeline/timeline.h).
 // Does not commit: finish_results does, so that a run that measured nothing can be refused first.
-ExperimentResult run_into(const ExperimentSpec& spec, ResultsDir& out);
+ExperimentResult run_into(const ExperimentSpec& spec, ResultsDir& out,
+                          const TimelineTarget* timeline = nullptr);
 // rows.csv (if enabled) and summary.json, then the commit.
 void finish_results(const ExperimentSpec& spec, const ExperimentResult& result, ResultsDir& out);
 

@@ -1,19 +1,22 @@
-// run_command.cpp: `mtpsim run CONFIG [-o DIR] [--seed N]`.
+// run_command.cpp: `mtpsim run CONFIG [-o DIR] [--seed N] [--timeline FILE.json [--timeline-window S,E]]`.
 //
 // The results folder is checked (sim/app/output_paths.h) and its staging folder made before the simulation
-// starts, so a run never works for minutes only to find it may not write, and never replaces a folder
-// mtpsim did not write. SIGINT or SIGTERM stops a run at its next progress step (a hundred per run): its
-// staging folder is removed, it says so and exits 130 or 143 (sim/app/interrupt.h).
+// starts (and the timeline's file, sim/app/timeline_file.h), so a run never works for minutes only to find it
+// may not write, and never replaces a folder mtpsim did not write. SIGINT or SIGTERM stops a run at its next
+// progress step (a hundred per run): its staging folder is removed, it says so and exits 130 or 143
+// (sim/app/interrupt.h).
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "sim/app/commands.h"
 #include "sim/app/interrupt.h"
 #include "sim/app/results.h"
 #include "sim/app/results_dir.h"
+#include "sim/app/timeline_file.h"
 #include "sim/config/experiment_config.h"
 #include "sim/pipeline/experiment.h"
 #include "sim/pipeline/experiment_table.h"
@@ -45,6 +48,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::optional<std::string> seed;
     bool quiet = false;
     bool allow_empty = false;
+    std::string timeline, timeline_window;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
@@ -54,6 +58,11 @@ void add_run_command(CLI::App& app, int& exit_code) {
   run->add_flag("-q,--quiet", opt->quiet, "Print nothing on success");
   run->add_flag("--allow-empty", opt->allow_empty,
                 "Write results even when no refresh was measured (their statistics are then null)");
+  run->add_option(
+      "--timeline", opt->timeline,
+      "Write the run's events as Chrome trace-event JSON (Perfetto, chrome://tracing) to a new file");
+  run->add_option("--timeline-window", opt->timeline_window,
+                  "Only the events starting in START,END simulated seconds (default: the whole run)");
   run->callback([opt, &exit_code] {
     const sim::InterruptGuard interrupts;
     bool line_open = false;  // a progress line without its newline is on stderr
@@ -69,11 +78,35 @@ void add_run_command(CLI::App& app, int& exit_code) {
         }
         seed = *parsed;
       }
+      std::optional<sim::TimelineTarget> timeline;
+      if (!opt->timeline_window.empty()) {
+        std::string why;
+        const auto w = sim::parse_timeline_window(opt->timeline_window, why);
+        if (!w || opt->timeline.empty()) {
+          std::cerr << "mtpsim: error: --timeline-window '" << opt->timeline_window
+                    << "': " << (w ? "needs --timeline FILE" : why) << "\n";
+          exit_code = 2;
+          return;
+        }
+        timeline = sim::TimelineTarget{nullptr, *w};
+      }
       sim::ExperimentSpec spec = sim::load_experiment(opt->config, seed);
       const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
                                                              : std::filesystem::path(opt->out_dir);
       sim::throw_if_interrupted();
       sim::ResultsDir out(dir, spec.inputs);
+      std::optional<sim::TimelineFile> timeline_file;
+      if (!opt->timeline.empty()) {
+        if (!timeline) timeline = sim::TimelineTarget{};
+        if (timeline->window.begin >= TimePoint::origin() + spec.duration) {
+          char end[32];
+          std::snprintf(end, sizeof end, "%g", spec.duration.seconds());
+          throw std::runtime_error("--timeline-window '" + opt->timeline_window +
+                                   "': starts at or after the run's end (" + end + " s)");
+        }
+        timeline_file.emplace(opt->timeline, spec.inputs, dir);
+        timeline->out = &timeline_file->stream();
+      }
       if (spec.stages.record_live) spec.stages.record_live(out.staged(sim::StageFactory::live_capture));
       // Each progress step polls for SIGINT and SIGTERM. Progress on stderr once a run has taken more than
       // a second, at most twice a second; none with -q, which prints nothing on success.
@@ -91,7 +124,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
         std::fprintf(stderr, "\rmtpsim: %s: %s %3.0f%%", spec.name.c_str(), stage, 100.0 * done);
         if (done >= 1.0) std::fprintf(stderr, "\n");
       };
-      const sim::ExperimentResult result = sim::run_into(spec, out);
+      const sim::ExperimentResult result = sim::run_into(spec, out, timeline ? &*timeline : nullptr);
       if (result.measured == 0 && !opt->allow_empty) {
         std::cerr << "mtpsim: error: " << spec.name
                   << ": nothing was measured: " << sim::why_nothing_measured(spec, result)
@@ -101,13 +134,15 @@ void add_run_command(CLI::App& app, int& exit_code) {
       }
       if (shown) std::fprintf(stderr, "mtpsim: %s: writing results\n", spec.name.c_str());
       sim::finish_results(spec, result, out);
+      if (timeline_file) timeline_file->publish();
       const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!opt->quiet) {
         std::cout << sim::result_table(spec, result);
         std::cout << "  results: " << dir.string() << "/ (summary.json"
                   << (spec.frames_csv ? ", frames.csv" : "") << (spec.rows_csv ? ", rows.csv" : "")
-                  << (spec.bands_csv ? ", bands.csv" : "") << ")\n"
-                  << std::flush;
+                  << (spec.bands_csv ? ", bands.csv" : "") << ")\n";
+        if (timeline_file) std::cout << "  timeline: " << timeline_file->path().string() << "\n";
+        std::cout << std::flush;
       }
       if (!opt->quiet)
         std::fprintf(stderr, "mtpsim: %s: %.3f s simulated in %.3f s wall, %llu events\n", spec.name.c_str(),

@@ -19,7 +19,8 @@ class Keeper final : public ExperimentOutput {
 
 }  // namespace
 
-ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& out) {
+ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& out,
+                                const TimelineTarget* timeline) {
   const display::Panel panel(spec.panel);
   const tracking::MotionSource& truth = *spec.motion.truth;
   const std::unique_ptr<tracking::Tracker> tracker = spec.stages.tracker(truth);
@@ -31,7 +32,16 @@ ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& ou
   ExperimentResult r;
   r.reference_line = panel.lines() / 2;
   Measurer m(spec, panel, out, r);
-  const LoopSummary loop = run_pipeline(panel, loop_config, Stages{*tracker, *predictor, *cost, *warp}, m);
+  LoopSummary loop;
+  if (timeline) {
+    // The recorder sees every report and refresh on its way to the measurement.
+    TimelineRecorder rec(*timeline, panel, loop_config, spec.name, m);
+    TimelineTracker recorded(*tracker, rec);
+    loop = run_pipeline(panel, loop_config, Stages{recorded, *predictor, *cost, *warp}, rec);
+    rec.finish();
+  } else {
+    loop = run_pipeline(panel, loop_config, Stages{*tracker, *predictor, *cost, *warp}, m);
+  }
   m.finish();
   r.events = loop.events;
   r.presentation = loop.presentation;

@@ -23,6 +23,7 @@
 #include "sim/metrics/mtp_error.h"
 #include "sim/pipeline/motion_setup.h"
 #include "sim/pipeline/render_cost.h"
+#include "sim/pipeline/timeline.h"
 #include "sim/pipeline/vwg_loop.h"
 #include "sim/pipeline/warp.h"
 #include "tracking/predictor.h"
@@ -140,8 +141,10 @@ struct ExperimentResult {
   std::uint64_t events = 0;  // the simulation steps that ran: LoopResult::events (sim/pipeline/vwg_loop.h)
 };
 
-// Streams measured refreshes to `out` (frames and bands not kept in the result).
-ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& out);
+// Streams measured refreshes to `out` (frames and bands not kept in the result); with `timeline`, the
+// run's events in its window are written there as well (sim/pipeline/timeline.h), results unchanged.
+ExperimentResult run_experiment(const ExperimentSpec& spec, ExperimentOutput& out,
+                                const TimelineTarget* timeline = nullptr);
 // Keeps every measured frame and band in the result (tests, small runs).
 ExperimentResult run_experiment(const ExperimentSpec& spec);
 

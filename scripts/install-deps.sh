@@ -12,7 +12,7 @@ packages=(
   libosmesa6-dev  # bench/render_bench: Mesa llvmpipe beside the rasterizer (optional in CMake)
   clang-14 libclang-rt-14-dev python3  # the fuzz targets (scripts/fuzz.sh)
   clang-format-14  # scripts/check-format.sh: CI checks the tree with this version, not the machine's
-  python3-matplotlib  # plots drawn from the CSVs (scripts/plot_predict.py, called by mtpsim predict)
+  python3-matplotlib  # plots drawn from the CSVs (scripts/plot_predict.py, plot_results.py: predict, plot)
 )
 missing=()
 for p in "${packages[@]}"; do

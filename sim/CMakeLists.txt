@@ -25,7 +25,8 @@ list(FILTER app_sources EXCLUDE REGEX "/main\\.cpp$")
 add_library(mtpsim_app STATIC ${app_sources})
 add_library(mtpsim::app ALIAS mtpsim_app)
 target_link_libraries(mtpsim_app PUBLIC mtpsim::config mtpsim::pipeline CLI11::CLI11)
-# `mtpsim predict` draws its plot with scripts/plot_predict.py (or $MTPSIM_SCRIPTS_DIR's).
+# `mtpsim predict` and `mtpsim plot` draw with scripts/plot_*.py (or $MTPSIM_SCRIPTS_DIR's; an installed
+# binary looks in share/mtpsim/scripts beside its folder first: sim/app/plot_python.h).
 target_compile_definitions(mtpsim_app PRIVATE MTPSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 mtpsim_warnings(mtpsim_app)
 

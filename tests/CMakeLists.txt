@@ -58,6 +58,15 @@ if(MTPSIM_TEST_PYTHON)
     set_tests_properties("app: the timeline of experiments/${config}.toml keeps the trace-event format and matches frames.csv"
                          PROPERTIES TIMEOUT 300)
   endforeach()
+  # The plots (scripts/plot_results.py) against the results they were drawn from; skipped (77) without
+  # matplotlib. predict's plot is checked on a public trace where ../shared is present.
+  set(plots_test "app: mtpsim run --plot and predict --plot draw every plot from the results' own series")
+  add_test(NAME "${plots_test}"
+           COMMAND ${MTPSIM_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_plots.py $<TARGET_FILE:mtpsim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/scratch/plots
+                   ${PROJECT_SOURCE_DIR}/../shared/traces/public/nasrabadi2019/Traces/0EUCC2/0EUCC2_4.csv
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties("${plots_test}" PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 else()
   message(STATUS "python3 not found in /usr/bin: the timeline checker's tests are not registered")
 endif()

@@ -13,5 +13,6 @@ void add_check_command(CLI::App& app, int& exit_code);    // mtpsim check CONFIG
 void add_hid_commands(CLI::App& app, int& exit_code);     // mtpsim hid list | hid record
 void add_keys_command(CLI::App& app, int& exit_code);     // mtpsim keys [TABLE]
 void add_predict_command(CLI::App& app, int& exit_code);  // mtpsim predict TRACE --format F [...]
+void add_plot_command(CLI::App& app, int& exit_code);     // mtpsim plot RESULTS_DIR
 
 }  // namespace mtp::app

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   mtp::app::add_hid_commands(app, exit_code);
   mtp::app::add_keys_command(app, exit_code);
   mtp::app::add_predict_command(app, exit_code);
+  mtp::app::add_plot_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

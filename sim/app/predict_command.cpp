@@ -20,6 +20,8 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/interrupt.h"
+#include "sim/app/plot_python.h"
+#include "sim/app/plot_results.h"
 #include "sim/app/predict_eval.h"
 #include "sim/app/predict_output.h"
 #include "sim/app/results_dir.h"
@@ -30,39 +32,6 @@ namespace mtp::app {
 
 namespace {
 
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::filesystem::path scripts_dir() {
-  if (const char* d = std::getenv("MTPSIM_SCRIPTS_DIR")) return d;
-  return MTPSIM_SCRIPTS_DIR;
-}
-
-// An interpreter to try for the plot: the command that runs it, and how messages name it.
-struct Python {
-  std::string command, shown;
-  bool is_override = false;
-};
-
-// The interpreters to try, in order: the override (`option`, else $MTPSIM_PYTHON), the system's
-// /usr/bin/python3 (where install-deps puts matplotlib), then python3 on PATH (a virtual environment's,
-// say).
-std::vector<Python> python_candidates(const std::string& option) {
-  std::vector<Python> c;
-  const char* env = std::getenv("MTPSIM_PYTHON");
-  if (!option.empty())
-    c.push_back({option, option, true});
-  else if (env && *env)
-    c.push_back({env, env, true});
-  if (c.empty() || c.front().command != "/usr/bin/python3")
-    c.push_back({"/usr/bin/python3", "/usr/bin/python3"});
-  c.push_back({"python3", "python3 on PATH"});
-  return c;
-}
-
 // Draws the plot with scripts/plot_predict.py and the first of `pythons` that imports matplotlib, saying
 // which; false (with the reason in one line on stderr) when it cannot.
 bool plot(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title,
@@ -72,29 +41,26 @@ bool plot(const std::filesystem::path& csv, const std::filesystem::path& png, co
     std::cerr << "mtpsim: predict: no plot: " << script.string() << " not found (set MTPSIM_SCRIPTS_DIR)\n";
     return false;
   }
-  std::string tried, passed_over;
-  for (const Python& py : pythons) {
-    tried += (tried.empty() ? "" : ", ") + py.shown;
-    if (std::system((shell_quoted(py.command) + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) != 0) {
-      if (py.is_override) passed_over = py.shown;
-      continue;
-    }
-    const std::string cmd = shell_quoted(py.command) + " " + shell_quoted(script.string()) + " " +
-                            shell_quoted(csv.string()) + " " + shell_quoted(png.string()) + " " +
-                            shell_quoted(title);
-    if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(png)) {
-      std::cerr << "mtpsim: predict: no plot: " << script.filename().string() << " failed under " << py.shown
-                << "\n";
-      return false;
-    }
-    std::cerr << "mtpsim: predict: plot drawn with " << py.shown
-              << (passed_over.empty() ? std::string() : " (" + passed_over + " cannot import matplotlib)")
-              << "\n";
-    return true;
+  const PythonChoice choice = python_with_matplotlib(pythons);
+  if (!choice.python) {
+    std::cerr << "mtpsim: predict: no plot: none of " << choice.tried
+              << " imports matplotlib (the CSV has the numbers; --python or MTPSIM_PYTHON names another)\n";
+    return false;
   }
-  std::cerr << "mtpsim: predict: no plot: none of " << tried
-            << " imports matplotlib (the CSV has the numbers; --python or MTPSIM_PYTHON names another)\n";
-  return false;
+  const Python& py = *choice.python;
+  const std::string cmd = shell_quoted(py.command) + " " + shell_quoted(script.string()) + " " +
+                          shell_quoted(csv.string()) + " " + shell_quoted(png.string()) + " " +
+                          shell_quoted(title);
+  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(png)) {
+    std::cerr << "mtpsim: predict: no plot: " << script.filename().string() << " failed under " << py.shown
+              << "\n";
+    return false;
+  }
+  std::cerr << "mtpsim: predict: plot drawn with " << py.shown
+            << (choice.passed_over.empty() ? std::string()
+                                           : " (" + choice.passed_over + " cannot import matplotlib)")
+            << "\n";
+  return true;
 }
 
 std::string shortest(double v) {
@@ -111,6 +77,7 @@ std::string typed(const CLI::Option* o, std::size_t i, double v) {
 // The command line, as parsed; the options kept to name a value as typed.
 struct PredictArgs {
   std::string trace, format, out_dir, python;
+  bool plot = false;  // --plot: mtpsim plot's plots as well, once committed
   std::vector<double> horizons{5, 10, 20, 30, 50, 75, 100};
   std::vector<std::string> predictors = sim::default_predictor_specs();
   std::vector<std::string> keys;
@@ -153,6 +120,8 @@ void add_options(CLI::App& cmd, PredictArgs& a) {
       "--python", a.python,
       "The Python that draws the plot (default: $MTPSIM_PYTHON; then /usr/bin/python3, then python3 "
       "on PATH: the first that imports matplotlib)");
+  cmd.add_flag("--plot", a.plot,
+               "Then draw the results' plots, as mtpsim plot does (the error relative to constant velocity)");
 }
 
 // The arguments as PredictOptions, or nullopt after saying on stderr which one is wrong and why (each
@@ -272,7 +241,8 @@ void predict(const PredictArgs& a, const sim::PredictOptions& po) {
   out.commit();
   std::cout << "  results: " << dir.string() << "/ (";
   for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? ", " : "") << files[i];
-  std::cout << ")\n";
+  std::cout << ")\n" << std::flush;
+  if (a.plot) plot_after(dir, a.python, false, "predict");
 }
 
 }  // namespace

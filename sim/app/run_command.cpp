@@ -14,6 +14,7 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/interrupt.h"
+#include "sim/app/plot_results.h"
 #include "sim/app/results.h"
 #include "sim/app/results_dir.h"
 #include "sim/app/timeline_file.h"
@@ -49,6 +50,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     bool quiet = false;
     bool allow_empty = false;
     std::string timeline, timeline_window;
+    bool plot = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
@@ -63,6 +65,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
       "Write the run's events as Chrome trace-event JSON (Perfetto, chrome://tracing) to a new file");
   run->add_option("--timeline-window", opt->timeline_window,
                   "Only the events starting in START,END simulated seconds (default: the whole run)");
+  run->add_flag(
+      "--plot", opt->plot,
+      "Then draw the results' plots, as mtpsim plot does (a Python without matplotlib: said, not an error)");
   run->callback([opt, &exit_code] {
     const sim::InterruptGuard interrupts;
     bool line_open = false;  // a progress line without its newline is on stderr
@@ -144,6 +149,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
         if (timeline_file) std::cout << "  timeline: " << timeline_file->path().string() << "\n";
         std::cout << std::flush;
       }
+      if (opt->plot) plot_after(dir, "", opt->quiet, "run");
       if (!opt->quiet)
         std::fprintf(stderr, "mtpsim: %s: %.3f s simulated in %.3f s wall, %llu events\n", spec.name.c_str(),
                      spec.duration.seconds(), wall_s, static_cast<unsigned long long>(result.events));

@@ -99,7 +99,8 @@ def latency_spans(frames, out_dir, title, written):
     ax.set_xlabel("refresh [-]")
     ax.set_ylabel("latency, sensor to photon [ms]")
     ax.set_title(title + ": latency spans (first %d measured refreshes)" % len(rows))
-    ax.legend(fontsize=8, ncol=5, loc="lower right")
+    ax.set_ylim(0, 1.3 * max(bottom))  # room for the legend above the bars
+    ax.legend(fontsize=8, ncol=5, loc="upper right")
     save(fig, out_dir, "latency_spans", written)
 
 

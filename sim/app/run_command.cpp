@@ -42,17 +42,50 @@ void add_check_command(CLI::App& app, int& exit_code) {
   });
 }
 
+namespace {
+
+struct RunOptions {
+  std::string config;
+  std::string out_dir;
+  std::optional<std::string> seed;
+  bool quiet = false;
+  bool allow_empty = false;
+  std::string timeline, timeline_window;
+  bool plot = false;
+};
+
+// --timeline-window, read before the config: false after saying why on stderr (a usage error).
+bool read_window(const RunOptions& opt, std::optional<sim::TimelineWindow>& window) {
+  if (opt.timeline_window.empty()) return true;
+  std::string why;
+  window = sim::parse_timeline_window(opt.timeline_window, why);
+  if (window && !opt.timeline.empty()) return true;
+  std::cerr << "mtpsim: error: --timeline-window '" << opt.timeline_window
+            << "': " << (window ? "needs --timeline FILE" : why) << "\n";
+  return false;
+}
+
+// --timeline: its file checked and opened before the run (sim/app/timeline_file.h), and the run's target.
+void open_timeline(const RunOptions& opt, const std::optional<sim::TimelineWindow>& window,
+                   const sim::ExperimentSpec& spec, const std::filesystem::path& dir,
+                   std::optional<sim::TimelineFile>& file, std::optional<sim::TimelineTarget>& target) {
+  if (opt.timeline.empty()) return;
+  target.emplace();
+  if (window) target->window = *window;
+  if (target->window.begin >= TimePoint::origin() + spec.duration) {
+    char end[32];
+    std::snprintf(end, sizeof end, "%g", spec.duration.seconds());
+    throw std::runtime_error("--timeline-window '" + opt.timeline_window +
+                             "': starts at or after the run's end (" + end + " s)");
+  }
+  file.emplace(opt.timeline, spec.inputs, dir);
+  target->out = &file->stream();
+}
+
+}  // namespace
+
 void add_run_command(CLI::App& app, int& exit_code) {
-  struct Options {
-    std::string config;
-    std::string out_dir;
-    std::optional<std::string> seed;
-    bool quiet = false;
-    bool allow_empty = false;
-    std::string timeline, timeline_window;
-    bool plot = false;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Run an experiment from a TOML file and write its results");
   run->add_option("config", opt->config, "Experiment file (TOML)")->required();
   run->add_option("-o,--output", opt->out_dir, "Results directory (default: results/<experiment name>)");
@@ -83,17 +116,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
         }
         seed = *parsed;
       }
-      std::optional<sim::TimelineTarget> timeline;
-      if (!opt->timeline_window.empty()) {
-        std::string why;
-        const auto w = sim::parse_timeline_window(opt->timeline_window, why);
-        if (!w || opt->timeline.empty()) {
-          std::cerr << "mtpsim: error: --timeline-window '" << opt->timeline_window
-                    << "': " << (w ? "needs --timeline FILE" : why) << "\n";
-          exit_code = 2;
-          return;
-        }
-        timeline = sim::TimelineTarget{nullptr, *w};
+      std::optional<sim::TimelineWindow> window;
+      if (!read_window(*opt, window)) {
+        exit_code = 2;
+        return;
       }
       sim::ExperimentSpec spec = sim::load_experiment(opt->config, seed);
       const std::filesystem::path dir = opt->out_dir.empty() ? std::filesystem::path("results") / spec.name
@@ -101,17 +127,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       sim::throw_if_interrupted();
       sim::ResultsDir out(dir, spec.inputs);
       std::optional<sim::TimelineFile> timeline_file;
-      if (!opt->timeline.empty()) {
-        if (!timeline) timeline = sim::TimelineTarget{};
-        if (timeline->window.begin >= TimePoint::origin() + spec.duration) {
-          char end[32];
-          std::snprintf(end, sizeof end, "%g", spec.duration.seconds());
-          throw std::runtime_error("--timeline-window '" + opt->timeline_window +
-                                   "': starts at or after the run's end (" + end + " s)");
-        }
-        timeline_file.emplace(opt->timeline, spec.inputs, dir);
-        timeline->out = &timeline_file->stream();
-      }
+      std::optional<sim::TimelineTarget> timeline;
+      open_timeline(*opt, window, spec, dir, timeline_file, timeline);
       if (spec.stages.record_live) spec.stages.record_live(out.staged(sim::StageFactory::live_capture));
       // Each progress step polls for SIGINT and SIGTERM. Progress on stderr once a run has taken more than
       // a second, at most twice a second; none with -q, which prints nothing on success.

@@ -44,3 +44,29 @@ mtpsim_test_folder(render mtpsim::render)
 mtpsim_test_folder(pipeline mtpsim::pipeline)
 mtpsim_test_folder(config mtpsim::app)
 mtpsim_test_folder(app mtpsim::app PkgConfig::SQLITE3)
+
+# The timeline's checker (tests/app/check_timeline.py, written apart from sim/pipeline/timeline.cpp) runs
+# under the system's Python, found at configure time; one test per arrangement, over a window of 0.1 s.
+find_program(MTPSIM_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MTPSIM_TEST_PYTHON)
+  foreach(config quickstart late_warp beam_racing vsync_off)
+    add_test(NAME "app: the timeline of experiments/${config}.toml keeps the trace-event format and matches frames.csv"
+             COMMAND ${MTPSIM_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_timeline.py $<TARGET_FILE:mtpsim>
+                     ${PROJECT_SOURCE_DIR}/experiments/${config}.toml 1,1.1
+                     ${CMAKE_CURRENT_BINARY_DIR}/scratch/timeline_${config}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties("app: the timeline of experiments/${config}.toml keeps the trace-event format and matches frames.csv"
+                         PROPERTIES TIMEOUT 300)
+  endforeach()
+  # The plots (scripts/plot_results.py) against the results they were drawn from; skipped (77) without
+  # matplotlib. predict's plot is checked on a public trace where ../shared is present.
+  set(plots_test "app: mtpsim run --plot and predict --plot draw every plot from the results' own series")
+  add_test(NAME "${plots_test}"
+           COMMAND ${MTPSIM_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_plots.py $<TARGET_FILE:mtpsim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/scratch/plots
+                   ${PROJECT_SOURCE_DIR}/../shared/traces/public/nasrabadi2019/Traces/0EUCC2/0EUCC2_4.csv
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties("${plots_test}" PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+else()
+  message(STATUS "python3 not found in /usr/bin: the timeline checker's tests are not registered")
+endif()

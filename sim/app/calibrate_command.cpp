@@ -16,7 +16,7 @@
 #include "sim/app/calibrate.h"
 #include "sim/app/commands.h"
 #include "sim/app/interrupt.h"
-#include "sim/app/python_plot.h"
+#include "sim/app/plot_python.h"
 #include "sim/app/results_dir.h"
 #include "sim/config/config_edit.h"
 #include "sim/config/experiment_config.h"
@@ -170,8 +170,8 @@ void calibrate(const CalibrateArgs& a) {
   out.write("fitted.toml", header + "\n" + fitted);
   out.write("calibration.csv", side_by_side_csv(a.columns, log.spans, sim_spans));
   std::vector<std::string> files = {"fitted.toml", "calibration.csv"};
-  if (a.plot && sim::plot_with_python("calibrate", "plot_calibrate.py", out.staged("calibration.csv"),
-                                      out.staged("calibration.png"), a.log, sim::python_candidates(a.python)))
+  if (a.plot && plot_with_python("calibrate", "plot_calibrate.py", out.staged("calibration.csv"),
+                                      out.staged("calibration.png"), a.log, python_candidates(a.python)))
     files.push_back("calibration.png");
   files.push_back("summary.json");
   out.write("summary.json", calibrate_summary(a, keys, fit, files).dump(2) + "\n");

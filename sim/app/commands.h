@@ -22,5 +22,6 @@ void add_sweep_commands(CLI::App& app, int& exit_code);   // mtpsim sweep CONFIG
 
 // `--set table.key=VALUE` (repeatable), the one syntax of run, check, sweep and predict.
 void add_set_option(CLI::App& cmd, std::vector<std::string>& sets);
+void add_plot_command(CLI::App& app, int& exit_code);     // mtpsim plot RESULTS_DIR
 
 }  // namespace mtp::app

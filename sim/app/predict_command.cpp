@@ -23,10 +23,11 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/interrupt.h"
+#include "sim/app/plot_python.h"
+#include "sim/app/plot_results.h"
 #include "sim/app/predict_eval.h"
 #include "sim/app/predict_output.h"
 #include "sim/app/predict_pool.h"
-#include "sim/app/python_plot.h"
 #include "sim/app/results_dir.h"
 #include "sim/config/motion_config.h"
 #include "tracking/traces/trace_formats.h"
@@ -52,6 +53,7 @@ struct PredictArgs {
   bool whole = false;
   sim::BootstrapOptions bootstrap;
   std::string format, out_dir, python;
+  bool plot = false;  // --plot: mtpsim plot's plots as well, once committed
   std::vector<double> horizons{5, 10, 20, 30, 50, 75, 100};
   std::vector<std::string> predictors = sim::default_predictor_specs();
   std::vector<std::string> keys;
@@ -112,6 +114,8 @@ void add_options(CLI::App& cmd, PredictArgs& a) {
       "--python", a.python,
       "The Python that draws the plot (default: $MTPSIM_PYTHON; then /usr/bin/python3, then python3 "
       "on PATH: the first that imports matplotlib)");
+  cmd.add_flag("--plot", a.plot,
+               "Then draw the results' plots, as mtpsim plot does (the error relative to constant velocity)");
 }
 
 // The arguments as PredictOptions, or nullopt after saying on stderr which one is wrong and why (each
@@ -252,15 +256,16 @@ void finish(sim::ResultsDir& out, const std::filesystem::path& dir, std::vector<
             const std::string& plot_csv, const std::string& title, const PredictArgs& a,
             const std::function<nlohmann::json(const std::vector<std::string>&)>& summary) {
   const std::filesystem::path png = out.staged("predict_rms.png");
-  if (sim::plot_with_python("predict", "plot_predict.py", out.staged(plot_csv), png, title,
-                            sim::python_candidates(a.python)))
+  if (plot_with_python("predict", "plot_predict.py", out.staged(plot_csv), png, title,
+                            python_candidates(a.python)))
     files.push_back("predict_rms.png");
   files.push_back("summary.json");
   out.write("summary.json", summary(files).dump(2) + "\n");
   out.commit();
   std::cout << "  results: " << dir.string() << "/ (";
   for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? ", " : "") << files[i];
-  std::cout << ")\n";
+  std::cout << ")\n" << std::flush;
+  if (a.plot) plot_after(dir, a.python, false, "predict");
 }
 
 // One trace file: its table, ranking and folder, as they have always been.

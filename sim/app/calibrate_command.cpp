@@ -171,7 +171,7 @@ void calibrate(const CalibrateArgs& a) {
   out.write("calibration.csv", side_by_side_csv(a.columns, log.spans, sim_spans));
   std::vector<std::string> files = {"fitted.toml", "calibration.csv"};
   if (a.plot && plot_with_python("calibrate", "plot_calibrate.py", out.staged("calibration.csv"),
-                                      out.staged("calibration.png"), a.log, python_candidates(a.python)))
+                                 out.staged("calibration.png"), a.log, python_candidates(a.python)))
     files.push_back("calibration.png");
   files.push_back("summary.json");
   out.write("summary.json", calibrate_summary(a, keys, fit, files).dump(2) + "\n");

@@ -17,11 +17,11 @@ void add_hid_commands(CLI::App& app, int& exit_code);     // mtpsim hid list | h
 void add_keys_command(CLI::App& app, int& exit_code);     // mtpsim keys [TABLE]
 void add_predict_command(CLI::App& app, int& exit_code);  // mtpsim predict TRACE --format F [...]
 void add_calibrate_command(CLI::App& app,
-                           int& exit_code);  // mtpsim calibrate LOG --config BASE --fit K=LO:HI
-void add_sweep_commands(CLI::App& app, int& exit_code);   // mtpsim sweep CONFIG [...] | merge OUT IN...
+                           int& exit_code);              // mtpsim calibrate LOG --config BASE --fit K=LO:HI
+void add_sweep_commands(CLI::App& app, int& exit_code);  // mtpsim sweep CONFIG [...] | merge OUT IN...
 
 // `--set table.key=VALUE` (repeatable), the one syntax of run, check, sweep and predict.
 void add_set_option(CLI::App& cmd, std::vector<std::string>& sets);
-void add_plot_command(CLI::App& app, int& exit_code);     // mtpsim plot RESULTS_DIR
+void add_plot_command(CLI::App& app, int& exit_code);  // mtpsim plot RESULTS_DIR
 
 }  // namespace mtp::app

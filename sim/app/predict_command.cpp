@@ -257,7 +257,7 @@ void finish(sim::ResultsDir& out, const std::filesystem::path& dir, std::vector<
             const std::function<nlohmann::json(const std::vector<std::string>&)>& summary) {
   const std::filesystem::path png = out.staged("predict_rms.png");
   if (plot_with_python("predict", "plot_predict.py", out.staged(plot_csv), png, title,
-                            python_candidates(a.python)))
+                       python_candidates(a.python)))
     files.push_back("predict_rms.png");
   files.push_back("summary.json");
   out.write("summary.json", summary(files).dump(2) + "\n");

@@ -15,7 +15,7 @@ namespace {
 // A CSV file in the staging folder, filled through a buffer.
 class CsvFile {
  public:
-  CsvFile(ResultsDir& dir, const std::string& name, const char* header)
+  CsvFile(ResultsDir& dir, const std::string& name, const std::string& header)
       : name_((dir.final_dir() / name).string()), path_(dir.staged(name)) {
     file_ = std::fopen(path_.c_str(), "wb");
     if (!file_) throw std::runtime_error("cannot write '" + name_ + "'");
@@ -54,7 +54,8 @@ class CsvFile {
 class CsvOutput final : public ExperimentOutput {
  public:
   CsvOutput(const ExperimentSpec& spec, ResultsDir& dir) {
-    if (spec.frames_csv) frames_ = std::make_unique<CsvFile>(dir, "frames.csv", kFramesCsvHeader);
+    if (spec.frames_csv)
+      frames_ = std::make_unique<CsvFile>(dir, "frames.csv", frames_csv_header(spec.render.drawn()));
     if (spec.bands_csv) bands_ = std::make_unique<CsvFile>(dir, "bands.csv", kBandsCsvHeader);
   }
   void frame(const DisplayedFrame& d) override {

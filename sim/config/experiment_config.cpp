@@ -14,6 +14,7 @@
 #include "sim/config/tracker_config.h"
 #include "sim/core/lens_distortion.h"
 #include "sim/pipeline/render_cost_registry.h"
+#include "sim/pipeline/render_registry.h"
 #include "sim/pipeline/warp_registry.h"
 #include "tracking/predictor_registry.h"
 
@@ -170,6 +171,28 @@ RenderCostReading read_render_cost_table(const config::Table& root, Duration mea
   return read_render_cost(e, t, {mean, eye_pixels});
 }
 
+// [render] through its registry, and what the image path cannot draw yet refused at its kind.
+void read_render_table(const config::Table& root, ExperimentSpec& s) {
+  const auto table = root.optional_table("render");
+  if (!table) return;  // kind none, and nothing of [render] in the config as read
+  const config::Table& t = *table;
+  s.render = read_render(t);
+  if (!s.render.drawn()) return;
+  const std::string kind = "[render] kind = \"" + to_string(s.render.kind) + "\" ";
+  if (s.panel.order == display::ScanoutOrder::left_to_right)
+    t.fail("kind", kind + "needs a panel scanned by rows ([display] order)");
+  if (s.loop.compositor.enabled && s.stages.warp == WarpKind::nearest_viewpoint)
+    t.fail("kind", kind + "does not draw [compositor] warp = \"nearest_viewpoint\"'s viewpoints");
+  for (const metrics::EyeGeometry& e : s.metric.model->eyes())
+    if (e.lens) t.fail("kind", kind + "does not model the lens yet ([metrics] lens_coefficients)");
+  s.stages.report["render"] = {
+      {"kind", to_string(s.render.kind)},
+      {"msaa", s.render.msaa},
+      {"threads", s.render.threads},
+      {"reference_bands", s.render.reference_bands},
+      {"stages", {"draw", "warp", "compose", "geometric_error", "reference", "photometric_error"}}};
+}
+
 // Every table of the document read and checked (unknown keys included); no other file is read yet.
 struct ReadTables {
   ExperimentSpec spec;
@@ -232,6 +255,7 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
     s.loop.views_per_frame = warp.viewpoints.count;
   }
   if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
+  read_render_table(root, s);
 
   const TimePoint end = TimePoint::origin() + s.duration;
   r.motion = read_motion(root, s.seed, end);
@@ -310,6 +334,10 @@ ExperimentSpec load_experiment(const std::filesystem::path& file,
     s.loop.render_time = s.stages.render_cost(s.seed)->mean();
   for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
   if (r.tracker.kind == TrackerKind::capture) s.inputs.push_back(r.tracker.capture);
+  if (s.render.drawn() && !s.scene)
+    root.optional_table("render")->fail(
+        "kind", "[render] kind = \"" + to_string(s.render.kind) +
+                    "\" needs a scene to draw ([scene]); the experiment declares none");
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
   return std::move(s);

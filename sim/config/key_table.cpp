@@ -6,6 +6,7 @@
 #include "sim/config/experiment_config.h"
 #include "sim/config/tracker_registry.h"
 #include "sim/pipeline/render_cost_registry.h"
+#include "sim/pipeline/render_registry.h"
 #include "sim/pipeline/warp_registry.h"
 #include "tracking/motion_registry.h"
 #include "tracking/predictor_registry.h"
@@ -18,7 +19,7 @@ namespace {
 // Between them, these documents reach every branch of the readers. The optional tables are present (an
 // absent [present] or [tracker] is not read at all); has()-gated keys are given.
 constexpr std::string_view kBase =
-    "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[metrics]\ndepth_m = 1\n";
+    "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[render]\n[metrics]\ndepth_m = 1\n";
 
 // What a kind's document needs besides `kind = "..."`: the keys it requires or that open others
 // (`before` goes ahead of the kind's table: a capture's or headset's [motion] must state its kind).
@@ -74,6 +75,7 @@ std::vector<std::string> variants() {
   for (const auto& f : tracking::trace_formats()) v.push_back(trace_document(f.name));
   for (const auto& e : tracker_entries()) v.push_back(kind_document("tracker", "kind", e.name));
   for (const auto& e : warp_entries()) v.push_back(kind_document("compositor", "warp", e.name));
+  for (const auto& e : render_entries()) v.push_back(kind_document("render", "kind", e.name));
   for (const std::string_view b : kBranches) v.emplace_back(b);
   return v;
 }

@@ -19,10 +19,12 @@
 #include <nlohmann/json.hpp>
 
 #include "display/panel.h"
+#include "render/scene.h"
 #include "sim/metrics/distribution.h"
 #include "sim/metrics/mtp_error.h"
 #include "sim/pipeline/motion_setup.h"
 #include "sim/pipeline/render_cost.h"
+#include "sim/pipeline/render_registry.h"
 #include "sim/pipeline/vwg_loop.h"
 #include "sim/pipeline/warp.h"
 #include "tracking/predictor.h"
@@ -75,11 +77,23 @@ struct ExperimentSpec {
   LoopConfig loop;
   MotionSetup motion;
   StageFactory stages;
+  RenderSpec render;                           // [render]: kind none draws nothing
+  std::shared_ptr<const render::Scene> scene;  // [scene]; null when the experiment declares none
   nlohmann::json config_as_read;
   std::vector<std::filesystem::path>
       inputs;  // the config and every file it reads (outputs may not hold them)
   // Progress of a run: (stage, fraction done), stage "simulating" then "measuring". Optional.
   std::function<void(const char* stage, double done)> progress;
+};
+
+// One measured refresh in the pixels shown ([render] kind other than none; sim/pipeline/image_measure.h):
+// the geometric error over the reference line's shown pixels (mean, largest), the photometric error of
+// the panel against the reference bands' ideal images (mean absolute, RMS over R, G, B; PSNR), and the
+// shares of the panel's pixels that are holes (a positional warp's disocclusions; outside the source).
+struct ImageFrameErrors {
+  double error_px = 0, error_px_max = 0;
+  double mae = 0, rmse = 0, psnr_db = 0;
+  double holes_disocclusion = 0, holes_outside = 0;
 };
 
 // One measured refresh.
@@ -102,7 +116,8 @@ struct DisplayedFrame {
   // Projected, over the reference line's measured points ([metrics] columns across it, in each eye
   // that sees it): their mean, and their largest.
   double error_px = 0, error_px_max = 0;
-  double error_angle_px = 0;  // small-angle: error_deg × centre pixels per degree
+  double error_angle_px = 0;              // small-angle: error_deg × centre pixels per degree
+  std::optional<ImageFrameErrors> image;  // with [render] kind other than none
 };
 
 // One band of lines of one refresh showing one frame (vsync off: the tear lines are band boundaries).
@@ -116,6 +131,7 @@ struct LineStats {
   std::string eye;   // left, right or both
   Distribution error_px;
   Distribution latency_ms;
+  Distribution image_error_px;  // per measured refresh, the mean geometric error over the line's pixels
 };
 
 // Receives measured refreshes as the run goes (frames.csv, bands.csv).
@@ -138,6 +154,13 @@ struct ExperimentResult {
   PresentationReport presentation;  // repeated/dropped frames, tears, judder, warps, slices, pacer
   int reference_line = 0;           // the line per-refresh metrics are measured on (the middle line)
   std::uint64_t events = 0;  // the simulation steps that ran: LoopResult::events (sim/pipeline/vwg_loop.h)
+  // The pixels shown ([render] kind other than none): ImageFrameErrors' distributions over refreshes,
+  // the frames drawn (both eyes each) and the most frames whose images were kept at once.
+  bool image = false;
+  Distribution image_error_px, image_error_px_max, image_mae, image_rmse, image_psnr_db;
+  Distribution holes_disocclusion, holes_outside;
+  std::uint64_t frames_drawn = 0;
+  std::size_t frames_kept_max = 0;
 };
 
 // Streams measured refreshes to `out` (frames and bands not kept in the result).

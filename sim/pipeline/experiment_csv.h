@@ -13,6 +13,8 @@ namespace mtp::sim {
 // CSV layouts: the header, and one row (appended to `out`, with std::to_chars).
 extern const char* const kFramesCsvHeader;
 extern const char* const kBandsCsvHeader;
+// frames.csv's header: kFramesCsvHeader, with the image path's columns (ImageFrameErrors) when `image`.
+std::string frames_csv_header(bool image);
 void append_csv(std::string& out, const DisplayedFrame& d);
 void append_csv(std::string& out, const BandRow& b);
 std::string frames_csv(const ExperimentResult& result);

@@ -62,6 +62,37 @@ nlohmann::json summary_definitions() {
        "per measured line, the statistics over every measured point of that line in every measured refresh"},
   };
 }
+
+// The image path's statistics ([render] kind other than none), in the same words as the README.
+nlohmann::json image_definitions() {
+  return {
+      {"image.error_px",
+       "per measured refresh, the geometric error in the pixels shown, averaged over the reference line's "
+       "pixels (in each eye the analytic metric measures): for each shown pixel, the distance in pixels "
+       "between it and where its surface point (from the source image's depth and camera, through the "
+       "warp that moved it) projects with the true pose at the line's photon time; directions at infinite "
+       "depth"},
+      {"image.error_px_max", "per measured refresh, the largest geometric error on the reference line"},
+      {"image.mae",
+       "per measured refresh, the mean absolute difference over R, G, B (0..255) between the composed panel "
+       "(both eyes, every line) and the ideal images: the scene drawn at the true pose at the middle photon "
+       "time of each of [render] reference_bands bands of lines, scissored to that band"},
+      {"image.rmse", "per measured refresh, the RMS of the same differences"},
+      {"image.psnr_db",
+       "per measured refresh, 10 log10(255^2 / MSE) of the same differences, 100 when equal"},
+      {"image.holes_disocclusion",
+       "per measured refresh, the share of the panel's pixels a positional warp left as disocclusion holes"},
+      {"image.holes_outside",
+       "per measured refresh, the share of the panel's pixels whose source lies outside the rendered image "
+       "(a warp's border) or behind its eye"},
+      {"image.frames_drawn",
+       "application frames drawn (each eye once): only frames a measured refresh shows"},
+      {"image.frames_kept_max",
+       "the most frames whose images were held at once (frames that can still be shown)"},
+      {"rows.image_error_px",
+       "per measured line, over measured refreshes, its mean geometric error over its pixels"},
+  };
+}
 }  // namespace
 
 nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& r) {
@@ -102,8 +133,22 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
                     {"error_px", to_json(l.error_px)},
                     {"latency_ms", to_json(l.latency_ms)}});
   j["rows"] = std::move(rows);
+  if (r.image) {
+    for (std::size_t i = 0; i < r.lines.size(); ++i)
+      j["rows"][i]["image_error_px"] = to_json(r.lines[i].image_error_px);
+    j["image"] = {{"error_px", to_json(r.image_error_px)},
+                  {"error_px_max", to_json(r.image_error_px_max)},
+                  {"mae", to_json(r.image_mae)},
+                  {"rmse", to_json(r.image_rmse)},
+                  {"psnr_db", to_json(r.image_psnr_db)},
+                  {"holes_disocclusion", to_json(r.holes_disocclusion)},
+                  {"holes_outside", to_json(r.holes_outside)},
+                  {"frames_drawn", r.frames_drawn},
+                  {"frames_kept_max", r.frames_kept_max}};
+  }
   j["events"] = r.events;
   j["definitions"] = summary_definitions();
+  if (r.image) j["definitions"].update(image_definitions());
   return j;
 }
 

@@ -69,6 +69,48 @@ Measurer::Measurer(const ExperimentSpec& spec, const display::Panel& panel, Expe
     max_points_ = std::max(max_points_, l.points.size());
     points_per_line_ = std::min(points_per_line_, l.points.size());
   }
+  if (spec.render.drawn()) {
+    image_ = std::make_unique<ImageMeasure>(spec.render, spec.scene, spec.metric.model, panel,
+                                            spec.stages.warp, truth_);
+    const auto eyes_of = [](const LinePoints& l) {
+      std::vector<std::size_t> eyes;
+      for (const LinePoint& q : l.points)
+        if (std::find(eyes.begin(), eyes.end(), q.eye) == eyes.end()) eyes.push_back(q.eye);
+      return eyes;
+    };
+    image_lines_.push_back(ref_.line);
+    image_eyes_.push_back(eyes_of(ref_));
+    for (const LinePoints& l : lines_) {
+      image_lines_.push_back(l.line);
+      image_eyes_.push_back(eyes_of(l));
+    }
+    image_line_err_ = StreamingStatsBlock(lines_.size(), pixel_stats());
+    r.image = true;
+  }
+}
+
+void Measurer::frame(const FrameRecord& f) {
+  if (image_) image_->frame(f);
+}
+
+void Measurer::measure_image(const RefreshRecord& rr, DisplayedFrame& d) {
+  const ImageRefresh m = image_->measure(rr, image_lines_, truth_at_, image_eyes_);
+  ImageFrameErrors e;
+  e.error_px = m.line_error_px[0];
+  e.error_px_max = m.line0_max_px;
+  e.mae = m.mae, e.rmse = m.rmse, e.psnr_db = m.psnr_db;
+  e.holes_disocclusion = m.holes_disocclusion, e.holes_outside = m.holes_outside;
+  std::size_t k = 0;
+  for (double v :
+       {e.error_px, e.error_px_max, e.mae, e.rmse, e.psnr_db, e.holes_disocclusion, e.holes_outside})
+    image_frame_.put(k++, v);
+  image_frame_.add_round();
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    if (m.line_pixels[i + 1] > 0) image_line_err_.put(i, m.line_error_px[i + 1]);
+  image_line_err_.add_round();
+  d.image = e;
+  r_.frames_drawn = m.frames_drawn;
+  r_.frames_kept_max = std::max(r_.frames_kept_max, image_->frames_kept());
 }
 
 template <class Has, class Value>
@@ -84,6 +126,7 @@ void Measurer::put_lines(StreamingStatsBlock& block, bool every, Has has, Value 
 }
 
 void Measurer::refresh(const RefreshRecord& rr) {
+  if (image_) image_->forget_before(rr);
   if (rr.vblank < measure_from_) return;
   if (spec_.bands_csv)
     for (const ShownBand& b : rr.bands) out_.band(BandRow{b, rr.refresh});
@@ -140,6 +183,7 @@ void Measurer::refresh(const RefreshRecord& rr) {
     frame_.add_round();
   }
   ++r_.measured;
+  if (image_) measure_image(rr, d);
   out_.frame(d);
   measure_lines(rr);
 }
@@ -195,8 +239,20 @@ void Measurer::finish() {
   for (std::size_t k = 0; k < std::size(frame_stats); ++k) *frame_stats[k] = frame_.stats(k).summary();
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     const int l = lines_[i].line;
-    r_.lines.push_back({l, panel_.physical_index(l), display::to_string(panel_.eye_of_line(l)),
-                        line_err_.stats(i).summary(), line_lat_.stats(i).summary()});
+    r_.lines.push_back({l,
+                        panel_.physical_index(l),
+                        display::to_string(panel_.eye_of_line(l)),
+                        line_err_.stats(i).summary(),
+                        line_lat_.stats(i).summary(),
+                        {}});
+    if (image_) r_.lines.back().image_error_px = image_line_err_.stats(i).summary();
+  }
+  if (image_) {
+    Distribution* image_stats[] = {&r_.image_error_px, &r_.image_error_px_max, &r_.image_mae,
+                                   &r_.image_rmse,     &r_.image_psnr_db,      &r_.holes_disocclusion,
+                                   &r_.holes_outside};
+    for (std::size_t k = 0; k < std::size(image_stats); ++k)
+      *image_stats[k] = image_frame_.stats(k).summary();
   }
 }
 
@@ -224,6 +280,10 @@ const std::vector<Duration>& Measurer::photon_offsets(const display::Panel::Refr
 
 StreamingStats Measurer::pixel_stats() {
   return StreamingStats(StreamingStats::kDefaultRelativeError, kPixelResolution);
+}
+
+StreamingStats Measurer::share_stats() {
+  return StreamingStats(StreamingStats::kDefaultRelativeError, 1e-9);
 }
 
 StreamingStats Measurer::ms_stats() {

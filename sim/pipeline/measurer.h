@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "display/panel.h"
@@ -14,6 +15,7 @@
 #include "sim/metrics/streaming_stats.h"
 #include "sim/metrics/streaming_stats_block.h"
 #include "sim/pipeline/experiment.h"
+#include "sim/pipeline/image_measure.h"
 #include "sim/pipeline/vwg_loop.h"
 
 namespace mtp::sim {
@@ -39,6 +41,8 @@ class Measurer final : public RefreshSink {
 
   // Measures one refresh (those before the warm-up, or showing no tracked frame, are skipped).
   void refresh(const RefreshRecord& rr) override;
+  // Every frame as it starts (the image path keeps its render pose).
+  void frame(const FrameRecord& f) override;
 
   // The measured lines: the band and pose each shows, then every point's error in one batch where the
   // model allows it (metrics/error_batch.h: bit for bit error_px), then the statistics in line order.
@@ -48,6 +52,9 @@ class Measurer final : public RefreshSink {
 
   // The statistics into the result, once the run is over.
   void finish();
+
+  // The image path's measure of one refresh (ImageMeasure) into d and the per-line statistics.
+  void measure_image(const RefreshRecord& rr, DisplayedFrame& d);
 
  private:
   // One round of a per-line block: value(i) for every measured line i where has(i), written as one
@@ -103,6 +110,15 @@ class Measurer final : public RefreshSink {
   static StreamingStats ms_stats();
   // Per displayed frame, in finish()'s order: error (mean and max over the reference line's points),
   // small-angle error, latency and its spans, horizon.
+  // The image path ([render] kind other than none): the measure, its lines ([0] the reference line, then
+  // the measured lines), their eyes, and its statistics per line and per refresh (ImageFrameErrors' order).
+  std::unique_ptr<ImageMeasure> image_;
+  std::vector<int> image_lines_;
+  std::vector<std::vector<std::size_t>> image_eyes_;
+  StreamingStatsBlock image_line_err_{0, pixel_stats()};
+  StreamingStatsBlock image_frame_{{pixel_stats(), pixel_stats(), pixel_stats(), pixel_stats(), pixel_stats(),
+                                    share_stats(), share_stats()}};
+  static StreamingStats share_stats();
   StreamingStatsBlock frame_{{pixel_stats(), pixel_stats(), pixel_stats(), ms_stats(), ms_stats(), ms_stats(),
                               ms_stats(), ms_stats(), ms_stats(), ms_stats()}};
 };

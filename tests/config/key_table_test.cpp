@@ -13,6 +13,7 @@
 #include "sim/config/key_table.h"
 #include "sim/config/tracker_config.h"
 #include "sim/pipeline/render_cost_registry.h"
+#include "sim/pipeline/render_registry.h"
 #include "sim/pipeline/warp.h"
 #include "sim/pipeline/warp_registry.h"
 #include "test_support.h"
@@ -89,8 +90,8 @@ TEST_CASE("The key table states the defaults the readers use and the conditions 
 TEST_CASE("An empty experiment reads every unconditional key at the default the key table states",
           "[config]") {
   const auto keys = sim::experiment_keys();
-  auto doc =
-      config::Document::parse("[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n", "<stem>.toml");
+  auto doc = config::Document::parse("[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[render]\n",
+                                     "<stem>.toml");
   sim::read_all_tables(*doc);
   const nlohmann::json& read = doc->as_read();
   int checked = 0;
@@ -176,4 +177,5 @@ TEST_CASE("The key table states every key of every registered kind, under its ki
   check("predictor", "kind", tracking::predictor_entries());
   check("render_cost", "kind", sim::render_cost_entries());
   check("compositor", "warp", sim::warp_entries());
+  check("render", "kind", sim::render_entries());
 }

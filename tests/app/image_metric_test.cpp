@@ -1,0 +1,211 @@
+// The error measured in the pixels shown ([render] kind = "raster", sim/pipeline/image_measure.h) held
+// against the analytic metric (sim/metrics/mtp_error.h): derivations in docs/models.md, "The error in the
+// pixels shown".
+#include <catch2/catch.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/texture.h"
+#include "sim/config/config.h"
+#include "sim/config/experiment_config.h"
+#include "sim/pipeline/experiment.h"
+#include "sim/pipeline/experiment_csv.h"
+#include "test_support.h"
+
+using namespace mtp;
+using namespace mtp::sim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A textured, diffusely lit square of half-size `half` facing the origin: the z = 0 square facing +Z,
+// moved to z = −distance and turned by `turn`.
+render::Object wall(const glm::dmat4& turn, double distance, double half) {
+  render::Object o;
+  o.mesh = render::grid_plane(8);
+  o.model = turn * glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -distance)) *
+            glm::scale(glm::dmat4(1.0), glm::dvec3(half, half, 1.0));
+  o.material.ambient = glm::vec3(0.3f);
+  o.material.diffuse = glm::vec3(0.7f);
+  o.material.texture = std::make_shared<const render::Texture>(render::benchmark_texture());
+  o.material.uv_scale = {16.0f, 16.0f};
+  return o;
+}
+
+render::Scene lit(render::Scene s) {
+  s.lighting.ambient = glm::vec3(1.0f);
+  s.lighting.directional.push_back({glm::normalize(glm::vec3(0.3f, 0.8f, 0.5f)), glm::vec3(0.6f)});
+  return s;
+}
+
+// A closed room: six walls `distance` from the centre of rotation, every direction covered.
+std::shared_ptr<const render::Scene> room(double distance) {
+  render::Scene s;
+  const glm::dvec3 y(0, 1, 0), x(1, 0, 0);
+  for (double deg : {0.0, 90.0, 180.0, 270.0})
+    s.objects.push_back(wall(glm::rotate(glm::dmat4(1.0), glm::radians(deg), y), distance, distance));
+  for (double deg : {90.0, -90.0})
+    s.objects.push_back(wall(glm::rotate(glm::dmat4(1.0), glm::radians(deg), x), distance, distance));
+  return std::make_shared<const render::Scene>(lit(std::move(s)));
+}
+
+// One wall ahead at z = −distance.
+std::shared_ptr<const render::Scene> front_wall(double distance, double half) {
+  render::Scene s;
+  s.objects.push_back(wall(glm::dmat4(1.0), distance, half));
+  return std::make_shared<const render::Scene>(lit(std::move(s)));
+}
+
+// A 64 × 64-pixel-per-eye experiment, every line measured at every pixel of eye 0.
+std::string small(const std::string& motion, const std::string& more = "", double ppd = 2.0) {
+  return "[experiment]\nduration_s = 1.0\nwarmup_s = 0.2\n" + motion +
+         "[display]\nrefresh_hz = 90.0\nvblank_ms = 1.0\nrows = 64\ncolumns = 64\nscanout = \"rolling\"\n"
+         "[app]\nrender_time_ms = 8.0\n" +
+         more + "[metrics]\npixels_per_degree = " + std::to_string(ppd) + "\nlines = 0\ncolumns = 64\n";
+}
+
+ExperimentSpec spec_of(const std::string& text, std::shared_ptr<const render::Scene> scene,
+                       const char* name) {
+  test::ScratchDir dir(name);
+  ExperimentSpec s = load_experiment(test::write_text(dir.path() / "e.toml", text));
+  s.render.kind = RenderKind::raster;
+  s.render.reference_bands = 4;
+  s.render.far_m = 1000;
+  s.scene = std::move(scene);
+  return s;
+}
+
+// Per line, |image − analytic| of the means over the run: their mean and largest over the lines.
+struct LineDifference {
+  double mean = 0, max = 0;
+};
+LineDifference line_difference(const ExperimentResult& r) {
+  LineDifference d;
+  std::size_t n = 0;
+  for (const LineStats& l : r.lines) {
+    // Every refresh measured in both: 64 analytic points per line and eye, one image value per line.
+    REQUIRE(l.image_error_px.count > 0);
+    REQUIRE((l.error_px.count == 64 * l.image_error_px.count ||
+             l.error_px.count == 128 * l.image_error_px.count));
+    const double diff = std::abs(l.image_error_px.mean - l.error_px.mean);
+    d.mean += diff, d.max = std::max(d.max, diff), ++n;
+  }
+  REQUIRE(n == 64);
+  d.mean /= double(n);
+  return d;
+}
+
+const char* const kQuickstartMotion =
+    "[motion]\nkind = \"constant_turn\"\nspeed_deg_s = 100.0\naxis = \"yaw\"\n";
+const char* const kLateWarp = "[compositor]\nenabled = true\nmargin_ms = 2.0\nwarp_ms = 1.0\n";
+
+}  // namespace
+
+TEST_CASE("rotation only: the image's geometric error per line equals the analytic projected error",
+          "[app][image]") {
+  // The eyes at the centre of rotation (no IPD, no neck): every depth acts as infinity, so the room's
+  // walls are the photosphere's stand-in and the analytic metric's depth_m = infinity applies.
+  const std::string warp = GENERATE(std::string(), std::string(kLateWarp));
+  INFO("compositor: " << (warp.empty() ? "none" : "orientation warp"));
+  const ExperimentSpec s = spec_of(small(kQuickstartMotion, warp), room(20.0), "mtp_image_rot");
+  const ExperimentResult r = run_experiment(s);
+  REQUIRE(r.measured > 50);
+  // 100°/s × about 23 ms × 2 px/° without a warp, less with one.
+  REQUIRE(r.error_px.mean > (warp.empty() ? 4.0 : 1.0));
+  const LineDifference d = line_difference(r);
+  WARN("image vs analytic per line: mean " << d.mean << " max " << d.max << " px (analytic "
+                                           << r.error_px.mean << ")");
+  CHECK(d.mean < 0.1);
+  CHECK(d.max < 0.1);
+  // Per refresh: the reference line's mean against error_px (the same points).
+  for (const DisplayedFrame& f : r.frames) CHECK(std::abs(f.image->error_px - f.error_px) < 0.1);
+}
+
+TEST_CASE("rotation only over a recorded trace: the image's geometric error per line equals the analytic",
+          "[app][image]") {
+  const auto trace = test::shared_file("traces/public/nasrabadi2019/Traces/FPE9VT/FPE9VT_4.csv");
+  if (!trace) return;
+  const std::string motion = "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"" +
+                             trace->string() +
+                             "\"\ninterpolation = \"squad\"\nmax_gap_ms = 250.0\nmax_speed_deg_s = 2000.0\n";
+  const ExperimentSpec s = spec_of(small(motion), room(20.0), "mtp_image_trace");
+  const ExperimentResult r = run_experiment(s);
+  REQUIRE(r.measured > 50);
+  REQUIRE(r.error_px.mean > 0.05);
+  const LineDifference d = line_difference(r);
+  WARN("image vs analytic per line: mean " << d.mean << " max " << d.max << " px (analytic "
+                                           << r.error_px.mean << ")");
+  CHECK(d.mean < 0.1);
+  CHECK(d.max < 0.1);
+}
+
+TEST_CASE(
+    "a scene at one finite depth with eye translation: the image error equals the analytic at that depth",
+    "[app][image]") {
+  // A wall 0.5 m ahead of the eyes (at rest), the eyes 80 mm ahead of the neck and ±32 mm aside: a yaw
+  // of ±5° at 1 Hz moves them, and the parallax f·Δx/d is a pixel and more. A narrow field of view
+  // (10 px/°, ±3.2°) keeps the wall's view depth within 0.5% of d across the image as the head turns.
+  const double d = 0.5, forward = 0.08;
+  const std::string motion =
+      "[motion]\nkind = \"sinusoid\"\namplitude_deg = 5.0\nfrequency_hz = 1.0\naxis = \"yaw\"\n";
+  std::string text = small(motion, "", 10.0);
+  text += "ipd_mm = 64.0\nneck_forward_mm = 80.0\n";
+  ExperimentSpec s = spec_of(text + "depth_m = 0.5\n", front_wall(d + forward, 1.0), "mtp_image_depth");
+  const ExperimentResult r = run_experiment(s);
+  REQUIRE(r.measured > 50);
+  const LineDifference diff = line_difference(r);
+  WARN("image vs analytic per line: mean " << diff.mean << " max " << diff.max << " px (analytic "
+                                           << r.error_px.mean << ")");
+  CHECK(diff.mean < 0.1);
+  CHECK(diff.max < 0.1);
+  // The depth matters: at infinity the analytic error differs from the image's by far more.
+  const ExperimentResult far = run_experiment(spec_of(text, front_wall(d + forward, 1.0), "mtp_image_inf"));
+  WARN("against the analytic at infinity: " << line_difference(far).mean);
+  CHECK(line_difference(far).mean > 0.3);
+}
+
+TEST_CASE("a still head: no geometric error, and a photometric error only of the warp's filtering",
+          "[app][image]") {
+  const std::string warp = GENERATE(std::string(), std::string(kLateWarp));
+  INFO("compositor: " << (warp.empty() ? "none" : "orientation warp"));
+  const std::string still = "[motion]\nkind = \"constant_turn\"\nspeed_deg_s = 0.0\n";
+  const ExperimentResult r = run_experiment(spec_of(small(still, warp), room(20.0), "mtp_image_still"));
+  REQUIRE(r.measured > 50);
+  CHECK(r.image_error_px_max.max < 1e-6);
+  CHECK(r.error_px_max.max < 1e-6);
+  WARN("still: mae max " << r.image_mae.max << " psnr min " << r.image_psnr_db.min);
+  CHECK(r.image_mae.max == 0.0);  // H = I: the bilinear fetch at texel centres is the texel
+  CHECK(r.holes_outside.max == 0.0);
+}
+
+TEST_CASE("a moving head: the photometric error grows and the warp's border shows as outside holes",
+          "[app][image]") {
+  const ExperimentResult r =
+      run_experiment(spec_of(small(kQuickstartMotion, kLateWarp), room(20.0), "mtp_image_moving"));
+  CHECK(r.image_mae.mean > 1.0);
+  CHECK(r.image_psnr_db.mean < 40.0);
+  CHECK(r.holes_outside.mean > 0.0);  // the warp turns the frame: its edge columns have no source
+}
+
+TEST_CASE("the image path's results are the same across reruns and render thread counts", "[app][image]") {
+  ExperimentSpec s = spec_of(small(kQuickstartMotion, kLateWarp), room(20.0), "mtp_image_det");
+  s.duration = Duration::ms(500);
+  s.loop.end = TimePoint::origin() + s.duration;
+  const std::string one = frames_csv(run_experiment(s)) + rows_csv(run_experiment(s));
+  s.render.threads = 3;
+  const std::string three = frames_csv(run_experiment(s)) + rows_csv(run_experiment(s));
+  CHECK(one == three);
+  CHECK(one.find("image_error_px") != std::string::npos);
+}
+
+TEST_CASE("a [render] kind = raster without a scene is refused at its kind", "[app][image][config]") {
+  test::ScratchDir dir("mtp_image_noscene");
+  const auto file =
+      test::write_text(dir.path() / "e.toml", small(kQuickstartMotion) + "[render]\nkind = \"raster\"\n");
+  try {
+    (void)load_experiment(file);
+    FAIL("accepted");
+  } catch (const config::ConfigError& e) {
+    CHECK_THAT(e.what(), Contains("e.toml") && Contains("kind") && Contains("[scene]"));
+  }
+}

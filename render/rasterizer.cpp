@@ -452,6 +452,18 @@ void add_tile_counts(const std::vector<detail::TileCounts>& counts, RasterStats&
   }
 }
 
+// The photosphere behind what was drawn: consecutive bands of rows, one per thread.
+std::size_t photosphere_stage(const Photosphere& photosphere, const Target& to, Framebuffer& fb) {
+  std::vector<std::size_t> filled(static_cast<std::size_t>(to.threads));
+  on_threads(to.threads, [&](int k) {
+    filled[static_cast<std::size_t>(k)] = draw_photosphere(
+        photosphere, to.camera, fb, fb.height() * k / to.threads, fb.height() * (k + 1) / to.threads);
+  });
+  std::size_t sum = 0;
+  for (const std::size_t n : filled) sum += n;
+  return sum;
+}
+
 }  // namespace
 
 RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, const RasterOptions& options) {
@@ -479,6 +491,7 @@ RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb, cons
                                 options.shading, sc.verts};
     add_tile_counts(traverse_stage(shader, to, sc.chunks, chunks, more_objects, fb), stats);
   }
+  if (scene.photosphere) stats.photosphere_pixels = photosphere_stage(*scene.photosphere, to, fb);
   return stats;
 }
 

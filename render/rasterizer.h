@@ -74,7 +74,8 @@ struct RasterStats {
   // triangles drawn skipped because their block was behind (SIMD path).
   std::size_t occluded_tile_triangles = 0;
   std::size_t occluded_quads = 0;
-  std::size_t simd_tiles = 0;  // tiles drawn on the SIMD path (0 where the CPU has no 8-lane target)
+  std::size_t simd_tiles = 0;          // tiles drawn on the SIMD path (0 where the CPU has no 8-lane target)
+  std::size_t photosphere_pixels = 0;  // pixels (some sample at the far plane) given the scene's photosphere
 };
 
 // Per-vertex values interpolated over a triangle.
@@ -195,7 +196,8 @@ void traverse(const SetupTriangle& t, int tx0, int ty0, int tx1, int ty1, Fragme
 // Draws every object of the scene into fb (not cleared first). Pixel (x, y) has its centre at
 // (x + 0.5, y + 0.5), y up; depth is NDC z mapped to [0, 1], tested LESS and written; counter-clockwise
 // triangles are front faces. With 4× MSAA, coverage and depth are per sample and a pixel is shaded once
-// per triangle at its centre.
+// per triangle at its centre. Then, with a photosphere, every sample still at depth >= 1 (nothing drawn
+// there) takes it along its pixel centre's direction (draw_photosphere, rows split over the threads).
 RasterStats draw(const Scene& scene, const Camera& camera, Framebuffer& fb,
                  const RasterOptions& options = {});
 // Clears to the scene's clear colour and depth 1, draws, resolves: one frame.

@@ -37,14 +37,18 @@ Bvh RayCaster::build(const Scene& scene, std::vector<glm::vec3>& world, std::vec
 RayCaster::RayCaster(const Scene& scene) : scene_(scene), bvh_(build(scene, world_, normal_, uv_, tris_)) {}
 
 Rgba8 RayCaster::trace(const Ray& ray, const glm::vec3& eye) const {
-  return shade_hit(bvh_.closest_hit(ray), eye);
+  const std::optional<RayHit> hit = bvh_.closest_hit(ray);
+  return hit ? shade_hit(*hit, eye) : background(glm::dvec3(ray.direction));
 }
 
-Rgba8 RayCaster::shade_hit(const std::optional<RayHit>& hit, const glm::vec3& eye) const {
-  if (!hit) return scene_.clear_color;
-  const TriangleRef& t = tris_[hit->triangle];
-  const float w0 = 1.0f - hit->u - hit->v;
-  const auto mix = [&](const auto& a) { return w0 * a[t.v[0]] + hit->u * a[t.v[1]] + hit->v * a[t.v[2]]; };
+Rgba8 RayCaster::background(const glm::dvec3& direction) const {
+  return scene_.photosphere ? scene_.photosphere->colour(direction) : scene_.clear_color;
+}
+
+Rgba8 RayCaster::shade_hit(const RayHit& hit, const glm::vec3& eye) const {
+  const TriangleRef& t = tris_[hit.triangle];
+  const float w0 = 1.0f - hit.u - hit.v;
+  const auto mix = [&](const auto& a) { return w0 * a[t.v[0]] + hit.u * a[t.v[1]] + hit.v * a[t.v[2]]; };
   const Material& m = scene_.objects[t.object].material;
   const glm::vec3 p = mix(world_);
   glm::vec3 n = glm::normalize(mix(normal_));
@@ -95,8 +99,9 @@ void for_each_hit(const Bvh& bvh, const Camera& camera, F&& f) {
 ColorImage RayCaster::render(const Camera& camera) const {
   ColorImage img(camera.projection.width(), camera.projection.height());
   const glm::vec3 eye(camera.position());
-  for_each_hit(bvh_, camera,
-               [&](int x, int y, const std::optional<RayHit>& hit) { img.at(x, y) = shade_hit(hit, eye); });
+  for_each_hit(bvh_, camera, [&](int x, int y, const std::optional<RayHit>& hit) {
+    img.at(x, y) = hit ? shade_hit(*hit, eye) : background(camera.ray_direction({x + 0.5, y + 0.5}));
+  });
   return img;
 }
 

@@ -22,11 +22,12 @@ class RayCaster {
  public:
   explicit RayCaster(const Scene& scene);  // builds the BVH over the scene's world-space triangles
 
-  // The colour seen along a world-space ray; the scene's clear colour on a miss.
+  // The colour seen along a world-space ray; on a miss the scene's photosphere along it, or its clear colour.
   Rgba8 trace(const Ray& ray, const glm::vec3& eye) const;
   // The image of width × height pixels (the camera's projection scaled to that size): one ray through
   // each pixel centre (x + 0.5, y + 0.5), y up, the rays of each 4×4 pixel block traced as one packet.
-  // Textures are sampled bilinearly from level 0 (a ray has no screen-space derivatives here).
+  // Textures are sampled bilinearly from level 0 (a ray has no screen-space derivatives here). A ray that
+  // hits nothing shows the photosphere along the pixel centre's direction, as the rasterizer draws it.
   ColorImage render(const Camera& camera) const;
   // Which pixels a ray hits (true) — the coverage the rasterizer must match away from silhouettes.
   std::vector<bool> hit_mask(const Camera& camera) const;
@@ -37,8 +38,10 @@ class RayCaster {
     std::uint32_t object;
     std::uint32_t v[3];  // indices into the world-space vertex arrays
   };
-  // The colour of a hit (shading.h), the clear colour for none.
-  Rgba8 shade_hit(const std::optional<RayHit>& hit, const glm::vec3& eye) const;
+  // The colour of a hit (shading.h).
+  Rgba8 shade_hit(const RayHit& hit, const glm::vec3& eye) const;
+  // What a miss along a world-space direction shows: the photosphere there, else the clear colour.
+  Rgba8 background(const glm::dvec3& direction) const;
   const Scene& scene_;
   std::vector<glm::vec3> world_, normal_;
   std::vector<glm::vec2> uv_;

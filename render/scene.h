@@ -1,12 +1,14 @@
 // scene.h: what a frame draws (objects, materials, lights, clear colour), and the benchmark scene.
 //
 // Models: a list of objects, each a mesh with a model matrix and one material, lit by one Lighting
-// (shading.h); normals go through the inverse transpose of the model's upper 3×3. The benchmark scene and
-// camera are scene-spec.md §1–§5 exactly; backdrop_scene puts a wall behind it.
+// (shading.h); normals go through the inverse transpose of the model's upper 3×3; behind them the clear
+// colour or a photosphere (photosphere.h). The benchmark scene and camera are scene-spec.md §1–§5 exactly;
+// backdrop_scene puts a wall behind it.
 // Ignores: scene graphs, animation, instancing.
 // Source: scene-spec.md §1–§5.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -14,6 +16,7 @@
 #include "render/camera.h"
 #include "render/image.h"
 #include "render/mesh.h"
+#include "render/photosphere.h"
 #include "render/shading.h"
 
 namespace mtp::render {
@@ -28,6 +31,8 @@ struct Scene {
   std::vector<Object> objects;
   Lighting lighting;
   Rgba8 clear_color{26, 26, 38, 255};  // (0.1, 0.1, 0.15, 1) as RGBA8
+  // Drawn where no object is (instead of the clear colour) by both renderers; null = none.
+  std::shared_ptr<const Photosphere> photosphere;
 };
 
 // The spec's scene with the UV sphere of `stacks` stacks (50, 158, 500), optionally textured:

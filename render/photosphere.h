@@ -1,0 +1,81 @@
+// photosphere.h: a panorama of every direction at infinity, drawn behind a frame's geometry.
+//
+// Models: the book's photosphere (§7.5) sampled along a view direction, bilinearly: an equirectangular
+// image (longitude across, wrapping at its seam; latitude down, clamped at the poles) or six cube faces
+// +X −X +Y −Y +Z −Z (OpenGL's face orientation, each face top row first as its file stores it, clamped at
+// its edges). A pixel whose depth is still the far plane takes it along its centre's direction under the
+// camera's rotation; the camera's translation is ignored (at infinity: no parallax).
+// Ignores: filtering across cube faces, mipmaps (a panorama is magnified in a headset), HDR, light fields.
+// Source: the book's §7.5; OpenGL 4.6 §8.13 table 8.19; docs/models.md, "Photosphere".
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string_view>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "render/camera.h"
+#include "render/framebuffer.h"
+#include "render/image.h"
+
+namespace mtp::render {
+
+enum class PhotosphereLayout { equirect, cube };
+inline constexpr std::array<std::string_view, 2> kPhotosphereLayoutNames{"equirect", "cube"};
+
+// Equirectangular coordinates of a direction (any length > 0), both in [0, 1]: u across from the left
+// edge, u = 1/2 + atan2(x, −z)/(2π) (−Z, the default view, at the centre; +X at 3/4, a turn to the right),
+// v down from the top row, v = 1/2 − atan2(y, √(x² + z²))/π (+Y at 0).
+glm::dvec2 equirect_uv(const glm::dvec3& direction);
+// The unit direction at equirectangular coordinates (u, v): equirect_uv's inverse.
+glm::dvec3 equirect_direction(const glm::dvec2& uv);
+
+// A cube face and the coordinates on it, s across from the face's left edge, t down from its top row, both
+// in [0, 1]. Faces in the order +X −X +Y −Y +Z −Z (0..5), the major axis the largest |component| (ties:
+// x, then y); (s, t) = ((sc/|ma| + 1)/2, (tc/|ma| + 1)/2) with OpenGL's (sc, tc) per face: +X (−z, −y),
+// −X (z, −y), +Y (x, z), −Y (x, −z), +Z (x, −y), −Z (−x, −y).
+struct CubeUv {
+  int face = 0;
+  glm::dvec2 st{0.5};
+};
+CubeUv cube_face_uv(const glm::dvec3& direction);
+// The unit direction at (s, t) on a face: cube_face_uv's inverse.
+glm::dvec3 cube_direction(const CubeUv& at);
+
+class Photosphere {
+ public:
+  // An equirectangular image of at least 2 × 1 texels (any aspect; 2:1 has square texels at the equator).
+  static Photosphere equirect(ColorImage image);
+  // Six square faces of one size, +X −X +Y −Y +Z −Z.
+  static Photosphere cube(std::array<ColorImage, 6> faces);
+  // A strip of six square faces side by side (width = 6 × height), +X −X +Y −Y +Z −Z from the left.
+  static Photosphere cube_strip(const ColorImage& strip);
+  // Reads an image file (PNG, EXR or any format OpenImageIO reads, as 8-bit RGB or RGBA) in `layout`
+  // (a cube as a strip). Throws std::runtime_error naming the path and the problem.
+  static Photosphere load(const std::filesystem::path& path, PhotosphereLayout layout);
+
+  PhotosphereLayout layout() const { return layout_; }
+  // The images: one (equirect) or six (cube faces), row 0 at the bottom as every ColorImage.
+  const std::vector<ColorImage>& images() const { return images_; }
+
+  // The bilinear sample along a direction (any length > 0), RGBA in [0, 1].
+  glm::vec4 sample(const glm::dvec3& direction) const;
+  // The sample rounded to 8 bits, alpha 255: what a pixel shows.
+  Rgba8 colour(const glm::dvec3& direction) const;
+
+ private:
+  Photosphere(PhotosphereLayout layout, std::vector<ColorImage> images);
+  PhotosphereLayout layout_;
+  std::vector<ColorImage> images_;
+};
+
+// Writes the photosphere, along each pixel centre's world direction under the camera's rotation, into
+// every sample of rows [row_begin, row_end) of fb whose depth is still >= 1 (the far plane: nothing was
+// drawn there; depth is untouched). Returns the number of pixels with at least one such sample.
+std::size_t draw_photosphere(const Photosphere& photosphere, const Camera& camera, Framebuffer& fb,
+                             int row_begin, int row_end);
+
+}  // namespace mtp::render

@@ -5,11 +5,13 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "render/photosphere.h"
 #include "render/texture.h"
 #include "sim/config/config.h"
 #include "sim/config/experiment_config.h"
 #include "sim/pipeline/experiment.h"
 #include "sim/pipeline/experiment_csv.h"
+#include "sim/pipeline/image_measure.h"
 #include "test_support.h"
 
 using namespace mtp;
@@ -47,6 +49,20 @@ std::shared_ptr<const render::Scene> room(double distance) {
   for (double deg : {90.0, -90.0})
     s.objects.push_back(wall(glm::rotate(glm::dmat4(1.0), glm::radians(deg), x), distance, distance));
   return std::make_shared<const render::Scene>(lit(std::move(s)));
+}
+
+// Only a photosphere: an equirectangular checker of 8° squares with a hue ramp, at infinity everywhere.
+std::shared_ptr<const render::Scene> photosphere() {
+  render::ColorImage pano(360, 180);
+  for (int y = 0; y < pano.height; ++y)
+    for (int x = 0; x < pano.width; ++x) {
+      const bool dark = ((x / 8) + (y / 8)) % 2 == 0;
+      pano.at(x, y) = render::Rgba8(dark ? 40 : 220, static_cast<std::uint8_t>(x * 255 / 360),
+                                    static_cast<std::uint8_t>(y * 255 / 180), 255);
+    }
+  render::Scene s;
+  s.photosphere = std::make_shared<const render::Photosphere>(render::Photosphere::equirect(std::move(pano)));
+  return std::make_shared<const render::Scene>(std::move(s));
 }
 
 // One wall ahead at z = −distance.
@@ -103,11 +119,18 @@ const char* const kLateWarp = "[compositor]\nenabled = true\nmargin_ms = 2.0\nwa
 
 TEST_CASE("rotation only: the image's geometric error per line equals the analytic projected error",
           "[app][image]") {
-  // The eyes at the centre of rotation (no IPD, no neck): every depth acts as infinity, so the room's
-  // walls are the photosphere's stand-in and the analytic metric's depth_m = infinity applies.
+  // A photosphere is at infinity: the analytic metric's depth_m = infinity applies, with or without IPD
+  // and neck offsets (no parallax at infinity). The room's walls, with the eyes at the centre of rotation
+  // (no IPD, no neck), act as infinity too: a rotation about the eye moves no point of any depth.
   const std::string warp = GENERATE(std::string(), std::string(kLateWarp));
-  INFO("compositor: " << (warp.empty() ? "none" : "orientation warp"));
-  const ExperimentSpec s = spec_of(small(kQuickstartMotion, warp), room(20.0), "mtp_image_rot");
+  const int scene = GENERATE(0, 1, 2);
+  INFO("compositor: " << (warp.empty() ? "none" : "orientation warp") << "; scene "
+                      << (scene == 0   ? "room"
+                          : scene == 1 ? "photosphere"
+                                       : "photosphere, IPD and neck"));
+  std::string text = small(kQuickstartMotion, warp);
+  if (scene == 2) text += "ipd_mm = 64.0\nneck_forward_mm = 80.0\nneck_up_mm = 60.0\n";
+  const ExperimentSpec s = spec_of(text, scene == 0 ? room(20.0) : photosphere(), "mtp_image_rot");
   const ExperimentResult r = run_experiment(s);
   REQUIRE(r.measured > 50);
   // 100°/s × about 23 ms × 2 px/° without a warp, less with one.
@@ -128,7 +151,7 @@ TEST_CASE("rotation only over a recorded trace: the image's geometric error per 
   const std::string motion = "[motion]\nkind = \"trace\"\nformat = \"nasrabadi\"\npath = \"" +
                              trace->string() +
                              "\"\ninterpolation = \"squad\"\nmax_gap_ms = 250.0\nmax_speed_deg_s = 2000.0\n";
-  const ExperimentSpec s = spec_of(small(motion), room(20.0), "mtp_image_trace");
+  const ExperimentSpec s = spec_of(small(motion), photosphere(), "mtp_image_trace");
   const ExperimentResult r = run_experiment(s);
   REQUIRE(r.measured > 50);
   REQUIRE(r.error_px.mean > 0.05);
@@ -208,4 +231,50 @@ TEST_CASE("a [render] kind = raster without a scene is refused at its kind", "[a
   } catch (const config::ConfigError& e) {
     CHECK_THAT(e.what(), Contains("e.toml") && Contains("kind") && Contains("[scene]"));
   }
+}
+
+TEST_CASE("vsync off: the composed panel's tear boundaries are the lines the bands name", "[app][image]") {
+  // Each composed line is matched, independently, against every frame's own image drawn at its render
+  // pose: the lines where the matching frame changes are the tear lines, and each band's lines match its
+  // frame.
+  const std::string text = small(kQuickstartMotion, "[present]\nmode = \"immediate\"\n");
+  const ExperimentSpec s = spec_of(text, room(20.0), "mtp_image_tear");
+  const display::Panel panel(s.panel);
+  LoopConfig loop = s.loop;
+  loop.render_time = Duration::ms(3);  // three or four frames per refresh: tears on most refreshes
+  const LoopResult run = run_vwg_loop(panel, loop, *s.motion.truth);
+  ImageMeasure image(s.render, s.scene, s.metric.model, panel, WarpKind::none, *s.motion.truth);
+  for (const FrameRecord& f : run.frames) image.frame(f);
+  const Projection& proj = s.metric.model->eyes()[0].projection;
+  int torn = 0;
+  for (const RefreshRecord& rr : run.refreshes) {
+    if (rr.tear_lines.empty() || rr.bands.front().frame_id < 0 || rr.vblank < TimePoint::origin() + s.warmup)
+      continue;
+    (void)image.measure(rr, {}, {}, {});
+    const render::ColorImage& shown = image.panel_images()[0];
+    // The frames this refresh shows, each drawn whole by the rasterizer at its render pose.
+    std::map<std::int64_t, render::ColorImage> own;
+    for (const ShownBand& b : rr.bands) {
+      const render::Camera c = render::eye_camera(run.frames[std::size_t(b.frame_id)].render_pose,
+                                                  s.metric.model->eyes()[0].offset, proj, 0.1, 1000.0);
+      own.emplace(b.frame_id, render::render_frame(*s.scene, c, proj.width(), proj.height()));
+    }
+    std::vector<int> boundaries;
+    std::int64_t last = -2;
+    for (int line = 0; line < panel.lines(); ++line) {
+      const int y = panel.lines() - 1 - panel.physical_index(line);
+      std::int64_t match = -1;
+      for (const auto& [id, img] : own)
+        if (std::equal(&shown.at(0, y), &shown.at(0, y) + shown.width, &img.at(0, y))) {
+          REQUIRE(match == -1);  // the frames differ on every line (a turning head)
+          match = id;
+        }
+      REQUIRE(match >= 0);
+      if (last != -2 && match != last) boundaries.push_back(line);
+      last = match;
+    }
+    CHECK(boundaries == rr.tear_lines);
+    ++torn;
+  }
+  CHECK(torn > 20);
 }

@@ -169,9 +169,13 @@ TEST_CASE(
   // of ±5° at 1 Hz moves them, and the parallax f·Δx/d is a pixel and more. A narrow field of view
   // (10 px/°, ±3.2°) keeps the wall's view depth within 0.5% of d across the image as the head turns.
   const double d = 0.5, forward = 0.08;
+  // With a positional late warp, the frame is re-projected through its depth to the warp's whole pose:
+  // the analytic metric's points at depth_m move the same way.
   const std::string motion =
       "[motion]\nkind = \"sinusoid\"\namplitude_deg = 5.0\nfrequency_hz = 1.0\naxis = \"yaw\"\n";
-  std::string text = small(motion, "", 10.0);
+  const std::string warp = GENERATE(std::string(), std::string(kLateWarp) + "warp = \"positional\"\n");
+  INFO("compositor: " << (warp.empty() ? "none" : "positional warp"));
+  std::string text = small(motion, warp, 10.0);
   text += "ipd_mm = 64.0\nneck_forward_mm = 80.0\n";
   ExperimentSpec s = spec_of(text + "depth_m = 0.5\n", front_wall(d + forward, 1.0), "mtp_image_depth");
   const ExperimentResult r = run_experiment(s);
@@ -181,7 +185,9 @@ TEST_CASE(
                                            << r.error_px.mean << ")");
   CHECK(diff.mean < 0.1);
   CHECK(diff.max < 0.1);
+  if (!warp.empty()) CHECK(r.holes_disocclusion.max + r.holes_outside.mean < 0.05);  // a plane opens none
   // The depth matters: at infinity the analytic error differs from the image's by far more.
+  if (!warp.empty()) return;
   const ExperimentResult far = run_experiment(spec_of(text, front_wall(d + forward, 1.0), "mtp_image_inf"));
   WARN("against the analytic at infinity: " << line_difference(far).mean);
   CHECK(line_difference(far).mean > 0.3);
@@ -277,4 +283,23 @@ TEST_CASE("vsync off: the composed panel's tear boundaries are the lines the ban
     ++torn;
   }
   CHECK(torn > 20);
+}
+
+TEST_CASE("the image path keeps only the frames that can still be shown, however long the run",
+          "[app][image]") {
+  // Memory flat in run length: the frames held at once do not grow from 1 s to 4 s, and only frames a
+  // measured refresh shows are drawn (mailbox with a 3 ms frame at 90 Hz: frames are dropped unseen).
+  ExperimentSpec s =
+      spec_of(small(kQuickstartMotion, "[present]\nmode = \"mailbox\"\n"), photosphere(), "mtp_image_kept");
+  s.loop.render_time = Duration::ms(3);
+  s.loop.image_count = 3;
+  const ExperimentResult one = run_experiment(s);
+  s.duration = Duration::s(4);
+  s.loop.end = TimePoint::origin() + s.duration;
+  const ExperimentResult four = run_experiment(s);
+  CHECK(four.frames_kept_max == one.frames_kept_max);
+  CHECK(four.frames_kept_max <= std::size_t(s.loop.image_count) + 2);
+  CHECK(four.frames_drawn <= std::uint64_t(four.measured) + 1);
+  CHECK(four.frames_drawn <= std::uint64_t(four.presentation.stats.frames_shown));
+  CHECK(four.frames_drawn < std::uint64_t(four.presentation.stats.frames_presented));  // dropped: not drawn
 }

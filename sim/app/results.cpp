@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "render/image.h"
 #include "sim/pipeline/experiment_csv.h"
 #include "sim/pipeline/experiment_summary.h"
 
@@ -53,7 +54,7 @@ class CsvFile {
 
 class CsvOutput final : public ExperimentOutput {
  public:
-  CsvOutput(const ExperimentSpec& spec, ResultsDir& dir) {
+  CsvOutput(const ExperimentSpec& spec, ResultsDir& dir) : dir_(dir) {
     if (spec.frames_csv)
       frames_ = std::make_unique<CsvFile>(dir, "frames.csv", frames_csv_header(spec.render.drawn()));
     if (spec.bands_csv) bands_ = std::make_unique<CsvFile>(dir, "bands.csv", kBandsCsvHeader);
@@ -62,6 +63,13 @@ class CsvOutput final : public ExperimentOutput {
     if (!frames_) return;
     append_csv(frames_->buffer(), d);
     frames_->maybe_flush();
+  }
+  void images(const RefreshImages& i) override {
+    const std::string stem = "refresh_" + std::to_string(i.refresh) + "_";
+    render::write_image(dir_.staged(stem + "panel.png"), i.panel);
+    render::write_image(dir_.staged(stem + "ideal.png"), i.ideal);
+    render::write_image(dir_.staged(stem + "error.png"), i.heat);
+    render::write_depth(dir_.staged(stem + "depth.exr"), i.depth);
   }
   void band(const BandRow& b) override {
     if (!bands_) return;
@@ -74,6 +82,7 @@ class CsvOutput final : public ExperimentOutput {
   }
 
  private:
+  ResultsDir& dir_;
   std::unique_ptr<CsvFile> frames_, bands_;
 };
 

@@ -193,6 +193,26 @@ void read_render_table(const config::Table& root, ExperimentSpec& s) {
       {"stages", {"draw", "warp", "compose", "geometric_error", "reference", "photometric_error"}}};
 }
 
+// [output]: the refreshes whose pictures are written, only where something is drawn.
+void read_output_table(const config::Table& root, ExperimentSpec& s) {
+  const auto table = root.optional_table("output");
+  if (!table) return;
+  const config::Table& t = *table;
+  const std::vector<double> images = t.get_doubles(
+      "images", {}, 0, Range::closed(0, 9.2e18),
+      "refresh indices whose pictures are written (panel, ideal and error PNGs, depth EXR); needs "
+      "[render] kind = \"raster\"");
+  for (double v : images) {
+    if (v != std::floor(v)) t.fail("images", "refresh indices are whole numbers, got " + std::to_string(v));
+    s.image_refreshes.push_back(static_cast<std::int64_t>(v));
+  }
+  s.images_every = t.get_int("images_every", 0, Range::non_negative(),
+                             "also every measured refresh whose index is a multiple of this (0: none)");
+  if ((!images.empty() || s.images_every > 0) && !s.render.drawn())
+    t.fail(images.empty() ? "images_every" : "images",
+           "pictures need something drawn: [render] kind = \"raster\"");
+}
+
 // Every table of the document read and checked (unknown keys included); no other file is read yet.
 struct ReadTables {
   ExperimentSpec spec;
@@ -256,6 +276,7 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
   }
   if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
   read_render_table(root, s);
+  read_output_table(root, s);
 
   const TimePoint end = TimePoint::origin() + s.duration;
   r.motion = read_motion(root, s.seed, end);

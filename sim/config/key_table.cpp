@@ -19,7 +19,8 @@ namespace {
 // Between them, these documents reach every branch of the readers. The optional tables are present (an
 // absent [present] or [tracker] is not read at all); has()-gated keys are given.
 constexpr std::string_view kBase =
-    "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[render]\n[metrics]\ndepth_m = 1\n";
+    "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[render]\n[output]\n[metrics]\ndepth_m = "
+    "1\n";
 
 // What a kind's document needs besides `kind = "..."`: the keys it requires or that open others
 // (`before` goes ahead of the kind's table: a capture's or headset's [motion] must state its kind).

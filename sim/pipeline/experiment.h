@@ -77,7 +77,11 @@ struct ExperimentSpec {
   LoopConfig loop;
   MotionSetup motion;
   StageFactory stages;
-  RenderSpec render;                           // [render]: kind none draws nothing
+  RenderSpec render;  // [render]: kind none draws nothing
+  // [output] images: the measured refreshes whose pictures are written (their indices, and every Nth
+  // refresh: refresh % images_every == 0; 0 none). Only with [render] kind other than none.
+  std::vector<std::int64_t> image_refreshes;
+  std::int64_t images_every = 0;
   std::shared_ptr<const render::Scene> scene;  // [scene]; null when the experiment declares none
   nlohmann::json config_as_read;
   std::vector<std::filesystem::path>
@@ -134,12 +138,24 @@ struct LineStats {
   Distribution image_error_px;  // per measured refresh, the mean geometric error over the line's pixels
 };
 
-// Receives measured refreshes as the run goes (frames.csv, bands.csv).
+// The pictures of one measured refresh ([output] images), both eyes side by side (left eye left), row 0
+// at the bottom: the panel as composed, the ideal images, the geometric error per pixel as a heat map
+// (black 0, through red and yellow, white at heat_max_px) and the shown surface's view depth in metres
+// (+inf at infinity, 0 where no surface).
+struct RefreshImages {
+  std::int64_t refresh = 0;
+  render::ColorImage panel, ideal, heat;
+  render::DepthImage depth;
+  double heat_max_px = 0;
+};
+
+// Receives measured refreshes as the run goes (frames.csv, bands.csv, pictures).
 class ExperimentOutput {
  public:
   virtual ~ExperimentOutput() = default;
   virtual void frame(const DisplayedFrame&) {}
   virtual void band(const BandRow&) {}
+  virtual void images(const RefreshImages&) {}
 };
 
 struct ExperimentResult {
@@ -161,6 +177,7 @@ struct ExperimentResult {
   Distribution holes_disocclusion, holes_outside;
   std::uint64_t frames_drawn = 0;
   std::size_t frames_kept_max = 0;
+  std::vector<std::pair<std::int64_t, double>> pictures;  // [output] images: (refresh, heat_max_px)
 };
 
 // Streams measured refreshes to `out` (frames and bands not kept in the result).

@@ -89,6 +89,12 @@ nlohmann::json image_definitions() {
        "application frames drawn (each eye once): only frames a measured refresh shows"},
       {"image.frames_kept_max",
        "the most frames whose images were held at once (frames that can still be shown)"},
+      {"image.pictures",
+       "[output] images: per pictured refresh, both eyes side by side (left eye left): the panel as "
+       "composed, "
+       "the ideal images, the geometric error per pixel (black 0, through red and yellow, to white at "
+       "heat_max_px; dark blue where no surface point) and the shown surface's view depth in metres (EXR; "
+       "inf at infinity, 0 where none)"},
       {"rows.image_error_px",
        "per measured line, over measured refreshes, its mean geometric error over its pixels"},
   };
@@ -145,6 +151,17 @@ nlohmann::json summary_json(const ExperimentSpec& spec, const ExperimentResult& 
                   {"holes_outside", to_json(r.holes_outside)},
                   {"frames_drawn", r.frames_drawn},
                   {"frames_kept_max", r.frames_kept_max}};
+    nlohmann::json pictures = nlohmann::json::array();
+    for (const auto& [refresh, heat_max] : r.pictures) {
+      const std::string stem = "refresh_" + std::to_string(refresh) + "_";
+      pictures.push_back({{"refresh", refresh},
+                          {"heat_max_px", heat_max},
+                          {"panel", stem + "panel.png"},
+                          {"ideal", stem + "ideal.png"},
+                          {"error", stem + "error.png"},
+                          {"depth", stem + "depth.exr"}});
+    }
+    if (!pictures.empty()) j["image"]["pictures"] = std::move(pictures);
   }
   j["events"] = r.events;
   j["definitions"] = summary_definitions();

@@ -58,6 +58,7 @@ ImageMeasure::ImageMeasure(const RenderSpec& render, std::shared_ptr<const rende
   composed_.resize(model_->eyes().size());
   for (std::size_t e = 0; e < composed_.size(); ++e)
     composed_[e] = render::ColorImage(model_->eyes()[e].projection.width(), panel.lines());
+  ideal_ = composed_;
 }
 
 render::Camera ImageMeasure::camera(const Pose& head, std::size_t eye) const {
@@ -208,6 +209,22 @@ ImageMeasure::Surface ImageMeasure::surface(const Source& s, const glm::dmat3& H
   return f;
 }
 
+std::size_t ImageMeasure::band_index(const RefreshRecord& rr, int line) const {
+  const auto it = std::upper_bound(rr.bands.begin(), rr.bands.end(), line,
+                                   [](int l, const ShownBand& b) { return l < b.line_end; });
+  return it != rr.bands.end() ? std::size_t(it - rr.bands.begin()) : rr.bands.size() - 1;
+}
+
+double ImageMeasure::error_of(const Surface& f, const glm::dmat4& view, std::size_t e,
+                              const glm::dvec2& p) const {
+  const metrics::EyeGeometry& g = model_->eyes()[e];
+  const Vec3 seen = f.at_infinity ? glm::dmat3(view) * f.point : Vec3(view * glm::dvec4(f.point, 1.0));
+  if (const std::optional<double> d = metrics::projected_error_px(g, seen, p)) return *d;
+  // More than 89° off the true axis: the angle, as the analytic metric's fallback.
+  const double c = glm::dot(glm::normalize(seen), g.projection.direction(p));
+  return rad_to_deg(std::acos(std::clamp(c, -1.0, 1.0))) * model_->centre_pixels_per_degree();
+}
+
 void ImageMeasure::geometric(const RefreshRecord& rr, const std::vector<int>& lines,
                              const std::vector<Pose>& truth,
                              const std::vector<std::vector<std::size_t>>& eyes, ImageRefresh& out) const {
@@ -215,9 +232,7 @@ void ImageMeasure::geometric(const RefreshRecord& rr, const std::vector<int>& li
   out.line_pixels.assign(lines.size(), 0);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const int line = lines[i];
-    const auto it = std::upper_bound(rr.bands.begin(), rr.bands.end(), line,
-                                     [](int l, const ShownBand& b) { return l < b.line_end; });
-    const std::size_t bi = it != rr.bands.end() ? std::size_t(it - rr.bands.begin()) : rr.bands.size() - 1;
+    const std::size_t bi = band_index(rr, line);
     const int y = row_of(line);
     double sum = 0, max = 0;
     std::size_t n = 0;
@@ -232,14 +247,7 @@ void ImageMeasure::geometric(const RefreshRecord& rr, const std::vector<int>& li
         const glm::dvec2 p(x + 0.5, y + 0.5);
         const Surface f = surface(s, H, p);
         if (!f.found) continue;
-        const Vec3 seen = f.at_infinity ? glm::dmat3(view) * f.point : Vec3(view * glm::dvec4(f.point, 1.0));
-        double err;
-        if (const std::optional<double> d = metrics::projected_error_px(g, seen, p)) {
-          err = *d;
-        } else {  // more than 89° off the true axis: the angle, as the analytic metric's fallback
-          const double c = glm::dot(glm::normalize(seen), g.projection.direction(p));
-          err = rad_to_deg(std::acos(std::clamp(c, -1.0, 1.0))) * model_->centre_pixels_per_degree();
-        }
+        const double err = error_of(f, view, e, p);
         sum += err;
         max = std::max(max, err);
         ++n;
@@ -264,6 +272,7 @@ void ImageMeasure::photometric(const RefreshRecord& rr, ImageRefresh& out) {
     for (std::size_t e = 0; e < composed_.size(); ++e) {
       const EyeFrame ideal = draw(truth, e, ya, yb);
       const render::ColorImage& shown = composed_[e];
+      std::copy(ideal.colour.pixels.begin(), ideal.colour.pixels.end(), &ideal_[e].at(0, ya));
       for (int y = ya; y < yb; ++y)
         for (int x = 0; x < shown.width; ++x)
           add_difference(shown.at(x, y), ideal.colour.at(x, y - ya), abs_sum, sq_sum);
@@ -286,6 +295,74 @@ ImageRefresh ImageMeasure::measure(const RefreshRecord& rr, const std::vector<in
   geometric(rr, lines, truth, eyes, out);
   photometric(rr, out);
   out.frames_drawn = frames_drawn_;
+  return out;
+}
+
+namespace {
+
+// The heat map's colour of v in [0, 1]: black, red, yellow, white.
+render::Rgba8 heat(double v) {
+  const double t = std::clamp(v, 0.0, 1.0) * 3.0;
+  const auto c = [](double x) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255));
+  };
+  return render::Rgba8(c(t), c(t - 1.0), c(t - 2.0), 255);
+}
+
+// The eyes side by side, left eye left.
+render::ColorImage side_by_side(const std::vector<render::ColorImage>& eyes) {
+  int width = 0;
+  for (const render::ColorImage& e : eyes) width += e.width;
+  render::ColorImage out(width, eyes.front().height);
+  int x0 = 0;
+  for (const render::ColorImage& e : eyes) {
+    for (int y = 0; y < e.height; ++y) std::copy(&e.at(0, y), &e.at(0, y) + e.width, &out.at(x0, y));
+    x0 += e.width;
+  }
+  return out;
+}
+
+}  // namespace
+
+RefreshImages ImageMeasure::pictures(const RefreshRecord& rr) {
+  RefreshImages out;
+  out.refresh = rr.refresh;
+  out.panel = side_by_side(composed_);
+  out.ideal = side_by_side(ideal_);
+  const int width = out.panel.width, height = out.panel.height;
+  std::vector<double> err(static_cast<std::size_t>(width) * height, -1.0);
+  out.depth = {width, height, std::vector<float>(err.size(), 0.0f)};
+  const display::Panel::RefreshTimes times = panel_.refresh_times(rr.refresh);
+  for (int line = 0; line < panel_.lines(); ++line) {
+    const std::size_t bi = band_index(rr, line);
+    const int y = row_of(line);
+    const Pose truth = truth_.pose_at(panel_.photon_time(times, line)).pose;
+    int x0 = 0;
+    for (std::size_t e = 0; e < composed_.size(); ++e) {
+      const Source& s = sources_[bi][e];
+      const int w = composed_[e].width;
+      if (s.colour) {
+        const glm::dmat3 H = homography(s, rr.bands[bi], line, e);
+        const glm::dmat4 view = camera(truth, e).view();
+        const glm::dmat4 shown_view = s.camera->view();
+        for (int x = 0; x < w; ++x) {
+          const glm::dvec2 p(x + 0.5, y + 0.5);
+          const Surface f = surface(s, H, p);
+          if (!f.found) continue;
+          const std::size_t i = static_cast<std::size_t>(y) * width + x0 + x;
+          err[i] = error_of(f, view, e, p);
+          out.depth.depth[i] = f.at_infinity ? std::numeric_limits<float>::infinity()
+                                             : static_cast<float>(-(shown_view * glm::dvec4(f.point, 1.0)).z);
+        }
+      }
+      x0 += w;
+    }
+  }
+  for (double v : err) out.heat_max_px = std::max(out.heat_max_px, v);
+  out.heat = render::ColorImage(width, height);
+  for (std::size_t i = 0; i < err.size(); ++i)
+    out.heat.pixels[i] = err[i] < 0 ? render::Rgba8(0, 0, 64, 255)
+                                    : heat(out.heat_max_px > 0 ? err[i] / out.heat_max_px : 0.0);
   return out;
 }
 

@@ -22,6 +22,7 @@
 #include "render/scene.h"
 #include "sim/core/pose.h"
 #include "sim/metrics/mtp_error.h"
+#include "sim/pipeline/experiment.h"
 #include "sim/pipeline/render_registry.h"
 #include "sim/pipeline/vwg_loop.h"
 #include "tracking/motion_source.h"
@@ -65,6 +66,9 @@ class ImageMeasure {
   // The panel as composed by the last measure(), per eye (row 0 at the bottom).
   const std::vector<render::ColorImage>& panel_images() const { return composed_; }
   std::size_t frames_kept() const { return frames_.size(); }
+  // The last measured refresh's pictures (after measure()): every line's geometric error for the heat
+  // map, against the true pose at each line's photon time.
+  RefreshImages pictures(const RefreshRecord& rr);
 
  private:
   struct EyeFrame {
@@ -97,6 +101,9 @@ class ImageMeasure {
   glm::dmat3 homography(const Source& s, const ShownBand& b, int line, std::size_t eye) const;
   void compose(const RefreshRecord& rr, ImageRefresh& out);
   Surface surface(const Source& s, const glm::dmat3& H, const glm::dvec2& p) const;
+  // The geometric error of eye e's pixel p showing surface f, seen by the true eye `view`.
+  double error_of(const Surface& f, const glm::dmat4& view, std::size_t e, const glm::dvec2& p) const;
+  std::size_t band_index(const RefreshRecord& rr, int line) const;
   void geometric(const RefreshRecord& rr, const std::vector<int>& lines, const std::vector<Pose>& truth,
                  const std::vector<std::vector<std::size_t>>& eyes, ImageRefresh& out) const;
   void photometric(const RefreshRecord& rr, ImageRefresh& out);
@@ -114,7 +121,7 @@ class ImageMeasure {
   // This refresh: per band, per eye, its source (and a positional warp's results); the composed panel.
   std::vector<std::vector<Source>> sources_;
   std::vector<std::unique_ptr<render::PositionalWarpResult>> warped_;
-  std::vector<render::ColorImage> composed_;
+  std::vector<render::ColorImage> composed_, ideal_;
   std::size_t holes_disocclusion_ = 0, holes_outside_ = 0;
 };
 

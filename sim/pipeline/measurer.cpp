@@ -109,6 +109,13 @@ void Measurer::measure_image(const RefreshRecord& rr, DisplayedFrame& d) {
     if (m.line_pixels[i + 1] > 0) image_line_err_.put(i, m.line_error_px[i + 1]);
   image_line_err_.add_round();
   d.image = e;
+  const auto& asked = spec_.image_refreshes;
+  if ((spec_.images_every > 0 && rr.refresh % spec_.images_every == 0) ||
+      std::find(asked.begin(), asked.end(), rr.refresh) != asked.end()) {
+    const RefreshImages pictures = image_->pictures(rr);
+    r_.pictures.emplace_back(rr.refresh, pictures.heat_max_px);
+    out_.images(pictures);
+  }
   r_.frames_drawn = m.frames_drawn;
   r_.frames_kept_max = std::max(r_.frames_kept_max, image_->frames_kept());
 }

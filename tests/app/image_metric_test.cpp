@@ -5,8 +5,14 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <set>
 #include "render/photosphere.h"
 #include "render/texture.h"
+
+#include <nlohmann/json.hpp>
+
+#include "sim/app/results.h"
+#include "sim/app/results_dir.h"
 #include "sim/config/config.h"
 #include "sim/config/experiment_config.h"
 #include "sim/pipeline/experiment.h"
@@ -302,4 +308,52 @@ TEST_CASE("the image path keeps only the frames that can still be shown, however
   CHECK(four.frames_drawn <= std::uint64_t(four.measured) + 1);
   CHECK(four.frames_drawn <= std::uint64_t(four.presentation.stats.frames_shown));
   CHECK(four.frames_drawn < std::uint64_t(four.presentation.stats.frames_presented));  // dropped: not drawn
+}
+
+TEST_CASE(
+    "[output] images writes the panel, ideal, error and depth pictures of the refreshes asked, and no others",
+    "[app][image]") {
+  test::ScratchDir dir("mtp_image_pictures");
+  ExperimentSpec s = spec_of(small(kQuickstartMotion), room(20.0), "mtp_image_pictures_cfg");
+  s.image_refreshes = {30, 31, 100000};  // the last is never measured: nothing written for it
+  s.images_every = 40;                   // and 40 and 80
+  const std::filesystem::path out = dir.path() / "results";
+  ResultsDir results(out, s.inputs);
+  const ExperimentResult r = run_into(s, results);
+  finish_results(s, r, results);
+  std::set<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(out)) files.insert(e.path().filename().string());
+  for (const int n : {30, 31, 40, 80})
+    for (const char* kind : {"panel.png", "ideal.png", "error.png", "depth.exr"})
+      CHECK(files.count("refresh_" + std::to_string(n) + "_" + kind) == 1);
+  CHECK(files.size() == 4 * 4 + 4);  // and frames.csv, bands.csv, rows.csv, summary.json
+  const nlohmann::json summary = nlohmann::json::parse(test::read_text(out / "summary.json"));
+  REQUIRE(summary["image"]["pictures"].size() == 4);
+  CHECK(summary["files"].size() == files.size());
+  // Both eyes side by side; the panel as composed differs from the ideal (the head turns), and the error
+  // picture's white is the refresh's largest error, above the reference line's mean.
+  const render::ColorImage panel = render::read_image(out / "refresh_40_panel.png");
+  const render::ColorImage ideal = render::read_image(out / "refresh_40_ideal.png");
+  CHECK(panel.width == 128);
+  CHECK(panel.height == 64);
+  CHECK(render::mean_abs_difference(panel, ideal) > 1.0);
+  CHECK(summary["image"]["pictures"][2]["heat_max_px"].get<double>() > r.image_error_px.mean);
+  const render::DepthImage depth = render::read_depth(out / "refresh_40_depth.exr");
+  // The room's walls are 20 m away along the axes: the view depth of the panel's centre is at most 20 m
+  // over the cosine of the yaw (the walls' corners are farther), at least 20 m.
+  const float centre = depth.depth[std::size_t(32) * 128 + 32];
+  CHECK(centre >= 19.99f);
+  CHECK(centre <= 28.3f);
+}
+
+TEST_CASE("[output] images without something drawn is refused at the key", "[app][image][config]") {
+  test::ScratchDir dir("mtp_image_noimages");
+  const auto file =
+      test::write_text(dir.path() / "e.toml", small(kQuickstartMotion) + "[output]\nimages = [3]\n");
+  try {
+    (void)load_experiment(file);
+    FAIL("accepted");
+  } catch (const config::ConfigError& e) {
+    CHECK_THAT(e.what(), Contains("e.toml") && Contains("images") && Contains("[render]"));
+  }
 }

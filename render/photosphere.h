@@ -11,7 +11,6 @@
 
 #include <array>
 #include <filesystem>
-#include <string_view>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -20,11 +19,13 @@
 #include "render/camera.h"
 #include "render/framebuffer.h"
 #include "render/image.h"
+#include "sim/core/enum_names.h"
 
 namespace mtp::render {
 
 enum class PhotosphereLayout { equirect, cube };
-inline constexpr std::array<std::string_view, 2> kPhotosphereLayoutNames{"equirect", "cube"};
+inline constexpr EnumNames<PhotosphereLayout, 2> kPhotosphereLayoutNames{
+    {{PhotosphereLayout::equirect, "equirect"}, {PhotosphereLayout::cube, "cube"}}};
 
 // Equirectangular coordinates of a direction (any length > 0), both in [0, 1]: u across from the left
 // edge, u = 1/2 + atan2(x, −z)/(2π) (−Z, the default view, at the centre; +X at 3/4, a turn to the right),

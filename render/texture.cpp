@@ -94,4 +94,19 @@ Texture benchmark_texture() {
   return Texture(n, n, std::move(t));
 }
 
+Texture texture_of(const ColorImage& image) {
+  std::vector<std::uint32_t> texels(image.pixels.size());
+  for (std::size_t i = 0; i < texels.size(); ++i) {
+    const Rgba8 p = image.pixels[i];
+    texels[i] =
+        std::uint32_t{p.r} | std::uint32_t{p.g} << 8 | std::uint32_t{p.b} << 16 | std::uint32_t{p.a} << 24;
+  }
+  return Texture(image.width, image.height, std::move(texels));
+}
+
+Texture read_texture(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
+  return texture_of(read_image(path));
+}
+
 }  // namespace mtp::render

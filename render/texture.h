@@ -10,10 +10,13 @@
 
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
+
+#include "render/image.h"
 
 namespace mtp::render {
 
@@ -63,6 +66,13 @@ inline float lod_log2(float x) {
   return exponent +
          (((kLog2Series[3] * s2 + kLog2Series[2]) * s2 + kLog2Series[1]) * s2 + kLog2Series[0]) * s;
 }
+
+// A texture of an image: its row 0 (the picture's bottom, as ColorImage stores it) at v = 0, as OBJ
+// texture coordinates and OpenGL loaders that flip files bottom-up have it.
+Texture texture_of(const ColorImage& image);
+// A texture from an image file (PNG, EXR, any format OpenImageIO reads, as 8-bit RGB or RGBA); throws
+// std::runtime_error naming the path.
+Texture read_texture(const std::filesystem::path& path);
 
 // The spec's 1024×1024 checker: c = ((x>>6) ^ (y>>6)) & 1, R = c ? 255 : 64, G = x>>2, B = y>>2.
 Texture benchmark_texture();

@@ -15,6 +15,7 @@
 #include "sim/app/results.h"
 #include "sim/app/results_dir.h"
 #include "sim/config/experiment_config.h"
+#include "sim/config/scene_config.h"
 #include "sim/pipeline/experiment.h"
 #include "sim/pipeline/experiment_table.h"
 
@@ -29,7 +30,9 @@ void add_check_command(CLI::App& app, int& exit_code) {
     try {
       const sim::ExperimentSpec spec = sim::load_experiment(*config);
       std::cout << *config << ": ok: experiment '" << spec.name << "', " << spec.duration.seconds()
-                << " s; motion: " << spec.motion.report.value("source", std::string("?")) << "\n";
+                << " s; motion: " << spec.motion.report.value("source", std::string("?"));
+      if (spec.scene) std::cout << "; scene: " << sim::describe_scene(*spec.scene);
+      std::cout << "\n";
       exit_code = 0;
     } catch (const std::exception& e) {
       std::cerr << "mtpsim: error: " << e.what() << "\n";

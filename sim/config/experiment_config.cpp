@@ -11,6 +11,7 @@
 #include "sim/config/config.h"
 #include "sim/config/display_config.h"
 #include "sim/config/motion_config.h"
+#include "sim/config/scene_config.h"
 #include "sim/config/tracker_config.h"
 #include "sim/core/lens_distortion.h"
 #include "sim/pipeline/render_cost_registry.h"
@@ -176,6 +177,7 @@ struct ReadTables {
   MotionLoading motion;  // its setup moves into spec.motion once loaded
   RenderCostReading render_cost;
   TrackerSettings tracker;
+  std::optional<SceneReading> scene;  // its files are read by load_experiment
 };
 
 ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
@@ -244,6 +246,7 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
                           tracker_names([](const TrackerEntry& k) { return k.reports_gyro; }) +
                           "); [tracker] kind = \"" + to_string(tk) +
                           "\" has none: use rate = \"auto\" or \"reports\"");
+  r.scene = read_scene(root);
 
   // Every key is checked before any trace is read: a misspelt key fails at once, not after a long load.
   doc.check_all_used();
@@ -310,6 +313,10 @@ ExperimentSpec load_experiment(const std::filesystem::path& file,
     s.loop.render_time = s.stages.render_cost(s.seed)->mean();
   for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
   if (r.tracker.kind == TrackerKind::capture) s.inputs.push_back(r.tracker.capture);
+  if (r.scene) {
+    s.scene = r.scene->load();
+    for (const auto& p : r.scene->inputs) s.inputs.push_back(p);
+  }
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
   return std::move(s);

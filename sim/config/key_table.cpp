@@ -18,7 +18,7 @@ namespace {
 // Between them, these documents reach every branch of the readers. The optional tables are present (an
 // absent [present] or [tracker] is not read at all); has()-gated keys are given.
 constexpr std::string_view kBase =
-    "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[metrics]\ndepth_m = 1\n";
+    "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[metrics]\ndepth_m = 1\n[scene]\n";
 
 // What a kind's document needs besides `kind = "..."`: the keys it requires or that open others
 // (`before` goes ahead of the kind's table: a capture's or headset's [motion] must state its kind).
@@ -44,6 +44,9 @@ constexpr std::string_view kBranches[] = {
     "[motion]\nkind = \"trace\"\nformat = \"generic\"\npath = \"t\"\n[motion.generic]\nrotation = "
     "\"euler\"\n",
     "[tracker]\nkind = \"imu_fusion\"\n[tracker.fusion]\nfilter = \"madgwick\"\n",
+    "[scene]\npreset = \"benchmark\"\n[scene.photosphere]\npath = \"p.png\"\n[[scene.mesh]]\npath = "
+    "\"m.obj\"\ntexture = \"t.png\"\n[[scene.light]]\nkind = \"directional\"\n[[scene.light]]\nkind = "
+    "\"point\"\n",
 };
 
 const KindExtras* extras_of(std::string_view table, std::string_view kind) {

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "display/panel.h"
+#include "render/scene.h"
 #include "sim/metrics/distribution.h"
 #include "sim/metrics/mtp_error.h"
 #include "sim/pipeline/motion_setup.h"
@@ -74,6 +75,7 @@ struct ExperimentSpec {
   display::PanelConfig panel;
   LoopConfig loop;
   MotionSetup motion;
+  std::shared_ptr<const render::Scene> scene;  // [scene]; null when the experiment declares none
   StageFactory stages;
   nlohmann::json config_as_read;
   std::vector<std::filesystem::path>

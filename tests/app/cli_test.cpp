@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "render/image.h"
 #include "test_support.h"
 
 using Catch::Matchers::Contains;
@@ -257,6 +258,29 @@ TEST_CASE("mtpsim check validates a config and the files it reads without runnin
   const Run bad = run_mtpsim("check " + quoted(dir.path() / "bad.toml"));
   CHECK(bad.exit_code == 1);
   CHECK_THAT(bad.output, Contains("bad.toml:4:8: key 'motion.path'") && Contains("nope.csv: cannot open"));
+}
+
+TEST_CASE("mtpsim check loads a [scene]'s files and names the scene, or the file that is wrong", "[cli]") {
+  mtp::test::ScratchDir dir("cli_check_scene");
+  fs::create_directories(dir.path() / "cfg" / "assets");
+  mtp::test::write_text(dir.path() / "cfg" / "assets" / "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  mtp::render::write_image(dir.path() / "cfg" / "assets" / "sky.png", mtp::render::ColorImage(64, 32));
+  const std::string scene =
+      "[scene]\npreset = \"benchmark\"\nstacks = 50\n[[scene.mesh]]\npath = \"assets/t.obj\"\n"
+      "translation = [0, 0, -3]\n[scene.photosphere]\npath = \"assets/sky.png\"\n";
+  mtp::test::write_text(dir.path() / "cfg" / "exp.toml", scene);
+  // Run from another folder: the paths are the config's.
+  const Run ok = mtp::test::run_mtpsim_in(dir.path(), "check " + quoted(dir.path() / "cfg" / "exp.toml"));
+  INFO(ok.output);
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.output,
+             Contains("; scene: 2 objects, 10001 triangles, 1 light, photosphere equirect 64 x 32"));
+  fs::remove(dir.path() / "cfg" / "assets" / "sky.png");
+  const Run bad = mtp::test::run_mtpsim_in(dir.path(), "check " + quoted(dir.path() / "cfg" / "exp.toml"));
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.output,
+             Contains("exp.toml:8:8: key 'scene.photosphere.path'") &&
+                 Contains((dir.path() / "cfg" / "assets" / "sky.png").string() + ": no such file"));
 }
 
 TEST_CASE("mtpsim run with a captured headset as the tracker runs end to end at the capture's times",

@@ -89,8 +89,8 @@ TEST_CASE("The key table states the defaults the readers use and the conditions 
 TEST_CASE("An empty experiment reads every unconditional key at the default the key table states",
           "[config]") {
   const auto keys = sim::experiment_keys();
-  auto doc =
-      config::Document::parse("[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n", "<stem>.toml");
+  auto doc = config::Document::parse("[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[scene]\n",
+                                     "<stem>.toml");
   sim::read_all_tables(*doc);
   const nlohmann::json& read = doc->as_read();
   int checked = 0;

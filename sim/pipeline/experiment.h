@@ -76,13 +76,13 @@ struct ExperimentSpec {
   display::PanelConfig panel;
   LoopConfig loop;
   MotionSetup motion;
+  std::shared_ptr<const render::Scene> scene;  // [scene]; null when the experiment declares none
   StageFactory stages;
   RenderSpec render;  // [render]: kind none draws nothing
   // [output] images: the measured refreshes whose pictures are written (their indices, and every Nth
   // refresh: refresh % images_every == 0; 0 none). Only with [render] kind other than none.
   std::vector<std::int64_t> image_refreshes;
   std::int64_t images_every = 0;
-  std::shared_ptr<const render::Scene> scene;  // [scene]; null when the experiment declares none
   nlohmann::json config_as_read;
   std::vector<std::filesystem::path>
       inputs;  // the config and every file it reads (outputs may not hold them)

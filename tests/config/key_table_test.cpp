@@ -91,7 +91,8 @@ TEST_CASE("An empty experiment reads every unconditional key at the default the 
           "[config]") {
   const auto keys = sim::experiment_keys();
   auto doc = config::Document::parse(
-      "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[render]\n[output]\n", "<stem>.toml");
+      "[present]\n[compositor]\n[pacer]\n[beam_racing]\n[tracker]\n[render]\n[output]\n[scene]\n",
+      "<stem>.toml");
   sim::read_all_tables(*doc);
   const nlohmann::json& read = doc->as_read();
   int checked = 0;

@@ -21,6 +21,9 @@ void write_rows(const std::filesystem::path& path, int w, int h, int channels, O
   if (!out) fail(path, "cannot write: " + OIIO::geterror());
   OIIO::ImageSpec spec(w, h, channels, type);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // RGBA8 as given: no (un)premultiplying
+  // No wall-clock date in the file (OpenImageIO's EXR writer stamps capDate otherwise): the same image
+  // gives the same bytes.
+  spec.attribute("DateTime", "");
   if (!out->open(path.string(), spec)) fail(path, "cannot write: " + out->geterror());
   // Start at the last (top) row and step backwards: the file's row 0 is the top.
   const auto stride = static_cast<OIIO::stride_t>(sizeof(T) * values_per_pixel * static_cast<std::size_t>(w));

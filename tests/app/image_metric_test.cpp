@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <ctime>
 #include <set>
 #include "render/photosphere.h"
 #include "render/texture.h"
@@ -344,6 +345,19 @@ TEST_CASE(
   const float centre = depth.depth[std::size_t(32) * 128 + 32];
   CHECK(centre >= 19.99f);
   CHECK(centre <= 28.3f);
+  // No wall-clock date in the EXR (OpenImageIO stamps its capDate, "YYYY:MM:DD hh:mm:ss", unless told),
+  // and a rerun writes the same bytes.
+  char today[16];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(today, sizeof today, "%Y:%m:%d", std::localtime(&now));
+  CHECK(test::read_text(out / "refresh_40_depth.exr").find(today) == std::string::npos);
+  const std::filesystem::path again = dir.path() / "again";
+  ResultsDir results2(again, s.inputs);
+  finish_results(s, run_into(s, results2), results2);
+  for (const std::string& f : files) {
+    INFO(f);
+    CHECK(test::read_text(out / f) == test::read_text(again / f));
+  }
 }
 
 TEST_CASE("[output] images without something drawn is refused at the key", "[app][image][config]") {

@@ -11,10 +11,12 @@
 #include "sim/config/config.h"
 #include "sim/config/display_config.h"
 #include "sim/config/motion_config.h"
+#include "sim/config/scene_config.h"
 #include "sim/config/sweep_config.h"
 #include "sim/config/tracker_config.h"
 #include "sim/core/lens_distortion.h"
 #include "sim/pipeline/render_cost_registry.h"
+#include "sim/pipeline/render_registry.h"
 #include "sim/pipeline/warp_registry.h"
 #include "tracking/predictor_registry.h"
 
@@ -171,12 +173,55 @@ RenderCostReading read_render_cost_table(const config::Table& root, Duration mea
   return read_render_cost(e, t, {mean, eye_pixels});
 }
 
+// [render] through its registry, and what the image path cannot draw yet refused at its kind.
+void read_render_table(const config::Table& root, ExperimentSpec& s) {
+  const auto table = root.optional_table("render");
+  if (!table) return;  // kind none, and nothing of [render] in the config as read
+  const config::Table& t = *table;
+  s.render = read_render(t);
+  if (!s.render.drawn()) return;
+  const std::string kind = "[render] kind = \"" + to_string(s.render.kind) + "\" ";
+  if (s.panel.order == display::ScanoutOrder::left_to_right)
+    t.fail("kind", kind + "needs a panel scanned by rows ([display] order)");
+  if (s.loop.compositor.enabled && s.stages.warp == WarpKind::nearest_viewpoint)
+    t.fail("kind", kind + "does not draw [compositor] warp = \"nearest_viewpoint\"'s viewpoints");
+  for (const metrics::EyeGeometry& e : s.metric.model->eyes())
+    if (e.lens) t.fail("kind", kind + "does not model the lens yet ([metrics] lens_coefficients)");
+  s.stages.report["render"] = {
+      {"kind", to_string(s.render.kind)},
+      {"msaa", s.render.msaa},
+      {"threads", s.render.threads},
+      {"reference_bands", s.render.reference_bands},
+      {"stages", {"draw", "warp", "compose", "geometric_error", "reference", "photometric_error"}}};
+}
+
+// [output]: the refreshes whose pictures are written, only where something is drawn.
+void read_output_table(const config::Table& root, ExperimentSpec& s) {
+  const auto table = root.optional_table("output");
+  if (!table) return;
+  const config::Table& t = *table;
+  const std::vector<double> images = t.get_doubles(
+      "images", {}, 0, Range::closed(0, 9.2e18),
+      "refresh indices whose pictures are written (panel, ideal and error PNGs, depth EXR); needs "
+      "[render] kind = \"raster\"");
+  for (double v : images) {
+    if (v != std::floor(v)) t.fail("images", "refresh indices are whole numbers, got " + std::to_string(v));
+    s.image_refreshes.push_back(static_cast<std::int64_t>(v));
+  }
+  s.images_every = t.get_int("images_every", 0, Range::non_negative(),
+                             "also every measured refresh whose index is a multiple of this (0: none)");
+  if ((!images.empty() || s.images_every > 0) && !s.render.drawn())
+    t.fail(images.empty() ? "images_every" : "images",
+           "pictures need something drawn: [render] kind = \"raster\"");
+}
+
 // Every table of the document read and checked (unknown keys included); no other file is read yet.
 struct ReadTables {
   ExperimentSpec spec;
   MotionLoading motion;  // its setup moves into spec.motion once loaded
   RenderCostReading render_cost;
   TrackerSettings tracker;
+  std::optional<SceneReading> scene;  // its files are read by load_experiment
 };
 
 ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
@@ -234,6 +279,8 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
     s.loop.views_per_frame = warp.viewpoints.count;
   }
   if (s.loop.compositor.enabled) s.stages.report["warp"] = to_string(s.stages.warp);
+  read_render_table(root, s);
+  read_output_table(root, s);
 
   const TimePoint end = TimePoint::origin() + s.duration;
   r.motion = read_motion(root, s.seed, end);
@@ -246,6 +293,7 @@ ReadTables read_tables(config::Document& doc, const std::filesystem::path& file,
                           tracker_names([](const TrackerEntry& k) { return k.reports_gyro; }) +
                           "); [tracker] kind = \"" + to_string(tk) +
                           "\" has none: use rate = \"auto\" or \"reports\"");
+  r.scene = read_scene(root);
 
   // Every key is checked before any trace is read: a misspelt key fails at once, not after a long load.
   doc.check_all_used();
@@ -330,6 +378,14 @@ ExperimentSpec load_experiment_document(std::unique_ptr<config::Document> doc,
     s.loop.render_time = s.stages.render_cost(s.seed)->mean();
   for (const auto& p : s.motion.inputs) s.inputs.push_back(p);
   if (r.tracker.kind == TrackerKind::capture) s.inputs.push_back(r.tracker.capture);
+  if (r.scene) {
+    s.scene = r.scene->load();
+    for (const auto& p : r.scene->inputs) s.inputs.push_back(p);
+  }
+  if (s.render.drawn() && !s.scene)
+    root.optional_table("render")->fail(
+        "kind", "[render] kind = \"" + to_string(s.render.kind) +
+                    "\" needs a scene to draw ([scene]); the experiment declares none");
   s.config_as_read = doc->as_read();
   s.config_as_read["experiment"]["seed"] = s.seed;
   return std::move(s);

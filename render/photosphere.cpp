@@ -2,39 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "render/bilinear.h"
 
 #include "sim/core/pose.h"
 
 namespace mtp::render {
 namespace {
-
-glm::vec4 texel(const ColorImage& image, int x, int row_from_top) {
-  const Rgba8 p = image.at(x, image.height - 1 - row_from_top);
-  return glm::vec4(p) / 255.0f;
-}
-
-// Bilinear at texel coordinates (x, y) (y down from the top row, texel centres at integer + 0.5): columns
-// wrap (equirect longitude) or clamp (a cube face), rows clamp.
-glm::vec4 bilinear(const ColorImage& image, double x, double y, bool wrap_columns) {
-  const double fx = x - 0.5, fy = y - 0.5;
-  const double x0f = std::floor(fx), y0f = std::floor(fy);
-  const auto wx = static_cast<float>(fx - x0f), wy = static_cast<float>(fy - y0f);
-  const int w = image.width, h = image.height;
-  const auto column = [&](double c) {
-    const int i = static_cast<int>(c);
-    return wrap_columns ? ((i % w) + w) % w : std::clamp(i, 0, w - 1);
-  };
-  const int x0 = column(x0f), x1 = column(x0f + 1);
-  const int y0 = std::clamp(static_cast<int>(y0f), 0, h - 1),
-            y1 = std::clamp(static_cast<int>(y0f) + 1, 0, h - 1);
-  const glm::vec4 top = glm::mix(texel(image, x0, y0), texel(image, x1, y0), wx);
-  const glm::vec4 bottom = glm::mix(texel(image, x0, y1), texel(image, x1, y1), wx);
-  return glm::mix(top, bottom, wy);
-}
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
   throw std::runtime_error(path.string() + ": " + what);
@@ -44,7 +24,7 @@ glm::vec4 bilinear(const ColorImage& image, double x, double y, bool wrap_column
 
 glm::dvec2 equirect_uv(const glm::dvec3& d) {
   const double u = 0.5 + std::atan2(d.x, -d.z) / (2.0 * kPi);
-  const double v = 0.5 - std::atan2(d.y, std::hypot(d.x, d.z)) / kPi;
+  const double v = 0.5 - std::atan2(d.y, std::sqrt(d.x * d.x + d.z * d.z)) / kPi;
   return {u, v};
 }
 
@@ -105,12 +85,19 @@ glm::dvec3 cube_direction(const CubeUv& at) {
 Photosphere::Photosphere(PhotosphereLayout layout, std::vector<ColorImage> images)
     : layout_(layout), images_(std::move(images)) {}
 
-Photosphere Photosphere::equirect(ColorImage image) {
-  if (image.width < 2 || image.height < 1)
+Photosphere Photosphere::equirect(const ColorImage& image) {
+  const int w = image.width, h = image.height;
+  if (w < 2 || h < 1)
     throw std::invalid_argument("an equirectangular photosphere needs at least 2 x 1 texels, has " +
-                                std::to_string(image.width) + " x " + std::to_string(image.height));
+                                std::to_string(w) + " x " + std::to_string(h));
+  ColorImage padded(w + 2, h);
+  for (int y = 0; y < h; ++y) {
+    padded.at(0, y) = image.at(w - 1, y);
+    for (int x = 0; x < w; ++x) padded.at(x + 1, y) = image.at(x, y);
+    padded.at(w + 1, y) = image.at(0, y);
+  }
   std::vector<ColorImage> images;
-  images.push_back(std::move(image));
+  images.push_back(std::move(padded));
   return Photosphere(PhotosphereLayout::equirect, std::move(images));
 }
 
@@ -151,38 +138,69 @@ Photosphere Photosphere::load(const std::filesystem::path& path, PhotosphereLayo
   }
 }
 
-glm::vec4 Photosphere::sample(const glm::dvec3& direction) const {
+ColorImage Photosphere::image(int i) const {
+  const ColorImage& stored = images_[static_cast<std::size_t>(i)];
+  if (layout_ == PhotosphereLayout::cube) return stored;
+  ColorImage out(stored.width - 2, stored.height);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) out.at(x, y) = stored.at(x + 1, y);
+  return out;
+}
+
+int Photosphere::locate(const glm::dvec3& direction, double& x, double& y) const {
   if (layout_ == PhotosphereLayout::equirect) {
     const ColorImage& img = images_[0];
     const glm::dvec2 uv = equirect_uv(direction);
-    return bilinear(img, uv.x * img.width, uv.y * img.height, true);
+    x = uv.x * (img.width - 2) + 1.0;  // past the wrapped column on the left
+    y = (1.0 - uv.y) * img.height;
+    return 0;
   }
   const CubeUv at = cube_face_uv(direction);
-  const ColorImage& face = images_[static_cast<std::size_t>(at.face)];
-  return bilinear(face, at.st.x * face.width, at.st.y * face.height, false);
+  const int n = images_[static_cast<std::size_t>(at.face)].width;
+  x = at.st.x * n;
+  y = (1.0 - at.st.y) * n;
+  return at.face;
+}
+
+Rgba8 Photosphere::sample(const glm::dvec3& direction) const {
+  double x, y;
+  const int i = locate(direction, x, y);
+  return sample_bilinear(images_[static_cast<std::size_t>(i)], x, y, Border::edge);
 }
 
 Rgba8 Photosphere::colour(const glm::dvec3& direction) const {
-  const glm::vec4 c = sample(direction);
-  const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-  return Rgba8(q(c.r), q(c.g), q(c.b), 255);
+  double x, y;
+  const int i = locate(direction, x, y);
+  const std::uint32_t t = fetch_bilinear(images_[static_cast<std::size_t>(i)], static_cast<float>(x),
+                                         static_cast<float>(y), Border::edge);
+  Rgba8 c;
+  std::memcpy(&c, &t, sizeof c);
+  return c;
+}
+
+PixelDirections::PixelDirections(const Camera& camera, int width, int height) {
+  const Projection& p = camera.projection;
+  const glm::dmat3 r(camera.world_from_eye);
+  const double tl = p.tan_left(), td = p.tan_down();
+  const double tr = tl + p.width() / p.pixels_per_tan_x(), tu = td + p.height() / p.pixels_per_tan_y();
+  corner_ = r * glm::dvec3(tl, td, -1.0);
+  step_x_ = r * glm::dvec3((tr - tl) / width, 0.0, 0.0);
+  step_y_ = r * glm::dvec3(0.0, (tu - td) / height, 0.0);
 }
 
 std::size_t draw_photosphere(const Photosphere& photosphere, const Camera& camera, Framebuffer& fb,
                              int row_begin, int row_end) {
-  // The framebuffer may be larger than the camera's image (supersampling): pixel centres are scaled to it.
-  const double sx = double(camera.projection.width()) / fb.width();
-  const double sy = double(camera.projection.height()) / fb.height();
+  const PixelDirections rays(camera, fb.width(), fb.height());
   const int samples = fb.samples();
   std::size_t filled = 0;
   for (int y = std::max(row_begin, 0); y < std::min(row_end, fb.height()); ++y)
     for (int x = 0; x < fb.width(); ++x) {
-      float* depth = fb.depth_at(x, y);
+      const float* depth = fb.depth_at(x, y);
       bool any = false;
       for (int s = 0; s < samples; ++s) any = any || depth[s] >= 1.0f;
       if (!any) continue;
       ++filled;
-      const Rgba8 c = photosphere.colour(camera.ray_direction({(x + 0.5) * sx, (y + 0.5) * sy}));
+      const Rgba8 c = photosphere.colour(rays.at(x, y));
       Rgba8* colour = fb.colour_at(x, y);
       for (int s = 0; s < samples; ++s)
         if (depth[s] >= 1.0f) colour[s] = c;

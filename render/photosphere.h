@@ -1,6 +1,5 @@
 // photosphere.h: a panorama of every direction at infinity, drawn behind a frame's geometry.
-//
-// Models: the book's photosphere (§7.5) sampled along a view direction, bilinearly: an equirectangular
+// Models: the book's photosphere (§7.5) sampled bilinearly along a view direction: an equirectangular
 // image (longitude across, wrapping at its seam; latitude down, clamped at the poles) or six cube faces
 // +X −X +Y −Y +Z −Z (OpenGL's face orientation, each face top row first as its file stores it, clamped at
 // its edges). A pixel whose depth is still the far plane takes it along its centre's direction under the
@@ -49,7 +48,7 @@ glm::dvec3 cube_direction(const CubeUv& at);
 class Photosphere {
  public:
   // An equirectangular image of at least 2 × 1 texels (any aspect; 2:1 has square texels at the equator).
-  static Photosphere equirect(ColorImage image);
+  static Photosphere equirect(const ColorImage& image);
   // Six square faces of one size, +X −X +Y −Y +Z −Z.
   static Photosphere cube(std::array<ColorImage, 6> faces);
   // A strip of six square faces side by side (width = 6 × height), +X −X +Y −Y +Z −Z from the left.
@@ -59,23 +58,42 @@ class Photosphere {
   static Photosphere load(const std::filesystem::path& path, PhotosphereLayout layout);
 
   PhotosphereLayout layout() const { return layout_; }
-  // The images: one (equirect) or six (cube faces), row 0 at the bottom as every ColorImage.
-  const std::vector<ColorImage>& images() const { return images_; }
+  int images() const { return static_cast<int>(images_.size()); }  // 1 (equirect) or 6 (cube faces)
+  // The equirectangular image (i = 0) or face i as given, row 0 at the bottom as every ColorImage.
+  ColorImage image(int i) const;
 
-  // The bilinear sample along a direction (any length > 0), RGBA in [0, 1].
-  glm::vec4 sample(const glm::dvec3& direction) const;
-  // The sample rounded to 8 bits, alpha 255: what a pixel shows.
+  // The bilinear sample along a direction (any length > 0), in double, rounded to 8 bits: the readable
+  // reference (render/bilinear.h's sample_bilinear).
+  Rgba8 sample(const glm::dvec3& direction) const;
+  // The same with 8-bit weights (render/bilinear.h's fetch_bilinear, within two levels of sample): what a
+  // pixel shows, in both renderers. Alpha is the texels'.
   Rgba8 colour(const glm::dvec3& direction) const;
 
  private:
   Photosphere(PhotosphereLayout layout, std::vector<ColorImage> images);
+  // Which stored image a direction reads and where, in its pixel coordinates (y up).
+  int locate(const glm::dvec3& direction, double& x, double& y) const;
   PhotosphereLayout layout_;
+  // Equirect: the image with one column either side repeating the opposite edge, so that the bilinear
+  // fetch's edge clamp wraps in longitude and clamps at the poles. Cube: the six faces.
   std::vector<ColorImage> images_;
 };
 
-// Writes the photosphere, along each pixel centre's world direction under the camera's rotation, into
-// every sample of rows [row_begin, row_end) of fb whose depth is still >= 1 (the far plane: nothing was
-// drawn there; depth is untouched). Returns the number of pixels with at least one such sample.
+// The world directions (not of unit length) through the pixel centres of the camera's image drawn at
+// width × height pixels (the framebuffer's size, the projection scaled to it): d = R·(tan x, tan y, −1),
+// the camera's rotation R only. One expression for both renderers, so they sample the same texels.
+class PixelDirections {
+ public:
+  PixelDirections(const Camera& camera, int width, int height);
+  glm::dvec3 at(int x, int y) const { return corner_ + (x + 0.5) * step_x_ + (y + 0.5) * step_y_; }
+
+ private:
+  glm::dvec3 corner_, step_x_, step_y_;
+};
+
+// Writes the photosphere, along each pixel centre's direction (PixelDirections), into every sample of
+// rows [row_begin, row_end) of fb whose depth is still >= 1 (the far plane: nothing was drawn there; depth
+// is untouched). Returns the number of pixels with at least one such sample.
 std::size_t draw_photosphere(const Photosphere& photosphere, const Camera& camera, Framebuffer& fb,
                              int row_begin, int row_end);
 

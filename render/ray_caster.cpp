@@ -99,8 +99,9 @@ void for_each_hit(const Bvh& bvh, const Camera& camera, F&& f) {
 ColorImage RayCaster::render(const Camera& camera) const {
   ColorImage img(camera.projection.width(), camera.projection.height());
   const glm::vec3 eye(camera.position());
+  const PixelDirections directions(camera, img.width, img.height);  // the rasterizer's, for a miss
   for_each_hit(bvh_, camera, [&](int x, int y, const std::optional<RayHit>& hit) {
-    img.at(x, y) = hit ? shade_hit(*hit, eye) : background(camera.ray_direction({x + 0.5, y + 0.5}));
+    img.at(x, y) = hit ? shade_hit(*hit, eye) : background(directions.at(x, y));
   });
   return img;
 }

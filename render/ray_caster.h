@@ -27,7 +27,8 @@ class RayCaster {
   // The image of width × height pixels (the camera's projection scaled to that size): one ray through
   // each pixel centre (x + 0.5, y + 0.5), y up, the rays of each 4×4 pixel block traced as one packet.
   // Textures are sampled bilinearly from level 0 (a ray has no screen-space derivatives here). A ray that
-  // hits nothing shows the photosphere along the pixel centre's direction, as the rasterizer draws it.
+  // hits nothing shows the photosphere along the pixel centre's direction as the rasterizer draws it
+  // (PixelDirections, photosphere.h).
   ColorImage render(const Camera& camera) const;
   // Which pixels a ray hits (true) — the coverage the rasterizer must match away from silhouettes.
   std::vector<bool> hit_mask(const Camera& camera) const;

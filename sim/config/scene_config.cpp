@@ -289,7 +289,7 @@ std::string describe_scene(const render::Scene& scene) {
   std::string out = plural(scene.objects.size(), "object") + ", " + plural(triangles, "triangle") + ", " +
                     plural(lights, "light");
   if (const auto& p = scene.photosphere) {
-    const render::ColorImage& img = p->images()[0];
+    const render::ColorImage img = p->image(0);
     out += ", photosphere " + std::string(name_of(render::kPhotosphereLayoutNames, p->layout())) + " " +
            std::to_string(img.width) + " x " + std::to_string(img.height) +
            (p->layout() == render::PhotosphereLayout::cube ? " per face" : "");

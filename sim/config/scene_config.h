@@ -1,11 +1,11 @@
 // scene_config.h: [scene], what the rendered world holds, read and checked, then loaded from its files.
-// Models: a preset (scene-spec.md's benchmark scene or its backdrop variant, render/scene.h), OBJ meshes
-// ([[scene.mesh]]) each with a transform (translation, rotation about X then Y then Z in degrees, scale)
-// and a material (albedo, its ambient, diffuse and specular shares, shininess, an optional texture),
-// lights ([[scene.light]]: directional or point), the ambient light, a clear colour, and a photosphere
-// ([scene.photosphere]). Paths are relative to the config's folder. The keys are all checked before any
-// file is read; `load` then reads meshes, textures and the photosphere, a bad file an error at its key.
+// Models: a preset (render/scene.h's benchmark scene or its backdrop), OBJ meshes ([[scene.mesh]]) with a
+// transform (translation, rotation about X then Y then Z in degrees, scale) and a material (albedo, its
+// ambient, diffuse and specular shares, shininess, a texture), lights ([[scene.light]]), the ambient
+// light, a clear colour and a photosphere ([scene.photosphere]); paths relative to the config's folder.
+// Every key is checked before `load` reads a file; a bad file is an error at the key naming it.
 // Ignores: OBJ materials (.mtl), scene graphs, normal and bump maps (render/shading.h has them; no key yet).
+// Source: scene-spec.md §1–§5 (the presets); README.md, "[scene]"; the OBJ format as tinyobjloader reads it.
 #pragma once
 
 #include <filesystem>

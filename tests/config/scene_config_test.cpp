@@ -151,7 +151,7 @@ TEST_CASE("[scene] lights, ambient light, clear colour and photosphere are the s
   CHECK(l.point[0].intensity == glm::vec3(1));
   REQUIRE(spec.scene->photosphere);
   CHECK(spec.scene->photosphere->layout() == render::PhotosphereLayout::cube);
-  CHECK(spec.scene->photosphere->images().size() == 6);
+  CHECK(spec.scene->photosphere->images() == 6);
   CHECK(sim::describe_scene(*spec.scene) ==
         "0 objects, 0 triangles, 2 lights, photosphere cube 2 x 2 per face");
   const auto clear = load_scene(dir.path(), "[scene]\nclear_color = [0, 128, 255]\n");

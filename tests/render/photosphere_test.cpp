@@ -143,13 +143,42 @@ TEST_CASE("Sampling across the equirectangular seam blends the last and the firs
     for (int x = 0; x < 4; ++x) img.at(x, y) = Rgba8(reds[x], 0, 0, 255);
   const Photosphere p = Photosphere::equirect(img);
   const glm::dvec3 behind(0, 0, 1), column0 = equirect_direction({0.125, 0.5});
-  CHECK_THAT(p.sample(behind).r, WithinAbs((200.0 + 100.0) / 2 / 255, 1e-6));
-  CHECK_THAT(p.sample(column0).r, WithinAbs(200.0 / 255, 1e-6));
-  // A quarter texel either side of the seam: 3/4 of the nearer column.
-  CHECK_THAT(p.sample(equirect_direction({1.0 / 16, 0.5})).r,
-             WithinAbs((0.75 * 200 + 0.25 * 100) / 255, 1e-6));
-  CHECK_THAT(p.sample(equirect_direction({1.0 - 1.0 / 16, 0.5})).r,
-             WithinAbs((0.25 * 200 + 0.75 * 100) / 255, 1e-6));
+  for (const auto& sample : {std::function<Rgba8(const glm::dvec3&)>([&](auto d) { return p.sample(d); }),
+                             std::function<Rgba8(const glm::dvec3&)>([&](auto d) { return p.colour(d); })}) {
+    CHECK(int(sample(behind).r) == (200 + 100) / 2);
+    CHECK(int(sample(column0).r) == 200);
+    // A quarter texel either side of the seam: 3/4 of the nearer column.
+    CHECK(int(sample(equirect_direction({1.0 / 16, 0.5})).r) == 175);
+    CHECK(int(sample(equirect_direction({1.0 - 1.0 / 16, 0.5})).r) == 125);
+    // Above the top row's centres the rows clamp: at the pole, the top row's value (columns 1 and 2).
+    CHECK(int(sample(equirect_direction({0.5, 0.0})).r) == 60);
+    CHECK(int(sample(equirect_direction({0.5, 0.25})).r) == 60);
+  }
+}
+
+TEST_CASE("The photosphere's 8-bit kernel is within two levels of its double reference", "[render]") {
+  RandomStream rng(11);
+  const Photosphere sphere[] = {Photosphere::equirect(rtest::random_image(64, 32, 1)),
+                                Photosphere::cube_strip(rtest::random_image(96, 16, 2))};
+  for (const Photosphere& p : sphere)
+    for (int i = 0; i < 20000; ++i) {
+      const glm::dvec3 d(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+      if (glm::length(d) < 1e-3) continue;
+      // fetch_bilinear's bound on random texels (tests/render/bilinear_test.cpp).
+      CHECK(channel_difference(p.colour(d), p.sample(d)) <= 2);
+    }
+}
+
+TEST_CASE("Pixel directions point along the camera's rays through the pixel centres", "[render]") {
+  const Camera cam = camera_at(35, -20, 10, {1, 2, 3});
+  for (const auto& [w, h] : {std::pair{96, 80}, std::pair{192, 160}}) {  // the camera's size and twice it
+    const PixelDirections rays(cam, w, h);
+    for (int y = 0; y < h; y += 7)
+      for (int x = 0; x < w; x += 5) {
+        const glm::dvec3 want = cam.ray_direction({(x + 0.5) * 96 / w, (y + 0.5) * 80 / h});
+        CHECK(glm::length(glm::normalize(rays.at(x, y)) - want) < 1e-12);
+      }
+  }
 }
 
 TEST_CASE("A photosphere of its own directions shows every pixel the colour of that pixel's direction",
@@ -209,11 +238,12 @@ TEST_CASE("Geometry hides the photosphere, which fills exactly the samples nothi
   a.clear(with.clear_color);
   b.clear(without.clear_color);
   const RasterStats stats = draw(with, cam, a, options);
+  const PixelDirections rays(cam, 120, 100);
   draw(without, cam, b, options);
   std::size_t background = 0;
   for (int y = 0; y < 100; ++y)
     for (int x = 0; x < 120; ++x) {
-      const Rgba8 sky = with.photosphere->colour(cam.ray_direction({x + 0.5, y + 0.5}));
+      const Rgba8 sky = with.photosphere->colour(rays.at(x, y));
       bool any = false;
       for (int k = 0; k < samples; ++k) {
         const bool empty = b.depth_at(x, y)[k] >= 1.0f;
@@ -264,17 +294,17 @@ TEST_CASE("A photosphere file loads as the image it holds, PNG or EXR, and a cub
   for (const char* name : {"p.png", "p.exr"}) {
     write_image(dir.path() / name, img);
     const Photosphere p = Photosphere::load(dir.path() / name, PhotosphereLayout::equirect);
-    REQUIRE(p.images().size() == 1);
+    REQUIRE(p.images() == 1);
     // PNG holds 8 bits exactly; OpenImageIO's EXR holds half floats, within half a level of them.
-    CHECK(max_difference(p.images()[0], img) <= 1);
+    CHECK(max_difference(p.image(0), img) <= 1);
   }
   const ColorImage strip = rtest::random_image(12, 2, 8);
   write_image(dir.path() / "strip.png", strip);
   const Photosphere cube = Photosphere::load(dir.path() / "strip.png", PhotosphereLayout::cube);
-  REQUIRE(cube.images().size() == 6);
+  REQUIRE(cube.images() == 6);
   for (int f = 0; f < 6; ++f)
     for (int y = 0; y < 2; ++y)
-      for (int x = 0; x < 2; ++x) CHECK(cube.images()[std::size_t(f)].at(x, y) == strip.at(2 * f + x, y));
+      for (int x = 0; x < 2; ++x) CHECK(cube.image(f).at(x, y) == strip.at(2 * f + x, y));
 }
 
 TEST_CASE("A missing, unreadable or misshapen photosphere file is an error naming its path", "[render]") {

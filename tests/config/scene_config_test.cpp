@@ -154,6 +154,19 @@ TEST_CASE("[scene] lights, ambient light, clear colour and photosphere are the s
   CHECK(spec.scene->photosphere->images() == 6);
   CHECK(sim::describe_scene(*spec.scene) ==
         "0 objects, 0 triangles, 2 lights, photosphere cube 2 x 2 per face");
+  // A preset's objects and lights come first, those listed after them.
+  test::write_text(dir.path() / "t.obj", kTriangleObj);
+  const auto both =
+      load_scene(dir.path(),
+                 "[scene]\npreset = \"benchmark\"\nstacks = 50\n[[scene.mesh]]\npath = \"t.obj\"\n"
+                 "[[scene.light]]\ndirection = [1, 0, 0]\n");
+  REQUIRE(both.scene->objects.size() == 2);
+  CHECK(both.scene->objects[0].mesh.triangle_count() == 10000);
+  CHECK(both.scene->objects[1].mesh.triangle_count() == 1);
+  const render::Scene bench = render::benchmark_scene(50, false);
+  REQUIRE(both.scene->lighting.directional.size() == 2);
+  CHECK(both.scene->lighting.directional[0].to_light == bench.lighting.directional[0].to_light);
+  CHECK(both.scene->lighting.directional[1].to_light == glm::vec3(1, 0, 0));
   const auto clear = load_scene(dir.path(), "[scene]\nclear_color = [0, 128, 255]\n");
   CHECK(clear.scene->clear_color == render::Rgba8(0, 128, 255, 255));
 }

@@ -10,7 +10,6 @@
 #include <glm/mat3x3.hpp>
 
 #include "render/bilinear.h"
-
 #include "sim/core/pose.h"
 
 namespace mtp::render {
@@ -87,8 +86,10 @@ Photosphere::Photosphere(PhotosphereLayout layout, std::vector<ColorImage> image
 
 Photosphere Photosphere::equirect(const ColorImage& image) {
   const int w = image.width, h = image.height;
-  if (w < 2 || h < 1)
-    throw std::invalid_argument("an equirectangular photosphere needs at least 2 x 1 texels, has " +
+  if (w < 2 || h < 1 || w > kMaxPhotosphereSide || h > kMaxPhotosphereSide)
+    throw std::invalid_argument("an equirectangular photosphere has 2 x 1 to " +
+                                std::to_string(kMaxPhotosphereSide) + " x " +
+                                std::to_string(kMaxPhotosphereSide) + " texels, this one " +
                                 std::to_string(w) + " x " + std::to_string(h));
   ColorImage padded(w + 2, h);
   for (int y = 0; y < h; ++y) {
@@ -104,8 +105,9 @@ Photosphere Photosphere::equirect(const ColorImage& image) {
 Photosphere Photosphere::cube(std::array<ColorImage, 6> faces) {
   const int n = faces[0].width;
   for (const ColorImage& f : faces)
-    if (f.width != n || f.height != n || n < 1)
-      throw std::invalid_argument("a cube photosphere needs six square faces of one size: face " +
+    if (f.width != n || f.height != n || n < 1 || n > kMaxPhotosphereSide)
+      throw std::invalid_argument("a cube photosphere needs six square faces of one size, up to " +
+                                  std::to_string(kMaxPhotosphereSide) + " texels a side: face " +
                                   std::to_string(&f - faces.data()) + " is " + std::to_string(f.width) +
                                   " x " + std::to_string(f.height) + ", face 0 " + std::to_string(n) +
                                   " wide");

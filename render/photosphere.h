@@ -45,11 +45,16 @@ CubeUv cube_face_uv(const glm::dvec3& direction);
 // The unit direction at (s, t) on a face: cube_face_uv's inverse.
 glm::dvec3 cube_direction(const CubeUv& at);
 
+// The most texels along a side of an equirectangular image or a cube face: the 8-bit kernel's float
+// coordinate keeps 9 bits below the texel there (24 − 15), more than its 8 bits of weight.
+inline constexpr int kMaxPhotosphereSide = 16384;
+
 class Photosphere {
  public:
-  // An equirectangular image of at least 2 × 1 texels (any aspect; 2:1 has square texels at the equator).
+  // An equirectangular image of 2 × 1 to kMaxPhotosphereSide² texels (any aspect; 2:1 has square texels at
+  // the equator). Throws std::invalid_argument for another size.
   static Photosphere equirect(const ColorImage& image);
-  // Six square faces of one size, +X −X +Y −Y +Z −Z.
+  // Six square faces of one size (at most kMaxPhotosphereSide), +X −X +Y −Y +Z −Z.
   static Photosphere cube(std::array<ColorImage, 6> faces);
   // A strip of six square faces side by side (width = 6 × height), +X −X +Y −Y +Z −Z from the left.
   static Photosphere cube_strip(const ColorImage& strip);

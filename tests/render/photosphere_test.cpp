@@ -316,8 +316,19 @@ TEST_CASE("A missing, unreadable or misshapen photosphere file is an error namin
       {"none.png", PhotosphereLayout::equirect, "no such file"},
       {"junk.png", PhotosphereLayout::equirect, "cannot read"},
       {"wide.png", PhotosphereLayout::cube, "width = 6 x height"},
-      {"dot.png", PhotosphereLayout::equirect, "at least 2 x 1"},
+      {"dot.png", PhotosphereLayout::equirect, "has 2 x 1 to 16384 x 16384 texels, this one 1 x 1"},
   }));
   const auto path = dir.path() / name;
   REQUIRE_THROWS_WITH(Photosphere::load(path, layout), Contains(path.string()) && Contains(problem));
+}
+
+TEST_CASE("A photosphere larger than its kernel's coordinates hold is refused, saying how large it may be",
+          "[render]") {
+  REQUIRE_THROWS_WITH(Photosphere::equirect(ColorImage(kMaxPhotosphereSide + 1, 1)),
+                      Contains("2 x 1 to 16384 x 16384 texels, this one 16385 x 1"));
+  CHECK_NOTHROW(Photosphere::equirect(ColorImage(kMaxPhotosphereSide, 1)));
+  std::array<ColorImage, 6> faces;
+  for (auto& f : faces) f = ColorImage(2, 2);
+  faces[3] = ColorImage(2, 3);
+  REQUIRE_THROWS_WITH(Photosphere::cube(faces), Contains("face 3 is 2 x 3"));
 }

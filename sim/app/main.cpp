@@ -1,7 +1,6 @@
 // main.cpp: the mtpsim command line. Subcommands live in their own files (see commands.h).
-#include <iostream>
-
 #include "sim/app/commands.h"
+#include "sim/app/usage_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"mtpsim: a discrete-event simulator of motion-to-photon latency in head-mounted displays"};
@@ -19,7 +18,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return mtp::app::report_parse_error(app, e);  // usage errors exit 2, help and --version 0
   }
   return exit_code;
 }

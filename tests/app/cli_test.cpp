@@ -54,7 +54,7 @@ TEST_CASE("mtpsim run with a bad config exits non-zero, names the problem and wr
 }
 
 TEST_CASE("mtpsim without a subcommand or with --help explains its usage", "[cli]") {
-  CHECK(run_mtpsim("").exit_code != 0);
+  CHECK(run_mtpsim("").exit_code == 2);  // a usage error: tests/app/cli_usage_test.cpp
   const Run help = run_mtpsim("run --help");
   CHECK(help.exit_code == 0);
   CHECK_THAT(help.output, Contains("--output"));

@@ -14,7 +14,7 @@ namespace mtp::app {
 void add_run_command(CLI::App& app, int& exit_code);      // mtpsim run CONFIG [-o DIR] [--seed N] [--set]
 void add_check_command(CLI::App& app, int& exit_code);    // mtpsim check CONFIG
 void add_hid_commands(CLI::App& app, int& exit_code);     // mtpsim hid list | hid record
-void add_keys_command(CLI::App& app, int& exit_code);     // mtpsim keys [TABLE]
+void add_keys_command(CLI::App& app, int& exit_code);     // mtpsim keys [TABLE | TABLE.KEY] [--format F]
 void add_predict_command(CLI::App& app, int& exit_code);  // mtpsim predict TRACE --format F [...]
 void add_calibrate_command(CLI::App& app,
                            int& exit_code);              // mtpsim calibrate LOG --config BASE --fit K=LO:HI

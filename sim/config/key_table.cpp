@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "sim/config/experiment_config.h"
 #include "sim/config/tracker_registry.h"
 #include "sim/pipeline/render_cost_registry.h"
@@ -163,6 +165,31 @@ std::string keys_markdown(const std::vector<config::KeySpec>& keys, std::string_
     last = k.table;
   }
   return out;
+}
+
+std::vector<config::KeySpec> keys_named(const std::vector<config::KeySpec>& keys, std::string_view name) {
+  std::vector<config::KeySpec> out;
+  for (const auto& k : keys)
+    if (k.table == name || root_of(k.table) == name) out.push_back(k);
+  if (!out.empty() || name.empty()) return out;
+  const auto dot = name.rfind('.');
+  if (dot == std::string_view::npos) return out;
+  for (const auto& k : keys)
+    if (k.table == name.substr(0, dot) && k.key == name.substr(dot + 1)) out.push_back(k);
+  return out;
+}
+
+std::string keys_json(const std::vector<config::KeySpec>& keys) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& k : keys)
+    out.push_back({{"table", k.table},
+                   {"key", k.key},
+                   {"type", k.type},
+                   {"default", k.def},
+                   {"allowed", k.allowed},
+                   {"applies_when", k.when},
+                   {"meaning", k.meaning}});
+  return out.dump(2) + "\n";
 }
 
 }  // namespace mtp::sim

@@ -28,4 +28,12 @@ std::vector<std::string> key_tables(const std::vector<config::KeySpec>& keys);
 // only that table and its sub-tables ("motion" includes "motion.generic").
 std::string keys_markdown(const std::vector<config::KeySpec>& keys, std::string_view table = {});
 
+// The keys `name` names: a table and its sub-tables ("tracker" includes "tracker.imu"), else one key as
+// TABLE.KEY ("display.refresh_hz": each condition it is read under); empty when it names neither.
+std::vector<config::KeySpec> keys_named(const std::vector<config::KeySpec>& keys, std::string_view name);
+
+// A JSON array, one object a key: table, key, type, default (as TOML writes it, or "required" or
+// "none"), allowed, applies_when, meaning (each a string, "" for none).
+std::string keys_json(const std::vector<config::KeySpec>& keys);
+
 }  // namespace mtp::sim

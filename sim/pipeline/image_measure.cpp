@@ -55,6 +55,7 @@ ImageMeasure::ImageMeasure(const RenderSpec& render, std::shared_ptr<const rende
     if (e.lens) throw std::invalid_argument("[render] kind = \"raster\" does not model the lens yet");
   }
   options_.threads = render.threads;
+  if (render.reference == ReferenceKind::ray) ray_ = std::make_unique<const render::RayCaster>(*scene_);
   composed_.resize(model_->eyes().size());
   for (std::size_t e = 0; e < composed_.size(); ++e)
     composed_[e] = render::ColorImage(model_->eyes()[e].projection.width(), panel.lines());
@@ -73,6 +74,13 @@ ImageMeasure::EyeFrame ImageMeasure::draw(const Pose& head, std::size_t eye, int
   fb.clear(scene_->clear_color);
   render::draw(*scene_, c, fb, options_);
   return EyeFrame{fb.resolve(), fb.depth_image(), c};
+}
+
+render::ColorImage ImageMeasure::ideal(const Pose& head, std::size_t eye, int y0, int y1) {
+  if (!ray_) return draw(head, eye, y0, y1).colour;
+  render::Camera c = camera(head, eye);
+  c.projection = rows_window(c.projection, y0, y1);
+  return ray_->render(c);
 }
 
 void ImageMeasure::frame(const FrameRecord& f) {
@@ -270,12 +278,12 @@ void ImageMeasure::photometric(const RefreshRecord& rr, ImageRefresh& out) {
     const Pose truth = truth_.pose_at(panel_.photon_time(times, (l0 + l1 - 1) / 2)).pose;
     const int ya = std::min(row_of(l0), row_of(l1 - 1)), yb = std::max(row_of(l0), row_of(l1 - 1)) + 1;
     for (std::size_t e = 0; e < composed_.size(); ++e) {
-      const EyeFrame ideal = draw(truth, e, ya, yb);
+      const render::ColorImage band = ideal(truth, e, ya, yb);
       const render::ColorImage& shown = composed_[e];
-      std::copy(ideal.colour.pixels.begin(), ideal.colour.pixels.end(), &ideal_[e].at(0, ya));
+      std::copy(band.pixels.begin(), band.pixels.end(), &ideal_[e].at(0, ya));
       for (int y = ya; y < yb; ++y)
         for (int x = 0; x < shown.width; ++x)
-          add_difference(shown.at(x, y), ideal.colour.at(x, y - ya), abs_sum, sq_sum);
+          add_difference(shown.at(x, y), band.at(x, y - ya), abs_sum, sq_sum);
       values += 3.0 * shown.width * (yb - ya);
     }
   }

@@ -5,7 +5,8 @@
 // render/rotational_warp.h; positional: render/positional_warp.h through depth, with its holes); per
 // shown pixel the geometric error (its surface point, from the source image's depth and camera, projected
 // by the true eye at the line's photon time, against the pixel); per reference band the photometric error
-// against the ideal image (the scene at the true pose at the band's middle photon time, scissored).
+// against the ideal image (the scene at the true pose at the band's middle photon time, scissored; drawn
+// by the rasterizer or, [render] reference = "ray", the ray caster, render/ray_caster.h).
 #pragma once
 
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include "render/image.h"
 #include "render/positional_warp.h"
 #include "render/rasterizer.h"
+#include "render/ray_caster.h"
 #include "render/scene.h"
 #include "sim/core/pose.h"
 #include "sim/metrics/mtp_error.h"
@@ -95,6 +97,8 @@ class ImageMeasure {
     Vec3 point;  // world: the point, or the direction at infinity
   };
   EyeFrame draw(const Pose& head, std::size_t eye, int y0 = 0, int y1 = -1);
+  // The ideal image of eye `eye` at the true pose `head`, rows [y0, y1), by the reference's renderer.
+  render::ColorImage ideal(const Pose& head, std::size_t eye, int y0, int y1);
   const std::vector<EyeFrame>& drawn(std::int64_t frame_id);
   render::Camera camera(const Pose& head, std::size_t eye) const;
   void prepare_sources(const RefreshRecord& rr);
@@ -116,6 +120,7 @@ class ImageMeasure {
   WarpKind warp_;
   render::RasterOptions options_;
   const tracking::MotionSource& truth_;
+  std::unique_ptr<const render::RayCaster> ray_;  // the ray reference's caster (its BVH built once), or null
   std::map<std::int64_t, Frame> frames_;
   std::uint64_t frames_drawn_ = 0;
   // This refresh: per band, per eye, its source (and a positional warp's results); the composed panel.

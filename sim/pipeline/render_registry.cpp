@@ -8,7 +8,8 @@ namespace mtp::sim {
 
 namespace {
 
-constexpr std::string_view kDrawnKeys[] = {"msaa", "threads", "reference_bands", "near_m", "far_m"};
+constexpr std::string_view kDrawnKeys[] = {"msaa",      "threads", "reference_bands",
+                                           "reference", "near_m",  "far_m"};
 
 const RenderEntry kEntries[] = {
     {RenderKind::none, "none", "nothing drawn: the analytic metric only", {}},
@@ -29,6 +30,10 @@ void read_drawn(const Parameters& t, RenderSpec& s) {
       t.get_int("reference_bands", s.reference_bands, Range::closed(1, 1e6),
                 "ideal images per measured refresh, one per band of lines (more than the panel's lines: "
                 "every line)"));
+  s.reference =
+      t.get_enum("reference", s.reference, kReferenceKindNames,
+                 "what draws the reference bands' ideal images: raster (the rasterizer, at the "
+                 "frames' msaa) or ray (the ray caster, one ray per pixel centre, render/ray_caster.h)");
   s.near_m = t.get_double("near_m", s.near_m, Range{0.0, 1e6, true, false}, "the eye cameras' near plane");
   s.far_m =
       t.get_double("far_m", s.far_m, Range{0.0, 1e9, true, false}, "the eye cameras' far plane; > near_m");

@@ -3,8 +3,9 @@
 // application frame drawn per eye at its render pose through the metric's eye projections and offsets, the
 // compositor's warps applied to the pixels, the panel composed line by line and measured against ideal images
 // (sim/pipeline/image_measure.h). One entry per kind, as the other registries (sim/core/stage_registry.h).
-// Ignores: the lens pass, the ray caster as the frames' renderer, beam racing slices drawn into a front
-// buffer (each slice is drawn whole).
+// The reference (ideal) images are drawn by the rasterizer or, with reference = "ray", the ray caster
+// (render/ray_caster.h). Ignores: the lens pass, the ray caster as the frames' renderer, beam racing
+// slices drawn into a front buffer (each slice is drawn whole).
 #pragma once
 
 #include <span>
@@ -18,13 +19,19 @@ namespace mtp::sim {
 
 enum class RenderKind { none, raster };
 
+// What draws the ideal images of the reference bands ([render] reference).
+enum class ReferenceKind { raster, ray };
+inline constexpr EnumNames<ReferenceKind, 2> kReferenceKindNames{
+    {{ReferenceKind::raster, "raster"}, {ReferenceKind::ray, "ray"}}};
+
 // What the image path draws and measures ([render]).
 struct RenderSpec {
   RenderKind kind = RenderKind::none;
   int msaa = 1;             // samples per pixel: 1 or 4
   int threads = 1;          // the rasterizer's threads (the image is the same for every count)
   int reference_bands = 8;  // ideal images per refresh, each for its band of lines (up to every line)
-  double near_m = 0.1, far_m = 100.0;  // the eye cameras' clip planes
+  ReferenceKind reference = ReferenceKind::raster;  // what draws the ideal images
+  double near_m = 0.1, far_m = 100.0;               // the eye cameras' clip planes
   bool drawn() const { return kind != RenderKind::none; }
 };
 

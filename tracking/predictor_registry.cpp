@@ -7,6 +7,7 @@
 
 #include "tracking/adaptive_linear_predictor.h"
 #include "tracking/extrapolating_predictor.h"
+#include "tracking/imm_predictor.h"
 #include "tracking/kalman_predictor.h"
 #include "tracking/mlp_predictor.h"
 #include "tracking/smoothing_predictors.h"
@@ -40,6 +41,10 @@ const PredictorEntry kEntries[] = {
     {PredictorKind::mlp, "mlp",
      "constant velocity corrected by a small MLP over the recent rates, fitted on the training recordings",
      kMlpKeys, read_mlp},
+    {PredictorKind::imm, "imm",
+     "interacting multiple models: still, constant velocity and constant acceleration Kalman filters, "
+     "Markov-switched (Blom & Bar-Shalom 1988)",
+     kImmKeys, read_imm},
 };
 
 // The [predictor] kind key's meaning.
@@ -49,7 +54,9 @@ constexpr std::string_view kKindDoc =
     "smoothed (tracking/smoothing_predictors.h); kalman: an error-state Kalman filter on SO(3) "
     "(tracking/kalman_predictor.h); adaptive_linear: the rate predicted by recursive least squares on "
     "the recent rates (tracking/adaptive_linear_predictor.h); mlp: constant velocity corrected by a small "
-    "learned network over the recent rates (tracking/mlp_predictor.h)";
+    "learned network over the recent rates (tracking/mlp_predictor.h); imm: interacting multiple models, "
+    "still, constant velocity and constant acceleration Kalman filters mixed by a Markov chain "
+    "(tracking/imm_predictor.h)";
 
 // The kinds `key` applies to, as the error for another kind names them: "\"a\" or \"b\"", or "a
 // predicting kind" for every kind but none.

@@ -24,7 +24,8 @@ enum class PredictorKind {
   alpha_beta_gamma,
   kalman,
   adaptive_linear,
-  mlp
+  mlp,
+  imm
 };
 
 struct PredictorEntry {

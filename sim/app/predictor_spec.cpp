@@ -56,6 +56,13 @@ const std::vector<Tuning>& tunings() {
        TuningScale::log_odds,
        0.5,
        1 - 1e-6},
+      {PredictorKind::imm,
+       "cv_accel_noise_deg_s2",
+       "cv_accel_noise_deg_s2",
+       {30, 100, 300, 1000, 3000, 10000},
+       TuningScale::log,
+       1e-2,
+       5e6},
   };
   return t;
 }

@@ -149,7 +149,7 @@ TEST_CASE("A predict spec's tuned key is the key set through the same factory", 
 TEST_CASE("A bad predict spec is an error naming the spec and its key", "[app]") {
   CHECK_THAT(error_of("kalmann"), Contains("'kalmann': unknown predictor kind 'kalmann' (known: none, "
                                            "constant_velocity, constant_acceleration, double_exponential, "
-                                           "alpha_beta_gamma, kalman, adaptive_linear, mlp)"));
+                                           "alpha_beta_gamma, kalman, adaptive_linear, mlp, imm)"));
   CHECK_THAT(error_of("kalman_gyro"), Contains("; it is kalman:accel_noise_deg_s2=tuned now"));
   // An unknown key: the table's strict check, the kind's keys listed, no line or column of the text made.
   const std::string unknown = error_of("kalman:use_gyro=false:acel_noise_deg_s2=100");

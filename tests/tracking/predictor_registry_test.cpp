@@ -34,7 +34,7 @@ std::string error_of(Values values) {
 }  // namespace
 
 TEST_CASE("Every registered predictor round-trips from its name to its entry and back", "[tracking]") {
-  REQUIRE(predictor_entries().size() == 8);
+  REQUIRE(predictor_entries().size() == 9);
   for (std::size_t i = 0; i < predictor_entries().size(); ++i) {
     const PredictorEntry& e = predictor_entries()[i];
     INFO(e.name);

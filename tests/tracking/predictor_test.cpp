@@ -12,6 +12,7 @@
 #include "tracking/adaptive_linear_predictor.h"
 #include "tracking/extrapolating_predictor.h"
 #include "tracking/ideal_tracker.h"
+#include "tracking/imm_predictor.h"
 #include "tracking/imu/fusion_tracker.h"
 #include "tracking/kalman_predictor.h"
 #include "tracking/mlp_predictor.h"
@@ -510,6 +511,8 @@ std::unique_ptr<Predictor> predictor_of_kind(int kind) {
       return std::make_unique<KalmanPredictor>(KalmanConfig{});
     case 8:
       return std::make_unique<AdaptiveLinearPredictor>(AdaptiveLinearConfig{});
+    case 10:
+      return std::make_unique<ImmPredictor>(ImmConfig{});
     default:
       return std::make_unique<MlpPredictor>();
   }
@@ -525,7 +528,7 @@ std::unique_ptr<Predictor> predictor_of_kind(int kind) {
 TEST_CASE(
     "A still head seen through the IMU is predicted within its noise at every horizon up to max_horizon_ms",
     "[tracking]") {
-  const int kind = GENERATE(range(0, 10));
+  const int kind = GENERATE(range(0, 11));
   const double jitter_ms = GENERATE(0.0, 0.3);
   const ConstantTurn still(0.0);
   ImuModelConfig imu;

@@ -35,7 +35,8 @@ fs::path public_dir() {
 }
 
 // The kinds ranked beside the default ten.
-const char* const kExtraPredictors[] = {"adaptive_linear:forgetting=tuned", "mlp"};
+const char* const kExtraPredictors[] = {"adaptive_linear:forgetting=tuned", "mlp",
+                                        "imm:cv_accel_noise_deg_s2=tuned"};
 
 // Every row's cost, by predictor, over the run.
 std::vector<std::pair<std::string, std::vector<double>>> costs;
